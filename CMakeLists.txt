@@ -1,0 +1,105 @@
+cmake_minimum_required(VERSION 3.25)
+project(railquake VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Train-structure seismic derailment simulation (IDA+KLU, Newmark)")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+option(BUILD_TESTING "Build the GoogleTest suite" ON)
+option(BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
+option(RAILQUAKE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+set(RAILQUAKE_SUNDIALS_PREFIX "/opt/railquake/sundials-6.4.1" CACHE PATH
+    "Where scripts/build-sundials installed the optimised SUNDIALS 6.4.1")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(RAILQUAKE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# --- SUNDIALS: the optimised build first, Debian's binaries as a fallback -------------
+find_package(SUNDIALS 6.4 CONFIG QUIET PATHS "${RAILQUAKE_SUNDIALS_PREFIX}" NO_DEFAULT_PATH)
+if(SUNDIALS_FOUND)
+  set(RAILQUAKE_SUNDIALS_BUILD "optimised (${SUNDIALS_DIR})")
+else()
+  find_package(SUNDIALS 6.4 CONFIG REQUIRED)
+  set(RAILQUAKE_SUNDIALS_BUILD "debian-unoptimised (${SUNDIALS_DIR})")
+  message(WARNING "railquake: using Debian's libsundials, built without optimisation "
+                  "(IDA runs 2.5-3.3x slower). Run scripts/build-sundials to fix.")
+endif()
+message(STATUS "railquake: SUNDIALS ${SUNDIALS_VERSION} ${RAILQUAKE_SUNDIALS_BUILD}")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 CONFIG QUIET)
+if(NOT CLI11_FOUND)
+  find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+  add_library(CLI11::CLI11 INTERFACE IMPORTED)
+  target_include_directories(CLI11::CLI11 INTERFACE ${CLI11_INCLUDE_DIR})
+endif()
+
+# --- the library ----------------------------------------------------------------------
+file(GLOB RAILQUAKE_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cpp)
+list(FILTER RAILQUAKE_SOURCES EXCLUDE REGEX ".*/src/cli/main\\.cpp$")
+
+configure_file(src/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/railquake/version.h @ONLY)
+
+add_library(railquake ${RAILQUAKE_SOURCES})
+add_library(railquake::railquake ALIAS railquake)
+target_include_directories(railquake PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_options(railquake PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(railquake
+  PUBLIC Eigen3::Eigen
+  PRIVATE yaml-cpp
+          SUNDIALS::ida_shared SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared
+          SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunmatrixdense_shared
+          SUNDIALS::sunlinsolklu_shared SUNDIALS::sunlinsoldense_shared)
+set_target_properties(railquake PROPERTIES
+  BUILD_RPATH "${SUNDIALS_DIR}/../.."
+  INSTALL_RPATH "${SUNDIALS_DIR}/../..")
+
+add_executable(railquake_cli src/cli/main.cpp)
+set_target_properties(railquake_cli PROPERTIES OUTPUT_NAME railquake
+  INSTALL_RPATH "${SUNDIALS_DIR}/../..")
+target_link_libraries(railquake_cli PRIVATE railquake CLI11::CLI11)
+target_compile_options(railquake_cli PRIVATE -Wall -Wextra -Wpedantic)
+
+# --- install + exported config ---------------------------------------------------------
+install(TARGETS railquake railquake_cli EXPORT railquakeTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/railquake DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/railquake/version.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/railquake)
+install(EXPORT railquakeTargets NAMESPACE railquake::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/railquake)
+configure_package_config_file(cmake/railquakeConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/railquakeConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/railquake)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/railquakeConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/railquakeConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/railquakeConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/railquake)
+
+# --- tests and benchmarks --------------------------------------------------------------
+if(BUILD_TESTING)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,55 @@
+// SUNDIALS IDA (variable-order, variable-step BDF) on the assembled residual, with KLU on
+// SUNMatrix_Sparse (or a dense LU for comparison). Driven in one-step mode so that history
+// changes only on accepted steps (Assembler::accept_step); outputs are interpolated on a
+// fixed grid with IDAGetDky. With event location on, component root functions stop IDA at
+// each event and it restarts there (IDAReInit); off, it steps through the kinks.
+#pragma once
+
+#include <string>
+
+#include "railquake/integrators/linear_solver.h"
+#include "railquake/integrators/observer.h"
+#include "railquake/integrators/run_summary.h"
+#include "railquake/system/assembler.h"
+
+namespace railquake {
+
+enum class ErrorTestScope {
+  all,                // every component of y in IDA's local error test
+  displacements_only  // q only: v and z marked algebraic for the test (IDASetSuppressAlg)
+};
+
+struct IdaOptions {
+  double t_start = 0.0;
+  double t_end = 1.0;
+  double output_interval = 1e-3;  // > 0
+  double rtol = 1e-6;
+  double atol = 1e-9;
+  int max_order = 5;              // 1..5
+  double max_step = 0.0;          // 0 = no limit
+  double initial_step = 0.0;      // 0 = IDA's choice
+  long max_steps = 1'000'000;     // over the whole run
+  bool event_location = true;
+  ErrorTestScope error_test = ErrorTestScope::all;
+  LinearSolverKind linear_solver = LinearSolverKind::klu;
+  // Compute consistent y' at t_start with IDACalcIC (y given, y' solved).
+  bool calc_initial_derivative = true;
+
+  // Ceres style: false with a message naming the option, its value and the rule.
+  bool IsValid(std::string* error) const;
+};
+
+class IdaIntegrator {
+ public:
+  explicit IdaIntegrator(IdaOptions options) : options_(std::move(options)) {}
+  // y holds the initial state on entry (e.g. from static equilibrium) and the final one
+  // on return; yp likewise (an initial guess if calc_initial_derivative).
+  RunSummary run(Assembler& assembler, std::span<double> y, std::span<double> yp,
+                 Observer* observer = nullptr) const;
+  const IdaOptions& options() const { return options_; }
+
+ private:
+  IdaOptions options_;
+};
+
+}  // namespace railquake

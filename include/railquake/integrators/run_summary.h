@@ -1,0 +1,47 @@
+// What every integrator run reports: a typed termination reason, solver counters always
+// filled, wall time, and a readable report (in the manner of ceres::Solver::Summary).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace railquake {
+
+enum class TerminationReason {
+  completed,            // reached t_end
+  stopped_by_observer,  // an observer asked to stop (e.g. a derailment criterion)
+  solver_failure,       // the integrator gave up; solver_flag and message say why
+  invalid_options,      // options did not validate; message says which and why
+};
+const char* to_string(TerminationReason r);
+
+struct RunSummary {
+  std::string integrator;  // "ida", "newmark", "kinsol"
+  TerminationReason reason = TerminationReason::invalid_options;
+  int solver_flag = 0;     // the library's return flag (IDA_..., KIN_...), 0 if none
+  std::string message;
+  double t_start = 0.0, t_final = 0.0;
+
+  std::int64_t steps = 0;
+  std::int64_t residual_evaluations = 0;       // counted by the assembler, all callers
+  std::int64_t jacobian_evaluations = 0;
+  std::int64_t linear_setups = 0;              // factorisations
+  std::int64_t nonlinear_iterations = 0;
+  std::int64_t nonlinear_failures = 0;         // convergence failures
+  std::int64_t error_test_failures = 0;        // IDA only
+  std::int64_t root_stops = 0;                 // event stops (IDA with event location)
+  std::int64_t restarts = 0;                   // IDAReInit after events
+  std::int64_t pattern_rebuilds = 0;           // sparsity pattern changes
+  std::int64_t step_halvings = 0;              // Newmark only
+  double last_step = 0.0;
+  double wall_seconds = 0.0;
+
+  bool ok() const {
+    return reason == TerminationReason::completed ||
+           reason == TerminationReason::stopped_by_observer;
+  }
+  std::string report() const;  // multi-line, human readable
+  std::string to_json() const; // one JSON object
+};
+
+}  // namespace railquake

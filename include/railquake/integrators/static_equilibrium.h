@@ -1,0 +1,30 @@
+// Static equilibrium of an assembled system with KINSOL (Newton, line search optional)
+// and KLU: solves F_v(t, q, v = 0, z, v' = 0, z' = 0) = 0 and F_z(...) = 0 for q and z,
+// with the same assembled Jacobian (cj = 0). Used to start a run from rest under gravity
+// (wheel loads, spring preloads, Hertz deflection).
+#pragma once
+
+#include <string>
+
+#include "railquake/integrators/linear_solver.h"
+#include "railquake/integrators/run_summary.h"
+#include "railquake/system/assembler.h"
+
+namespace railquake {
+
+struct StaticOptions {
+  double time = 0.0;              // t at which loads are evaluated
+  double function_tolerance = 1e-8;   // KINSOL fnormtol on the scaled residual [N]
+  double step_tolerance = 1e-14;      // KINSOL scsteptol
+  int max_iterations = 200;
+  bool line_search = true;
+  LinearSolverKind linear_solver = LinearSolverKind::klu;
+  bool IsValid(std::string* error) const;
+};
+
+// y: initial guess on entry (v entries ignored, set to 0), solution on return; yp is set
+// to the consistent derivative of a state at rest (all zero).
+RunSummary solve_static_equilibrium(Assembler& assembler, const StaticOptions& options,
+                                    std::span<double> y, std::span<double> yp);
+
+}  // namespace railquake

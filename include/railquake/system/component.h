@@ -1,0 +1,113 @@
+// A model component: a small piece of physics that contributes a local residual and a
+// local Jacobian on its own local indices. Assembly (system/assembler.h) alone knows
+// where those land in the global state y = [q, v, z] (numerics.md).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace railquake {
+
+// Index of a mechanical degree of freedom in a System (0 .. num_dofs-1).
+using DofId = int;
+
+// The three-way return of every callback, as SUNDIALS expects: ok, recoverable (the
+// integrator retries with a smaller step, e.g. a non-physical penetration), fatal.
+enum class EvalStatus : int { ok = 0, recoverable = 1, fatal = -1 };
+
+// Worst of two statuses (fatal beats recoverable beats ok).
+inline EvalStatus worst(EvalStatus a, EvalStatus b) {
+  if (a == EvalStatus::fatal || b == EvalStatus::fatal) return EvalStatus::fatal;
+  if (a == EvalStatus::recoverable || b == EvalStatus::recoverable) return EvalStatus::recoverable;
+  return EvalStatus::ok;
+}
+
+// The state a component sees, in its own local order:
+//   q, v : displacements and velocities of its DOFs (dofs() order), size num_dofs()
+//   z    : its own internal variables, size num_internal()
+//   qp, vp, zp : their time derivatives.
+struct LocalState {
+  double t = 0.0;
+  std::span<const double> q, v, z;
+  std::span<const double> qp, vp, zp;
+};
+
+// Local residual rows: [ F_v for each DOF (num_dofs), F_z for each internal (num_internal) ]
+//   F_v = M v' + f_int(t, q, v, z) - f_ext(t)   (summed over components by assembly)
+// Local Jacobian: rows as above, columns [ q (num_dofs), v (num_dofs), z (num_internal) ],
+//   J = dF/dy + cj dF/dy'.
+using LocalVector = Eigen::Ref<Eigen::VectorXd>;
+using LocalMatrix = Eigen::Ref<Eigen::MatrixXd>;
+
+class Component {
+ public:
+  virtual ~Component() = default;
+  Component(const Component&) = delete;
+  Component& operator=(const Component&) = delete;
+
+  // What it is: "linear_spring", "beam_element", ... and a name given by the model.
+  virtual std::string_view type_name() const = 0;
+  const std::string& name() const { return name_; }
+  void set_name(std::string name) { name_ = std::move(name); }
+
+  const std::vector<DofId>& dofs() const { return dofs_; }
+  int num_dofs() const { return static_cast<int>(dofs_.size()); }
+  int num_internal() const { return num_internal_; }
+  int num_rows() const { return num_dofs() + num_internal_; }
+  int num_cols() const { return 2 * num_dofs() + num_internal_; }
+
+  // Checks sizes, then calls DoResidual. `r` is zeroed before the call.
+  EvalStatus residual(const LocalState& s, LocalVector r) const;
+  // Checks sizes, then calls DoJacobian. `J` is zeroed before the call.
+  EvalStatus jacobian(const LocalState& s, double cj, LocalMatrix J) const;
+
+  // Structurally non-zero (row, col) pairs of the local Jacobian. Default: dense.
+  virtual std::vector<std::pair<int, int>> jacobian_structure() const;
+
+  // Internal variables: differential (a rate law, z' appears) or algebraic (index 1), and
+  // their initial values.
+  virtual bool internal_is_differential(int /*k*/) const { return true; }
+  virtual double internal_initial_value(int /*k*/) const { return 0.0; }
+
+  // Event (root) functions, signed so that a crossing changes sign (numerics.md: a root
+  // function that is zero on both sides of a crossing makes IDA fail).
+  virtual int num_roots() const { return 0; }
+  virtual void roots(const LocalState& /*s*/, std::span<double> /*g*/) const {}
+
+  // Called once after every accepted step (never inside the residual): the only place
+  // where history may change. A component whose coupling changes here (a moving contact
+  // entering another element) calls set_dofs(), which bumps coupling_version().
+  virtual void accept_step(const LocalState& /*s*/) {}
+  // Called by assembly before a run and whenever time jumps (e.g. on restart) so that a
+  // moving component can re-anchor to time t. Default: nothing.
+  virtual void reset_to_time(double /*t*/) {}
+
+  std::uint64_t coupling_version() const { return coupling_version_; }
+
+ protected:
+  Component(std::vector<DofId> dofs, int num_internal)
+      : dofs_(std::move(dofs)), num_internal_(num_internal) {}
+
+  // Replace the DOF list (same count or not); the assembler rebuilds its maps.
+  void set_dofs(std::vector<DofId> dofs) {
+    dofs_ = std::move(dofs);
+    ++coupling_version_;
+  }
+
+  virtual EvalStatus DoResidual(const LocalState& s, LocalVector r) const = 0;
+  virtual EvalStatus DoJacobian(const LocalState& s, double cj, LocalMatrix J) const = 0;
+
+ private:
+  std::vector<DofId> dofs_;
+  int num_internal_ = 0;
+  std::uint64_t coupling_version_ = 0;
+  std::string name_;
+};
+
+}  // namespace railquake

@@ -1,0 +1,260 @@
+#include "railquake/integrators/ida.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include <ida/ida.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include "sundials_support.h"
+
+namespace railquake {
+namespace {
+
+using detail::data;
+
+int to_flag(EvalStatus s) { return static_cast<int>(s); }
+
+struct IdaUserData {
+  Assembler* assembler = nullptr;
+  LinearSolverKind kind = LinearSolverKind::klu;
+  SUNLinearSolver solver = nullptr;
+  std::uint64_t factor_generation = 0;  // pattern the KLU symbolic analysis was made for
+  std::vector<double> values;           // dense path: CSC values before the copy
+  std::string last_error;
+};
+
+int residual_fn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector rr, void* user) {
+  auto* u = static_cast<IdaUserData*>(user);
+  return to_flag(u->assembler->residual(t, data(y), data(yp), data(rr)));
+}
+
+int jacobian_fn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector, SUNMatrix J,
+                void* user, N_Vector, N_Vector, N_Vector) {
+  auto* u = static_cast<IdaUserData*>(user);
+  Assembler& a = *u->assembler;
+  if (u->kind == LinearSolverKind::klu) {
+    // SUNMatZero wiped the index arrays too: write the pattern back every time. When the
+    // pattern changed since KLU's symbolic analysis, reallocate and redo the analysis at
+    // the setup that follows this call (SUNLinSol_KLUReInit, partial).
+    detail::write_pattern(J, a.col_ptr(), a.row_index());
+    if (u->factor_generation != a.pattern_generation()) {
+      SUNLinSol_KLUReInit(u->solver, J, a.nnz(), SUNKLU_REINIT_PARTIAL);
+      u->factor_generation = a.pattern_generation();
+    }
+    std::span<double> values(SM_DATA_S(J), static_cast<std::size_t>(a.nnz()));
+    return to_flag(a.jacobian(t, data(y), data(yp), cj, values));
+  }
+  u->values.resize(static_cast<std::size_t>(a.nnz()));
+  const EvalStatus st = a.jacobian(t, data(y), data(yp), cj, u->values);
+  const auto& cp = a.col_ptr();
+  const auto& ri = a.row_index();
+  for (Assembler::Index j = 0; j < a.size(); ++j)
+    for (Assembler::Index k = cp[j]; k < cp[j + 1]; ++k) SM_ELEMENT_D(J, ri[k], j) = u->values[k];
+  return to_flag(st);
+}
+
+int root_fn(sunrealtype t, N_Vector y, N_Vector yp, sunrealtype* g, void* user) {
+  auto* u = static_cast<IdaUserData*>(user);
+  u->assembler->roots(t, data(y), data(yp),
+                      std::span<double>(g, static_cast<std::size_t>(u->assembler->num_roots())));
+  return 0;
+}
+
+void error_fn(int code, const char* module, const char* function, char* msg, void* user) {
+  auto* u = static_cast<IdaUserData*>(user);
+  std::ostringstream s;
+  s << module << "." << function << " (" << code << "): " << msg;
+  u->last_error = s.str();
+}
+
+struct IdaMemDeleter { void operator()(void* m) const { if (m) IDAFree(&m); } };
+
+void add_counters(void* mem, RunSummary& s) {
+  long v = 0;
+  IDAGetNumLinSolvSetups(mem, &v); s.linear_setups += v;
+  IDAGetNumNonlinSolvIters(mem, &v); s.nonlinear_iterations += v;
+  IDAGetNumNonlinSolvConvFails(mem, &v); s.nonlinear_failures += v;
+  IDAGetNumErrTestFails(mem, &v); s.error_test_failures += v;
+}
+
+}  // namespace
+
+bool IdaOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) { if (error) *error = m; return false; };
+  auto finite = [](double x) { return std::isfinite(x); };
+  if (!finite(t_start) || !finite(t_end)) return fail("t_start and t_end must be finite");
+  if (!(t_end > t_start)) return fail("t_end (" + std::to_string(t_end) + ") must be > t_start (" + std::to_string(t_start) + ")");
+  if (!(output_interval > 0.0) || !finite(output_interval)) return fail("output_interval (" + std::to_string(output_interval) + ") must be > 0");
+  if (!(rtol > 0.0) || !(rtol < 1.0)) return fail("rtol (" + std::to_string(rtol) + ") must be in (0, 1)");
+  if (!(atol > 0.0) || !finite(atol)) return fail("atol (" + std::to_string(atol) + ") must be > 0");
+  if (max_order < 1 || max_order > 5) return fail("max_order (" + std::to_string(max_order) + ") must be in 1..5");
+  if (!(max_step >= 0.0) || !finite(max_step)) return fail("max_step (" + std::to_string(max_step) + ") must be >= 0 (0 = no limit)");
+  if (!(initial_step >= 0.0) || !finite(initial_step)) return fail("initial_step (" + std::to_string(initial_step) + ") must be >= 0 (0 = IDA's choice)");
+  if (max_steps < 1) return fail("max_steps (" + std::to_string(max_steps) + ") must be >= 1");
+  return true;
+}
+
+RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<double> yp_io,
+                              Observer* observer) const {
+  const auto wall0 = std::chrono::steady_clock::now();
+  RunSummary sum;
+  sum.integrator = "ida";
+  sum.t_start = sum.t_final = options_.t_start;
+  const auto res0 = a.residual_evaluations(), jac0 = a.jacobian_evaluations(),
+             pat0 = a.pattern_rebuilds();
+  auto finish = [&](TerminationReason r, int flag, std::string msg) {
+    sum.reason = r;
+    sum.solver_flag = flag;
+    sum.message = std::move(msg);
+    sum.residual_evaluations = a.residual_evaluations() - res0;
+    sum.jacobian_evaluations = a.jacobian_evaluations() - jac0;
+    sum.pattern_rebuilds = a.pattern_rebuilds() - pat0;
+    sum.wall_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    return sum;
+  };
+  std::string why;
+  if (!options_.IsValid(&why)) return finish(TerminationReason::invalid_options, 0, why);
+  const auto n = static_cast<std::size_t>(a.size());
+  if (y_io.size() != n || yp_io.size() != n)
+    return finish(TerminationReason::invalid_options, 0, "state vectors have the wrong size");
+
+  detail::SunContext ctx;
+  a.reset_to_time(options_.t_start);
+  auto y = detail::make_vector(y_io, ctx), yp = detail::make_vector(yp_io, ctx);
+  std::unique_ptr<void, IdaMemDeleter> mem(IDACreate(ctx));
+  IdaUserData user;
+  user.assembler = &a;
+  user.kind = options_.linear_solver;
+  void* m = mem.get();
+  int flag = IDAInit(m, residual_fn, options_.t_start, y.get(), yp.get());
+  if (flag != IDA_SUCCESS) return finish(TerminationReason::solver_failure, flag, "IDAInit failed");
+  IDASetErrHandlerFn(m, error_fn, &user);
+  IDASetUserData(m, &user);
+  IDASStolerances(m, options_.rtol, options_.atol);
+  IDASetMaxOrd(m, options_.max_order);
+  if (options_.max_step > 0.0) IDASetMaxStep(m, options_.max_step);
+  if (options_.initial_step > 0.0) IDASetInitStep(m, options_.initial_step);
+  IDASetMaxNumSteps(m, options_.max_steps);
+  IDASetStopTime(m, options_.t_end);
+
+  detail::MatrixPtr A;
+  detail::SolverPtr LS;
+  if (options_.linear_solver == LinearSolverKind::klu) {
+    A.reset(SUNSparseMatrix(a.size(), a.size(), a.nnz(), CSC_MAT, ctx));
+    LS.reset(SUNLinSol_KLU(y.get(), A.get(), ctx));
+  } else {
+    A.reset(SUNDenseMatrix(a.size(), a.size(), ctx));
+    LS.reset(SUNLinSol_Dense(y.get(), A.get(), ctx));
+  }
+  if (!A || !LS) return finish(TerminationReason::solver_failure, 0, "could not create the linear solver");
+  user.solver = LS.get();
+  user.factor_generation = a.pattern_generation();
+  flag = IDASetLinearSolver(m, LS.get(), A.get());
+  if (flag != IDA_SUCCESS) return finish(TerminationReason::solver_failure, flag, "IDASetLinearSolver failed");
+  IDASetJacFn(m, jacobian_fn);
+
+  const bool events = options_.event_location && a.num_roots() > 0;
+  if (events) IDARootInit(m, a.num_roots(), root_fn);
+
+  std::vector<double> id_values(n);
+  a.differential_mask(id_values);
+  auto id = detail::make_vector(id_values, ctx);
+  IDASetId(m, id.get());
+  if (options_.calc_initial_derivative) {
+    const double tout1 = options_.t_start + std::min(options_.output_interval, options_.t_end - options_.t_start);
+    flag = IDACalcIC(m, IDA_YA_YDP_INIT, tout1);
+    if (flag < 0)
+      return finish(TerminationReason::solver_failure, flag,
+                    "IDACalcIC: " + std::string(IDAGetReturnFlagName(flag)) + " " + user.last_error);
+    IDAGetConsistentIC(m, y.get(), yp.get());
+  }
+  if (options_.error_test == ErrorTestScope::displacements_only) {
+    // Only q in the local error test: v and z count as "algebraic" for the test alone.
+    std::vector<double> mask(n, 0.0);
+    for (DofId d = 0; d < a.num_dofs(); ++d) mask[a.q_index(d)] = 1.0;
+    auto idq = detail::make_vector(mask, ctx);
+    IDASetId(m, idq.get());
+    IDASetSuppressAlg(m, SUNTRUE);
+  }
+
+  auto yout = detail::make_vector(std::vector<double>(n, 0.0), ctx);
+  auto ypout = detail::make_vector(std::vector<double>(n, 0.0), ctx);
+  long output_index = 0;
+  const double t0 = options_.t_start, dt_out = options_.output_interval;
+  auto next_output = [&] { return t0 + output_index * dt_out; };
+  const double eps_t = 1e-12 * std::max(1.0, std::abs(options_.t_end));
+  if (observer) {
+    ++output_index;
+    if (!observer->on_output(t0, data(y.get()), data(yp.get()))) {
+      std::copy(data(y.get()).begin(), data(y.get()).end(), y_io.begin());
+      return finish(TerminationReason::stopped_by_observer, 0, "observer stopped at start");
+    }
+  } else {
+    output_index = 1;
+  }
+
+  double t = t0;
+  TerminationReason reason = TerminationReason::completed;
+  int fail_flag = 0;
+  std::string fail_msg;
+  while (true) {
+    double tret = t;
+    flag = IDASolve(m, options_.t_end, &tret, y.get(), yp.get(), IDA_ONE_STEP);
+    if (flag < 0) {
+      reason = TerminationReason::solver_failure;
+      fail_flag = flag;
+      fail_msg = std::string(IDAGetReturnFlagName(flag)) + " at t = " + std::to_string(tret) +
+                 (user.last_error.empty() ? "" : ": " + user.last_error);
+      break;
+    }
+    ++sum.steps;
+    IDAGetLastStep(m, &sum.last_step);
+    bool stop = false;
+    if (observer) {
+      while (next_output() <= tret + eps_t && next_output() <= options_.t_end + eps_t) {
+        const double to = std::min(next_output(), tret);
+        IDAGetDky(m, to, 0, yout.get());
+        IDAGetDky(m, to, 1, ypout.get());
+        ++output_index;
+        if (!observer->on_output(to, data(yout.get()), data(ypout.get()))) { stop = true; break; }
+      }
+      if (!stop && !observer->on_step(tret, data(y.get()))) stop = true;
+    }
+    t = tret;
+    a.accept_step(tret, data(y.get()), data(yp.get()));
+    if (stop) { reason = TerminationReason::stopped_by_observer; break; }
+    if (flag == IDA_TSTOP_RETURN || tret >= options_.t_end - eps_t) break;
+    if (flag == IDA_ROOT_RETURN) {
+      // Restart at the event so that BDF does not carry its history across the kink.
+      ++sum.root_stops;
+      add_counters(m, sum);
+      flag = IDAReInit(m, tret, y.get(), yp.get());
+      if (flag != IDA_SUCCESS) {
+        reason = TerminationReason::solver_failure;
+        fail_flag = flag;
+        fail_msg = "IDAReInit failed after an event";
+        break;
+      }
+      ++sum.restarts;
+    }
+    if (sum.steps >= options_.max_steps) {
+      reason = TerminationReason::solver_failure;
+      fail_msg = "max_steps (" + std::to_string(options_.max_steps) + ") reached at t = " + std::to_string(tret);
+      break;
+    }
+  }
+  add_counters(m, sum);
+  sum.t_final = t;
+  std::copy(data(y.get()).begin(), data(y.get()).end(), y_io.begin());
+  std::copy(data(yp.get()).begin(), data(yp.get()).end(), yp_io.begin());
+  return finish(reason, fail_flag, fail_msg);
+}
+
+}  // namespace railquake

@@ -1,0 +1,173 @@
+#include "railquake/integrators/static_equilibrium.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include <kinsol/kinsol.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include "sundials_support.h"
+
+namespace railquake {
+
+bool StaticOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) { if (error) *error = m; return false; };
+  if (!std::isfinite(time)) return fail("time must be finite");
+  if (!(function_tolerance > 0.0) || !std::isfinite(function_tolerance))
+    return fail("function_tolerance (" + std::to_string(function_tolerance) + ") must be > 0");
+  if (!(step_tolerance > 0.0) || !std::isfinite(step_tolerance))
+    return fail("step_tolerance (" + std::to_string(step_tolerance) + ") must be > 0");
+  if (max_iterations < 1) return fail("max_iterations (" + std::to_string(max_iterations) + ") must be >= 1");
+  return true;
+}
+
+namespace {
+
+struct KinUserData {
+  Assembler* a = nullptr;
+  detail::ReducedJacobian* red = nullptr;
+  LinearSolverKind kind = LinearSolverKind::klu;
+  SUNLinearSolver solver = nullptr;
+  std::uint64_t factor_generation = 0;
+  double t = 0.0;
+  std::vector<double> y, yp, F, full, reduced;
+  std::string last_error;
+
+  // y from the unknowns u = [q, z]; v = 0, y' = 0 (at rest).
+  void expand(std::span<const double> u) {
+    std::fill(y.begin(), y.end(), 0.0);
+    for (Assembler::Index k = 0; k < red->size(); ++k) y[red->full_unknown(k)] = u[k];
+  }
+};
+
+int function_fn(N_Vector u, N_Vector fval, void* user) {
+  auto* d = static_cast<KinUserData*>(user);
+  d->expand(detail::data(u));
+  const EvalStatus st = d->a->residual(d->t, d->y, d->yp, d->F);
+  auto out = detail::data(fval);
+  for (Assembler::Index i = 0; i < d->a->size(); ++i) {
+    const auto r = d->red->reduced_row(i);
+    if (r >= 0) out[r] = d->F[i];
+  }
+  return static_cast<int>(st);
+}
+
+int jacobian_fn(N_Vector u, N_Vector, SUNMatrix J, void* user, N_Vector, N_Vector) {
+  auto* d = static_cast<KinUserData*>(user);
+  d->expand(detail::data(u));
+  const EvalStatus st = d->a->jacobian(d->t, d->y, d->yp, 0.0, d->full);
+  d->reduced.resize(d->red->row_index().size());
+  d->red->reduce(d->full, 0.0, 1.0, d->reduced);
+  const auto& cp = d->red->col_ptr();
+  const auto& ri = d->red->row_index();
+  if (d->kind == LinearSolverKind::klu) {
+    detail::write_pattern(J, cp, ri);  // SUNMatZero wiped the index arrays
+    if (d->factor_generation != d->red->generation()) {
+      SUNLinSol_KLUReInit(d->solver, J, static_cast<sunindextype>(ri.size()), SUNKLU_REINIT_PARTIAL);
+      d->factor_generation = d->red->generation();
+    }
+    std::copy(d->reduced.begin(), d->reduced.end(), SM_DATA_S(J));
+  } else {
+    for (Assembler::Index j = 0; j < d->red->size(); ++j)
+      for (Assembler::Index k = cp[j]; k < cp[j + 1]; ++k) SM_ELEMENT_D(J, ri[k], j) = d->reduced[k];
+  }
+  return static_cast<int>(st);
+}
+
+void error_fn(int code, const char* module, const char* function, char* msg, void* user) {
+  std::ostringstream s;
+  s << module << "." << function << " (" << code << "): " << msg;
+  static_cast<KinUserData*>(user)->last_error = s.str();
+}
+
+struct KinMemDeleter { void operator()(void* m) const { if (m) KINFree(&m); } };
+
+}  // namespace
+
+RunSummary solve_static_equilibrium(Assembler& a, const StaticOptions& o, std::span<double> y_io,
+                                    std::span<double> yp_io) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  RunSummary sum;
+  sum.integrator = "kinsol";
+  sum.t_start = sum.t_final = o.time;
+  const auto res0 = a.residual_evaluations(), jac0 = a.jacobian_evaluations();
+  auto finish = [&](TerminationReason r, int flag, std::string msg) {
+    sum.reason = r;
+    sum.solver_flag = flag;
+    sum.message = std::move(msg);
+    sum.residual_evaluations = a.residual_evaluations() - res0;
+    sum.jacobian_evaluations = a.jacobian_evaluations() - jac0;
+    sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    return sum;
+  };
+  std::string why;
+  if (!o.IsValid(&why)) return finish(TerminationReason::invalid_options, 0, why);
+  const auto n = static_cast<std::size_t>(a.size());
+  if (y_io.size() != n || yp_io.size() != n)
+    return finish(TerminationReason::invalid_options, 0, "state vectors have the wrong size");
+
+  a.reset_to_time(o.time);
+  detail::SunContext ctx;
+  detail::ReducedJacobian red(a);
+  KinUserData user;
+  user.a = &a;
+  user.red = &red;
+  user.kind = o.linear_solver;
+  user.t = o.time;
+  user.y.assign(n, 0.0);
+  user.yp.assign(n, 0.0);
+  user.F.assign(n, 0.0);
+  user.full.assign(a.nnz(), 0.0);
+
+  std::vector<double> u0(red.size());
+  for (Assembler::Index k = 0; k < red.size(); ++k) u0[k] = y_io[red.full_unknown(k)];
+  auto u = detail::make_vector(u0, ctx);
+  auto scale = detail::make_vector(std::vector<double>(red.size(), 1.0), ctx);
+
+  std::unique_ptr<void, KinMemDeleter> mem(KINCreate(ctx));
+  void* m = mem.get();
+  int flag = KINInit(m, function_fn, u.get());
+  if (flag != KIN_SUCCESS) return finish(TerminationReason::solver_failure, flag, "KINInit failed");
+  KINSetErrHandlerFn(m, error_fn, &user);
+  KINSetUserData(m, &user);
+  KINSetFuncNormTol(m, o.function_tolerance);
+  KINSetScaledStepTol(m, o.step_tolerance);
+  KINSetNumMaxIters(m, o.max_iterations);
+  KINSetMaxSetupCalls(m, 1);  // exact Newton: a fresh Jacobian every iteration
+
+  detail::MatrixPtr A;
+  detail::SolverPtr LS;
+  if (o.linear_solver == LinearSolverKind::klu) {
+    A.reset(SUNSparseMatrix(red.size(), red.size(), std::max<std::size_t>(red.row_index().size(), 1), CSC_MAT, ctx));
+    LS.reset(SUNLinSol_KLU(u.get(), A.get(), ctx));
+  } else {
+    A.reset(SUNDenseMatrix(red.size(), red.size(), ctx));
+    LS.reset(SUNLinSol_Dense(u.get(), A.get(), ctx));
+  }
+  user.solver = LS.get();
+  user.factor_generation = red.generation();
+  KINSetLinearSolver(m, LS.get(), A.get());
+  KINSetJacFn(m, jacobian_fn);
+
+  flag = KINSol(m, u.get(), o.line_search ? KIN_LINESEARCH : KIN_NONE, scale.get(), scale.get());
+  long v = 0;
+  KINGetNumNonlinSolvIters(m, &v); sum.nonlinear_iterations = v;
+  KINGetNumJacEvals(m, &v); sum.linear_setups = v;  // one setup per Jacobian (max setup calls 1)
+  sum.steps = sum.nonlinear_iterations;
+  if (flag < 0) {
+    return finish(TerminationReason::solver_failure, flag,
+                  std::string(KINGetReturnFlagName(flag)) +
+                      (user.last_error.empty() ? "" : ": " + user.last_error));
+  }
+  user.expand(detail::data(u.get()));
+  std::copy(user.y.begin(), user.y.end(), y_io.begin());
+  std::fill(yp_io.begin(), yp_io.end(), 0.0);
+  return finish(TerminationReason::completed, flag, flag == KIN_SUCCESS ? "" : KINGetReturnFlagName(flag));
+}
+
+}  // namespace railquake

@@ -1,0 +1,112 @@
+// Internal: RAII for the SUNDIALS objects the integrators use, a linear system (KLU on
+// SUNMatrix_Sparse, or dense LU on SUNMatrix_Dense) for the drivers that do their own
+// Newton iterations (Newmark, KINSOL's Jacobian), and the reduction of the assembled
+// Jacobian onto the unknowns [q, z] of a step or a static solve.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+
+#include "railquake/integrators/linear_solver.h"
+#include "railquake/system/assembler.h"
+
+namespace railquake::detail {
+
+static_assert(sizeof(sunindextype) == sizeof(Assembler::Index),
+              "railquake needs SUNDIALS built with 64-bit indices");
+
+class SunContext {
+ public:
+  SunContext();
+  ~SunContext();
+  SunContext(const SunContext&) = delete;
+  SunContext& operator=(const SunContext&) = delete;
+  operator SUNContext() const { return ctx_; }
+
+ private:
+  SUNContext ctx_ = nullptr;
+};
+
+struct NVectorDeleter { void operator()(_generic_N_Vector* v) const { if (v) N_VDestroy(v); } };
+using NVectorPtr = std::unique_ptr<_generic_N_Vector, NVectorDeleter>;
+NVectorPtr make_vector(std::span<const double> values, SUNContext ctx);
+inline std::span<double> data(N_Vector v) {
+  return {N_VGetArrayPointer(v), static_cast<std::size_t>(N_VGetLength(v))};
+}
+
+struct MatrixDeleter { void operator()(_generic_SUNMatrix* m) const { if (m) SUNMatDestroy(m); } };
+using MatrixPtr = std::unique_ptr<_generic_SUNMatrix, MatrixDeleter>;
+struct SolverDeleter {
+  void operator()(_generic_SUNLinearSolver* s) const { if (s) SUNLinSolFree(s); }
+};
+using SolverPtr = std::unique_ptr<_generic_SUNLinearSolver, SolverDeleter>;
+
+// Writes a CSC pattern into a SUNMatrix_Sparse (reallocating if the nnz differs). Needed
+// before every Jacobian fill inside IDA, whose linear solver layer zeroes the whole sparse
+// matrix, index arrays included (SUNMatZero), before calling the Jacobian function.
+void write_pattern(SUNMatrix A, const std::vector<Assembler::Index>& col_ptr,
+                   const std::vector<Assembler::Index>& row_index);
+
+// A square linear system with its own solver: fill the pattern and values, setup, solve.
+class LinearSystem {
+ public:
+  LinearSystem(LinearSolverKind kind, Assembler::Index n, SUNContext ctx);
+  LinearSolverKind kind() const { return kind_; }
+  SUNMatrix matrix() const { return A_.get(); }
+  SUNLinearSolver solver() const { return LS_.get(); }
+  // Sparse: install a new pattern (symbolic analysis redone at the next setup).
+  void set_pattern(const std::vector<Assembler::Index>& col_ptr,
+                   const std::vector<Assembler::Index>& row_index);
+  // Values in the pattern's order (sparse), or writes a CSC-ordered value array into the
+  // dense matrix.
+  void set_values(std::span<const double> csc_values);
+  int setup();                                      // factorise; 0 on success
+  int solve(std::span<const double> b, std::span<double> x);  // 0 on success
+
+ private:
+  LinearSolverKind kind_;
+  Assembler::Index n_;
+  SUNContext ctx_;
+  MatrixPtr A_;
+  SolverPtr LS_;
+  NVectorPtr b_, x_;
+  std::vector<Assembler::Index> col_ptr_, row_index_;
+  bool pattern_changed_ = true;
+};
+
+// Maps the assembled Jacobian (size n, rows/cols in [q, v, z]) onto the reduced matrix of
+// the unknowns u = [q, z] with rows [F_v, F_z]:
+//   R = weight * ( J[:, q] + s J[:, v] , J[:, z] )
+// (Newmark: s = gamma / (beta h); static solve: s = 0).
+class ReducedJacobian {
+ public:
+  explicit ReducedJacobian(const Assembler& a) { rebuild(a); }
+  void rebuild(const Assembler& a);
+  std::uint64_t generation() const { return generation_; }
+  Assembler::Index size() const { return m_; }
+  const std::vector<Assembler::Index>& col_ptr() const { return col_ptr_; }
+  const std::vector<Assembler::Index>& row_index() const { return row_index_; }
+  // Reduced values from full Jacobian values.
+  void reduce(std::span<const double> full, double s, double weight, std::span<double> out) const;
+  // Reduced index of a full row (F_v or F_z), or -1 for an F_q row.
+  Assembler::Index reduced_row(Assembler::Index full_row) const { return row_map_[full_row]; }
+  // Full index of the reduced unknown k (q or z entry of y).
+  Assembler::Index full_unknown(Assembler::Index k) const { return unknown_map_[k]; }
+
+ private:
+  Assembler::Index m_ = 0;
+  std::uint64_t generation_ = 0;
+  std::vector<Assembler::Index> col_ptr_, row_index_;
+  std::vector<Assembler::Index> row_map_, unknown_map_;
+  std::vector<Assembler::Index> target_;  // per full nonzero: reduced position or -1
+  std::vector<char> is_v_column_;         // per full nonzero
+};
+
+}  // namespace railquake::detail

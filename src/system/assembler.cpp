@@ -1,0 +1,227 @@
+#include "railquake/system/assembler.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace railquake {
+
+Assembler::Assembler(System& system) : system_(system) {
+  num_dofs_ = system.num_dofs();
+  const auto& comps = system.components();
+  slots_.resize(comps.size());
+  z_offset_.resize(comps.size());
+  int z = 0, roots = 0;
+  for (std::size_t c = 0; c < comps.size(); ++c) {
+    slots_[c].component = comps[c].get();
+    z_offset_[c] = z;
+    z += comps[c]->num_internal();
+    slots_[c].root_offset = roots;
+    roots += comps[c]->num_roots();
+  }
+  num_roots_ = roots;
+  size_ = 2 * static_cast<Index>(num_dofs_) + z;
+  for (std::size_t c = 0; c < slots_.size(); ++c) build_slot(static_cast<int>(c));
+  build_pattern();
+}
+
+void Assembler::build_slot(int c) {
+  Slot& s = slots_[c];
+  const Component& comp = *s.component;
+  const int nd = comp.num_dofs(), nz = comp.num_internal();
+  s.gather.resize(comp.num_cols());
+  s.rows.resize(comp.num_rows());
+  for (int i = 0; i < nd; ++i) {
+    const DofId d = comp.dofs()[i];
+    if (d < 0 || d >= num_dofs_) {
+      throw std::logic_error(std::string(comp.type_name()) + " '" + comp.name() +
+                             "' couples to a DOF that does not exist");
+    }
+    s.gather[i] = q_index(d);
+    s.gather[nd + i] = v_index(d);
+    s.rows[i] = v_index(d);
+  }
+  for (int k = 0; k < nz; ++k) {
+    s.gather[2 * nd + k] = z_index(c, k);
+    s.rows[nd + k] = z_index(c, k);
+  }
+  s.structure = comp.jacobian_structure();
+  s.y_loc.resize(comp.num_cols());
+  s.yp_loc.resize(comp.num_cols());
+  s.r_loc.resize(comp.num_rows());
+  s.j_loc.resize(comp.num_rows(), comp.num_cols());
+  s.version = comp.coupling_version();
+}
+
+void Assembler::build_pattern() {
+  // (col, row) pairs of every structural entry, then CSC.
+  std::vector<std::pair<Index, Index>> entries;
+  std::size_t count = 2 * static_cast<std::size_t>(num_dofs_);
+  for (const Slot& s : slots_) count += s.structure.size();
+  entries.reserve(count);
+  for (DofId d = 0; d < num_dofs_; ++d) {
+    entries.emplace_back(q_index(d), q_index(d));  // dF_q/dq' = cj
+    entries.emplace_back(v_index(d), q_index(d));  // dF_q/dv = -1
+  }
+  for (const Slot& s : slots_)
+    for (auto [r, c] : s.structure) entries.emplace_back(s.gather[c], s.rows[r]);
+  std::sort(entries.begin(), entries.end());
+  entries.erase(std::unique(entries.begin(), entries.end()), entries.end());
+
+  std::vector<Index> col_ptr(size_ + 1, 0), row_index(entries.size());
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    ++col_ptr[entries[k].first + 1];
+    row_index[k] = entries[k].second;
+  }
+  for (Index j = 0; j < size_; ++j) col_ptr[j + 1] += col_ptr[j];
+
+  const bool changed = col_ptr != col_ptr_ || row_index != row_index_;
+  if (changed) {
+    col_ptr_ = std::move(col_ptr);
+    row_index_ = std::move(row_index);
+    ++pattern_generation_;
+    if (pattern_generation_ > 1) ++pattern_rebuilds_;
+  }
+
+  auto position = [this](Index row, Index col) -> Index {
+    auto first = row_index_.begin() + col_ptr_[col];
+    auto last = row_index_.begin() + col_ptr_[col + 1];
+    auto it = std::lower_bound(first, last, row);
+    return static_cast<Index>(it - row_index_.begin());
+  };
+  fq_pos_q_.resize(num_dofs_);
+  fq_pos_v_.resize(num_dofs_);
+  for (DofId d = 0; d < num_dofs_; ++d) {
+    fq_pos_q_[d] = position(q_index(d), q_index(d));
+    fq_pos_v_[d] = position(q_index(d), v_index(d));
+  }
+  for (Slot& s : slots_) {
+    s.jac_pos.resize(s.structure.size());
+    for (std::size_t e = 0; e < s.structure.size(); ++e) {
+      auto [r, c] = s.structure[e];
+      s.jac_pos[e] = position(s.rows[r], s.gather[c]);
+    }
+  }
+}
+
+LocalState Assembler::gather(Slot& s, double t, std::span<const double> y,
+                             std::span<const double> yp) {
+  const Index n = static_cast<Index>(s.gather.size());
+  for (Index i = 0; i < n; ++i) {
+    s.y_loc[i] = y[s.gather[i]];
+    s.yp_loc[i] = yp[s.gather[i]];
+  }
+  const std::size_t nd = s.component->num_dofs(), nz = s.component->num_internal();
+  LocalState st;
+  st.t = t;
+  std::span<const double> ya(s.y_loc.data(), n), ypa(s.yp_loc.data(), n);
+  st.q = ya.subspan(0, nd);
+  st.v = ya.subspan(nd, nd);
+  st.z = ya.subspan(2 * nd, nz);
+  st.qp = ypa.subspan(0, nd);
+  st.vp = ypa.subspan(nd, nd);
+  st.zp = ypa.subspan(2 * nd, nz);
+  return st;
+}
+
+void Assembler::initial_state(std::span<double> y, std::span<double> yp) const {
+  std::fill(y.begin(), y.end(), 0.0);
+  std::fill(yp.begin(), yp.end(), 0.0);
+  for (DofId d = 0; d < num_dofs_; ++d) {
+    y[q_index(d)] = system_.initial_displacement(d);
+    y[v_index(d)] = system_.initial_velocity(d);
+    yp[q_index(d)] = system_.initial_velocity(d);
+  }
+  for (std::size_t c = 0; c < slots_.size(); ++c)
+    for (int k = 0; k < slots_[c].component->num_internal(); ++k)
+      y[z_index(static_cast<int>(c), k)] = slots_[c].component->internal_initial_value(k);
+}
+
+void Assembler::differential_mask(std::span<double> id) const {
+  std::fill(id.begin(), id.end(), 1.0);
+  for (std::size_t c = 0; c < slots_.size(); ++c)
+    for (int k = 0; k < slots_[c].component->num_internal(); ++k)
+      if (!slots_[c].component->internal_is_differential(k))
+        id[z_index(static_cast<int>(c), k)] = 0.0;
+}
+
+EvalStatus Assembler::residual(double t, std::span<const double> y, std::span<const double> yp,
+                               std::span<double> F) {
+  ++residual_evaluations_;
+  std::fill(F.begin(), F.end(), 0.0);
+  for (DofId d = 0; d < num_dofs_; ++d) F[q_index(d)] = yp[q_index(d)] - y[v_index(d)];
+  EvalStatus status = EvalStatus::ok;
+  for (Slot& s : slots_) {
+    const LocalState st = gather(s, t, y, yp);
+    status = worst(status, s.component->residual(st, s.r_loc));
+    if (status == EvalStatus::fatal) return status;
+    for (std::size_t r = 0; r < s.rows.size(); ++r) F[s.rows[r]] += s.r_loc[r];
+  }
+  return status;
+}
+
+EvalStatus Assembler::jacobian(double t, std::span<const double> y, std::span<const double> yp,
+                               double cj, std::span<double> values) {
+  ++jacobian_evaluations_;
+  std::fill(values.begin(), values.end(), 0.0);
+  for (DofId d = 0; d < num_dofs_; ++d) {
+    values[fq_pos_q_[d]] += cj;
+    values[fq_pos_v_[d]] -= 1.0;
+  }
+  EvalStatus status = EvalStatus::ok;
+  for (Slot& s : slots_) {
+    const LocalState st = gather(s, t, y, yp);
+    status = worst(status, s.component->jacobian(st, cj, s.j_loc));
+    if (status == EvalStatus::fatal) return status;
+    for (std::size_t e = 0; e < s.structure.size(); ++e) {
+      auto [r, c] = s.structure[e];
+      values[s.jac_pos[e]] += s.j_loc(r, c);
+    }
+  }
+  return status;
+}
+
+EvalStatus Assembler::jacobian_dense(double t, std::span<const double> y,
+                                     std::span<const double> yp, double cj, Eigen::MatrixXd& J) {
+  std::vector<double> values(row_index_.size());
+  const EvalStatus status = jacobian(t, y, yp, cj, values);
+  J.setZero(size_, size_);
+  for (Index j = 0; j < size_; ++j)
+    for (Index k = col_ptr_[j]; k < col_ptr_[j + 1]; ++k) J(row_index_[k], j) = values[k];
+  return status;
+}
+
+void Assembler::roots(double t, std::span<const double> y, std::span<const double> yp,
+                      std::span<double> g) {
+  for (Slot& s : slots_) {
+    const int nr = s.component->num_roots();
+    if (nr == 0) continue;
+    const LocalState st = gather(s, t, y, yp);
+    s.component->roots(st, g.subspan(s.root_offset, nr));
+  }
+}
+
+bool Assembler::accept_step(double t, std::span<const double> y, std::span<const double> yp) {
+  for (Slot& s : slots_) s.component->accept_step(gather(s, t, y, yp));
+  return update_coupling();
+}
+
+bool Assembler::reset_to_time(double t) {
+  for (Slot& s : slots_) s.component->reset_to_time(t);
+  return update_coupling();
+}
+
+bool Assembler::update_coupling() {
+  bool any = false;
+  for (std::size_t c = 0; c < slots_.size(); ++c) {
+    if (slots_[c].version != slots_[c].component->coupling_version()) {
+      build_slot(static_cast<int>(c));
+      any = true;
+    }
+  }
+  if (!any) return false;
+  const auto before = pattern_generation_;
+  build_pattern();
+  return pattern_generation_ != before;
+}
+
+}  // namespace railquake

@@ -1,0 +1,42 @@
+#include "railquake/system/component.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace railquake {
+
+namespace {
+void require(bool ok, const Component& c, const char* what) {
+  if (!ok) {
+    throw std::logic_error(std::string(c.type_name()) + " '" + c.name() + "': " + what);
+  }
+}
+}  // namespace
+
+EvalStatus Component::residual(const LocalState& s, LocalVector r) const {
+  require(static_cast<int>(s.q.size()) == num_dofs() && static_cast<int>(s.v.size()) == num_dofs() &&
+              static_cast<int>(s.z.size()) == num_internal_,
+          *this, "local state has the wrong size");
+  require(r.size() == num_rows(), *this, "local residual has the wrong size");
+  r.setZero();
+  return DoResidual(s, r);
+}
+
+EvalStatus Component::jacobian(const LocalState& s, double cj, LocalMatrix J) const {
+  require(static_cast<int>(s.q.size()) == num_dofs() && static_cast<int>(s.z.size()) == num_internal_,
+          *this, "local state has the wrong size");
+  require(J.rows() == num_rows() && J.cols() == num_cols(), *this,
+          "local Jacobian has the wrong size");
+  J.setZero();
+  return DoJacobian(s, cj, J);
+}
+
+std::vector<std::pair<int, int>> Component::jacobian_structure() const {
+  std::vector<std::pair<int, int>> all;
+  all.reserve(static_cast<std::size_t>(num_rows()) * num_cols());
+  for (int c = 0; c < num_cols(); ++c)
+    for (int r = 0; r < num_rows(); ++r) all.emplace_back(r, c);
+  return all;
+}
+
+}  // namespace railquake

@@ -1,0 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Fast unit and verification tests: tests/*_test.cpp. Slow ones: tests/slow/*_test.cpp,
+# labelled "slow" (ctest -L slow / -LE slow).
+file(GLOB RAILQUAKE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+file(GLOB RAILQUAKE_SLOW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/slow/*_test.cpp)
+
+add_executable(railquake_tests ${RAILQUAKE_TEST_SOURCES})
+target_link_libraries(railquake_tests PRIVATE railquake GTest::gtest_main)
+target_compile_definitions(railquake_tests PRIVATE
+  RAILQUAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  RAILQUAKE_CLI="$<TARGET_FILE:railquake_cli>")
+add_dependencies(railquake_tests railquake_cli)
+gtest_discover_tests(railquake_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+if(RAILQUAKE_SLOW_TEST_SOURCES)
+  add_executable(railquake_slow_tests ${RAILQUAKE_SLOW_TEST_SOURCES})
+  target_link_libraries(railquake_slow_tests PRIVATE railquake GTest::gtest_main)
+  target_compile_definitions(railquake_slow_tests PRIVATE RAILQUAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(railquake_slow_tests PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
+endif()

@@ -1,0 +1,38 @@
+// Shared helpers for the tests: an observer that records chosen entries of y.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "railquake/integrators/observer.h"
+#include "railquake/system/assembler.h"
+
+namespace railquake::testing {
+
+class Recorder final : public Observer {
+ public:
+  explicit Recorder(std::vector<Assembler::Index> indices) : indices_(std::move(indices)) {}
+  bool on_output(double t, std::span<const double> y, std::span<const double>) override {
+    times.push_back(t);
+    std::vector<double> row;
+    for (auto i : indices_) row.push_back(y[i]);
+    values.push_back(std::move(row));
+    return true;
+  }
+  std::vector<double> times;
+  std::vector<std::vector<double>> values;  // per output time, per recorded index
+
+ private:
+  std::vector<Assembler::Index> indices_;
+};
+
+// Initial y, y' of an assembler's system.
+struct State {
+  std::vector<double> y, yp;
+  explicit State(const Assembler& a)
+      : y(static_cast<std::size_t>(a.size())), yp(static_cast<std::size_t>(a.size())) {
+    a.initial_state(y, yp);
+  }
+};
+
+}  // namespace railquake::testing
