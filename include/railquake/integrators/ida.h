@@ -25,12 +25,18 @@ struct IdaOptions {
   double output_interval = 1e-3;  // > 0
   double rtol = 1e-6;
   double atol = 1e-9;
-  int max_order = 5;              // 1..5
+  // Order <= 2 by default: BDF3-5 are not A-stable, and the barely damped structural
+  // modes (eigenvalues near the imaginary axis) then force tiny steps. Measured on the
+  // moving-force beam (tests/moving_load_test.cpp, 82 DOF, rtol 1e-6): order 2 took 3306
+  // steps, order 5 76832 steps (23x).
+  int max_order = 2;              // 1..5
   double max_step = 0.0;          // 0 = no limit
   double initial_step = 0.0;      // 0 = IDA's choice
   long max_steps = 1'000'000;     // over the whole run
   bool event_location = true;
-  ErrorTestScope error_test = ErrorTestScope::all;
+  // Displacements only by default: velocities of high rail modes otherwise dominate the
+  // error test (numerics.md, prototype: about 15x fewer steps).
+  ErrorTestScope error_test = ErrorTestScope::displacements_only;
   LinearSolverKind linear_solver = LinearSolverKind::klu;
   // Compute consistent y' at t_start with IDACalcIC (y given, y' solved).
   bool calc_initial_derivative = true;

@@ -14,7 +14,9 @@ namespace railquake {
 
 struct StaticOptions {
   double time = 0.0;              // t at which loads are evaluated
-  double function_tolerance = 1e-8;   // KINSOL fnormtol on the scaled residual [N]
+  // KINSOL fnormtol on max |F| [N]. Must sit above the residual's round-off, about
+  // 1e-16 x the largest internal force term (1e5 N on a rail: 1e-11 N).
+  double function_tolerance = 1e-6;
   double step_tolerance = 1e-14;      // KINSOL scsteptol
   int max_iterations = 200;
   bool line_search = true;
