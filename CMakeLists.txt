@@ -86,7 +86,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/railquake/version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/railquake)
 install(EXPORT railquakeTargets NAMESPACE railquake::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/railquake)
-configure_package_config_file(cmake/railquakeConfig.cmake.in
+configure_package_config_file(src/railquakeConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/railquakeConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/railquake)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/railquakeConfigVersion.cmake

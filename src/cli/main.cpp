@@ -1,0 +1,174 @@
+// railquake command line.
+//   railquake --version
+//   railquake run MODEL.yaml [--integrator ida|newmark] [--out DIR] [--t-end T]
+// Exit status: 0 success; 1 the solver (or writing the results) failed; 2 bad input (model
+// file, command line, output directory), with "file:line:col: error: ..." on stderr.
+// Every exception is caught here: bad input never crashes the program.
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "railquake/integrators/ida.h"
+#include "railquake/integrators/newmark.h"
+#include "railquake/integrators/static_equilibrium.h"
+#include "railquake/io/model_file.h"
+#include "railquake/io/results_writer.h"
+#include "railquake/system/assembler.h"
+#include "railquake/version.h"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitSolverFailure = 1;
+constexpr int kExitBadInput = 2;
+
+std::string version_text() {
+  return std::string("railquake ") + railquake::kVersion + "\nSUNDIALS " +
+         railquake::kSundialsBuild;
+}
+
+struct RunArguments {
+  std::string model_path;
+  std::string out_dir = "results";
+  std::optional<std::string> integrator;  // unset = the model file's
+  std::optional<double> t_end;            // unset = the model file's
+};
+
+// CLI11's PositiveNumber prints its range as a 300-digit number: say it plainly instead.
+const CLI::Validator kPositiveTime(
+    [](std::string& input) -> std::string {
+      std::size_t used = 0;
+      double x = 0.0;
+      try {
+        x = std::stod(input, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != input.size() || !std::isfinite(x) || !(x > 0.0)) {
+        return "must be a finite number > 0 (seconds), got '" + input + "'";
+      }
+      return "";
+    },
+    "T>0");
+
+int run_model(const RunArguments& args) {
+  using namespace railquake;
+  Model model;
+  try {
+    model = load_model(args.model_path);
+    override_integrator(model, args.integrator, args.t_end);
+  } catch (const ModelError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  }
+
+  std::optional<ResultsWriter> writer;
+  try {
+    writer.emplace(model, args.out_dir);
+  } catch (const ResultsError& e) {
+    std::cerr << "railquake: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+
+  std::cout << "railquake " << kVersion << ": model '" << model.name << "' (" << model.file
+            << "), " << model.system.num_dofs() << " DOFs, "
+            << model.system.components().size() << " components, integrator "
+            << model.integrator << "\n";
+
+  Assembler assembler(model.system);
+  std::vector<double> y(static_cast<std::size_t>(assembler.size()));
+  std::vector<double> yp(y.size());
+  assembler.initial_state(y, yp);
+
+  std::optional<RunSummary> static_summary;
+  if (model.static_start) {
+    static_summary = solve_static_equilibrium(assembler, model.static_options, y, yp);
+    std::cout << static_summary->report() << "\n";
+    if (!static_summary->ok()) {
+      RunSummary not_run;
+      not_run.integrator = model.integrator;
+      not_run.reason = TerminationReason::solver_failure;
+      not_run.message = "not run: the static equilibrium failed";
+      try {
+        writer->finish(not_run, &*static_summary);
+      } catch (const ResultsError& e) {
+        std::cerr << "railquake: error: " << e.what() << "\n";
+      }
+      std::cerr << "railquake: error: static equilibrium failed: " << static_summary->message
+                << "\n";
+      return kExitSolverFailure;
+    }
+  }
+
+  RunSummary summary;
+  if (model.integrator == "newmark") {
+    summary = NewmarkIntegrator(model.newmark).run(assembler, y, yp, &*writer);
+  } else {
+    summary = IdaIntegrator(model.ida).run(assembler, y, yp, &*writer);
+  }
+  std::cout << summary.report() << "\n";
+
+  try {
+    writer->finish(summary, static_summary ? &*static_summary : nullptr);
+  } catch (const ResultsError& e) {
+    std::cerr << "railquake: error: " << e.what() << "\n";
+    return kExitSolverFailure;
+  }
+  std::cout << "results: " << writer->history_path().string() << " (" << writer->rows()
+            << " rows), " << writer->summary_path().string() << "\n";
+  if (!summary.ok()) {
+    std::cerr << "railquake: error: " << model.integrator << " run failed ("
+              << to_string(summary.reason) << "): " << summary.message << "\n";
+    return kExitSolverFailure;
+  }
+  return kExitOk;
+}
+
+int run_cli(int argc, char** argv) {
+  CLI::App app{"railquake: train-structure seismic derailment simulation", "railquake"};
+  app.set_version_flag("--version", version_text(), "Print the version and SUNDIALS build");
+
+  RunArguments args;
+  CLI::App* run = app.add_subcommand("run", "Run a model file and write its results");
+  run->add_option("MODEL", args.model_path, "Model file (YAML, see models/README.md)")
+      ->required();
+  std::string integrator;
+  double t_end = 0.0;
+  CLI::Option* integrator_option =
+      run->add_option("--integrator", integrator, "Override the model's integrator")
+          ->check(CLI::IsMember({"ida", "newmark"}));
+  run->add_option("--out", args.out_dir, "Output directory (created)")->capture_default_str();
+  CLI::Option* t_end_option =
+      run->add_option("--t-end", t_end, "Override the end time [s]")->check(kPositiveTime);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help/version to stdout, errors to stderr
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  if (integrator_option->count() > 0) args.integrator = integrator;
+  if (t_end_option->count() > 0) args.t_end = t_end;
+  if (run->parsed()) return run_model(args);
+  std::cerr << app.help() << "railquake: error: a command is required (run)\n";
+  return kExitBadInput;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run_cli(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "railquake: internal error: " << e.what() << "\n";
+  } catch (...) {
+    std::cerr << "railquake: internal error: unknown exception\n";
+  }
+  return kExitSolverFailure;
+}

@@ -1,0 +1,861 @@
+#include "railquake/io/model_file.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <unordered_map>
+#include <utility>
+
+#include "railquake/contact/hertz_spring.h"
+#include "railquake/elements/end_point.h"
+#include "railquake/elements/external_force.h"
+#include "railquake/elements/gap_spring.h"
+#include "railquake/elements/point_mass.h"
+#include "railquake/elements/spring_damper.h"
+#include "railquake/integrators/linear_solver.h"
+#include "railquake/seismic/time_function.h"
+#include "railquake/track/moving_load.h"
+#include "yaml_schema.h"
+
+namespace railquake {
+
+using io_detail::Bound;
+using io_detail::MapReader;
+using io_detail::SchemaContext;
+using io_detail::location_of;
+
+namespace {
+
+std::string format_error(const std::string& file, int line, int column,
+                         const std::string& message, const std::string& rule) {
+  std::string where = file;
+  if (line > 0) where += ":" + std::to_string(line) + ":" + std::to_string(column);
+  return where + ": error: " + message + " [" + rule + "]";
+}
+
+const std::vector<std::string> kLinearSolvers = {"klu", "dense"};
+const std::vector<std::string> kMethods = {"ida", "newmark"};
+constexpr long long kMaxCount = 100'000'000;  // a sanity cap for counts (elements, steps)
+
+LinearSolverKind linear_solver_of(const std::string& s) {
+  LinearSolverKind k = LinearSolverKind::klu;
+  parse_linear_solver(s, k);  // s is one of kLinearSolvers, checked by choice()
+  return k;
+}
+
+bool is_identifier_char(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+}
+
+// Position in `message` where `word` first appears as a whole word; npos if nowhere.
+std::size_t find_word(const std::string& message, const std::string& word) {
+  for (std::size_t p = message.find(word); p != std::string::npos;
+       p = message.find(word, p + 1)) {
+    const bool left_ok = p == 0 || !is_identifier_char(message[p - 1]);
+    const std::size_t end = p + word.size();
+    const bool right_ok = end >= message.size() || !is_identifier_char(message[end]);
+    if (left_ok && right_ok) return p;
+  }
+  return std::string::npos;
+}
+
+// The option keys a validator message may name, with where the file wrote them.
+using KeyLocations = std::vector<std::pair<std::string, SourceLocation>>;
+
+// Points at the option the validator's message names first (if the file wrote it), else
+// at the section: the validators know the rule, the reader knows where the value is.
+SourceLocation locate_option(const std::string& message, const KeyLocations& keys,
+                             SourceLocation section) {
+  std::size_t best = std::string::npos;
+  SourceLocation at = section;
+  for (const auto& [key, location] : keys) {
+    const std::size_t p = find_word(message, key);
+    if (p != std::string::npos && (best == std::string::npos || p < best)) {
+      best = p;
+      at = location;
+    }
+  }
+  return at;
+}
+
+void add_written_keys(const MapReader& m, const std::vector<std::string>& keys,
+                      KeyLocations& out) {
+  for (const auto& k : keys) {
+    if (m.has(k)) out.emplace_back(k, m.value_location(k));
+  }
+}
+
+class ModelBuilder {
+ public:
+  ModelBuilder(const SchemaContext& ctx, Model& model) : ctx_(ctx), model_(model) {}
+  void build(const YAML::Node& root);
+
+ private:
+  using BuildFn = void (ModelBuilder::*)(const MapReader&);
+  struct ComponentKind {
+    std::string type;
+    std::vector<std::string> keys;  // besides `type` and `name`
+    BuildFn build;
+  };
+  static const std::vector<ComponentKind>& component_kinds();
+  static std::vector<std::string> component_type_names();
+
+  void read_dofs(const MapReader& top);
+  void read_components(const MapReader& top);
+  void read_integrator(const MapReader& top);
+  void read_static(const MapReader& top);
+  void read_outputs(const MapReader& top);
+  void check_inertia() const;
+
+  void build_point_mass(const MapReader& m);
+  void build_spring_damper(const MapReader& m);
+  void build_gap_spring(const MapReader& m);
+  void build_hertz_spring(const MapReader& m);
+  void build_external_force(const MapReader& m);
+  void build_beam_line(const MapReader& m);
+  void build_moving_force(const MapReader& m);
+  void build_moving_spring(const MapReader& m);
+
+  DofId dof_ref(const MapReader& m, const std::string& key) const;
+  DofId dof_by_name(const std::string& name, const std::string& field, SourceLocation at) const;
+  EndPoint end_ref(const MapReader& m, const std::string& key) const;
+  void check_two_ends(const MapReader& m, const EndPoint& a, const EndPoint& b) const;
+  std::shared_ptr<const TimeFunction> time_function(const MapReader& m,
+                                                    const std::string& key) const;
+  const BeamLine& beam_ref(const MapReader& m, const std::string& key) const;
+  MovingLoadPath load_path(const MapReader& m) const;
+
+  // Adds a component built by `make`; a rule the core enforces beyond the reader's own
+  // (any exception from its constructor) becomes a ModelError at the component.
+  template <class Make>
+  void add_component(const MapReader& m, Make make);
+  void register_dof(const std::string& name, SourceLocation at);
+
+  const SchemaContext& ctx_;
+  Model& model_;
+  std::unordered_map<std::string, SourceLocation> dof_origin_;
+  std::vector<std::pair<DofId, SourceLocation>> declared_dofs_;  // from `dofs:`
+  std::vector<DofId> inertia_dofs_;                              // carry a point_mass
+  std::unordered_map<std::string, std::size_t> beam_index_;
+  std::unordered_map<std::string, SourceLocation> component_names_;
+  std::unordered_map<std::string, std::string> component_what_;  // name -> what
+  std::string current_name_;  // name of the component being built ("" = none)
+  SourceLocation integrator_section_;
+  double output_interval_ = 1e-3;
+};
+
+const std::vector<ModelBuilder::ComponentKind>& ModelBuilder::component_kinds() {
+  static const std::vector<ComponentKind> kinds = {
+      {"point_mass", {"dof", "mass", "gravity"}, &ModelBuilder::build_point_mass},
+      {"spring_damper", {"a", "b", "stiffness", "damping", "rest_length"},
+       &ModelBuilder::build_spring_damper},
+      {"gap_spring", {"a", "b", "gap", "k_free", "k_contact", "side", "c_contact"},
+       &ModelBuilder::build_gap_spring},
+      {"hertz_spring", {"a", "b", "G", "offset", "max_compression"},
+       &ModelBuilder::build_hertz_spring},
+      {"external_force", {"dof", "force"}, &ModelBuilder::build_external_force},
+      {"beam_line",
+       {"x_start", "element_length", "elements", "EI", "mass_per_length", "alpha_m", "beta_k",
+        "pinned_nodes", "clamped_nodes"},
+       &ModelBuilder::build_beam_line},
+      {"moving_force", {"beam", "x0", "speed", "force", "window_elements"},
+       &ModelBuilder::build_moving_force},
+      {"moving_spring",
+       {"beam", "rider", "x0", "speed", "stiffness", "damping", "window_elements"},
+       &ModelBuilder::build_moving_spring},
+  };
+  return kinds;
+}
+
+std::vector<std::string> ModelBuilder::component_type_names() {
+  std::vector<std::string> names;
+  for (const auto& k : component_kinds()) names.push_back(k.type);
+  return names;
+}
+
+void ModelBuilder::build(const YAML::Node& root) {
+  const MapReader top(ctx_, root, "the model",
+                      {"name", "description", "dofs", "components", "integrator",
+                       "static_start", "static_options", "outputs"});
+  model_.name = top.string("name");
+  model_.description = top.string_or("description", "");
+  read_dofs(top);
+  read_components(top);
+  check_inertia();
+  read_integrator(top);
+  read_static(top);
+  read_outputs(top);
+}
+
+void ModelBuilder::register_dof(const std::string& name, SourceLocation at) {
+  dof_origin_.emplace(name, at);
+}
+
+void ModelBuilder::read_dofs(const MapReader& top) {
+  const auto items = top.sequence("dofs");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    // Name the DOF in messages when its name is readable, else its place in the list.
+    std::string what = "dofs[" + std::to_string(i) + "]";
+    if (const auto n = io_detail::peek_key(items[i], "name");
+        n && n->second.IsScalar() && !n->second.Scalar().empty()) {
+      what = "DOF '" + n->second.Scalar() + "'";
+    }
+    const MapReader d(ctx_, items[i], what, {"name", "displacement", "velocity"},
+                      top.item_location("dofs", items[i]));
+    const std::string name = d.string("name");
+    const SourceLocation at = d.value_location("name");
+    if (name == "ground") {
+      d.fail("name", "'ground' is reserved for the fixed end of an element; pick another DOF name",
+             "reserved-name");
+    }
+    if (auto it = dof_origin_.find(name); it != dof_origin_.end()) {
+      d.fail("name",
+             "duplicate DOF name '" + name + "' (first defined at line " +
+                 std::to_string(it->second.line) + ")",
+             "duplicate-dof");
+    }
+    const double q0 = d.number_or("displacement", 0.0);
+    const double v0 = d.number_or("velocity", 0.0);
+    const DofId id = model_.system.add_dof(name, q0, v0);
+    register_dof(name, at);
+    declared_dofs_.emplace_back(id, at);
+  }
+}
+
+void ModelBuilder::read_components(const MapReader& top) {
+  const auto items = top.sequence("components");
+  if (items.empty()) {
+    top.fail("components", "the model must have at least one component in 'components'",
+             "required");
+  }
+  const auto types = component_type_names();
+
+  // Pass 1: every item's type and name, and the beam lines, whose DOFs the other components
+  // may name whatever their order in the file.
+  struct Item {
+    const ComponentKind* kind;
+    std::string what;
+    std::string name;
+  };
+  std::vector<Item> parsed;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const YAML::Node& node = items[i];
+    const std::string where = "components[" + std::to_string(i) + "]";
+    const SourceLocation item_at = top.item_location("components", node);
+    if (!node.IsMap()) {
+      ctx_.fail(item_at,
+                where + " must be a map with a 'type', got " + io_detail::describe_node(node),
+                "type");
+    }
+    const auto type = io_detail::peek_key(node, "type");
+    if (!type) ctx_.fail(item_at, "missing required key 'type' in " + where, "required");
+    const YAML::Node& type_node = type->second;
+    const SourceLocation type_at =
+        type_node.IsNull() ? location_of(type->first) : location_of(type_node);
+    if (!type_node.IsScalar()) {
+      ctx_.fail(type_at,
+                "'type' in " + where + " must be one of " + io_detail::join(types) + ", got " +
+                    io_detail::describe_node(type_node),
+                "type");
+    }
+    const ComponentKind* kind = nullptr;
+    for (const auto& k : component_kinds()) {
+      if (k.type == type_node.Scalar()) kind = &k;
+    }
+    if (kind == nullptr) {
+      std::string hint = io_detail::closest_match(type_node.Scalar(), types);
+      ctx_.fail(type_at,
+                "'type' in " + where + " must be one of " + io_detail::join(types) + ", got '" +
+                    type_node.Scalar() + "'" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)"),
+                "enum");
+    }
+    std::string name;
+    std::string what = kind->type + " (" + where + ")";
+    if (const auto n = io_detail::peek_key(node, "name")) {
+      const SourceLocation name_at =
+          n->second.IsNull() ? location_of(n->first) : location_of(n->second);
+      name = io_detail::read_string(ctx_, n->second, "'name' in " + what, name_at);
+      if (auto it = component_names_.find(name); it != component_names_.end()) {
+        ctx_.fail(name_at,
+                  "duplicate component name '" + name + "' (first used at line " +
+                      std::to_string(it->second.line) + ")",
+                  "duplicate-name");
+      }
+      component_names_.emplace(name, name_at);
+      what = kind->type + " '" + name + "'";
+    }
+    parsed.push_back({kind, what, name});
+    if (kind->build == &ModelBuilder::build_beam_line) {
+      std::vector<std::string> keys = {"type", "name"};
+      keys.insert(keys.end(), kind->keys.begin(), kind->keys.end());
+      const MapReader m(ctx_, node, what, keys, item_at);
+      current_name_ = name;
+      build_beam_line(m);
+    }
+  }
+
+  // Pass 2: everything else, in file order.
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const Item& item = parsed[i];
+    if (item.kind->build == &ModelBuilder::build_beam_line) continue;
+    std::vector<std::string> keys = {"type", "name"};
+    keys.insert(keys.end(), item.kind->keys.begin(), item.kind->keys.end());
+    const MapReader m(ctx_, items[i], item.what, keys, top.item_location("components", items[i]));
+    current_name_ = item.name;
+    (this->*item.kind->build)(m);
+  }
+  current_name_.clear();
+}
+
+template <class Make>
+void ModelBuilder::add_component(const MapReader& m, Make make) {
+  std::unique_ptr<Component> c;
+  try {
+    c = make();
+    if (!current_name_.empty()) c->set_name(current_name_);
+    model_.system.add_component(std::move(c));
+  } catch (const std::exception& e) {
+    ctx_.fail(m.location(), m.what() + ": " + e.what(), "component");
+  }
+}
+
+DofId ModelBuilder::dof_by_name(const std::string& name, const std::string& field,
+                                SourceLocation at) const {
+  if (const auto d = model_.system.find_dof(name)) return *d;
+  // "<beam>.w<i>" / "<beam>.r<i>" of a node held by a support is not a DOF: say so.
+  for (const auto& [beam, index] : beam_index_) {
+    const std::string prefix = beam + ".";
+    if (name.size() < prefix.size() + 2 || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const char kind = name[prefix.size()];
+    const std::string digits = name.substr(prefix.size() + 1);
+    if ((kind != 'w' && kind != 'r') || digits.empty() || digits.size() > 9 ||
+        digits.find_first_not_of("0123456789") != std::string::npos) {
+      continue;
+    }
+    const int node = std::stoi(digits);
+    const BeamLine& line = model_.beam_lines[index];
+    if (node < line.num_nodes()) {
+      ctx_.fail(at,
+                field + " names '" + name + "', which is held at zero by a support of beam_line '" +
+                    beam + "' (node " + digits + " is in pinned_nodes or clamped_nodes): not a DOF",
+                "unknown-dof");
+    }
+  }
+  std::vector<std::string> names;
+  names.reserve(static_cast<std::size_t>(model_.system.num_dofs()));
+  for (DofId d = 0; d < model_.system.num_dofs(); ++d) names.push_back(model_.system.dof_name(d));
+  const std::string hint = io_detail::closest_match(name, names);
+  ctx_.fail(at,
+            field + " names an unknown DOF '" + name + "'" +
+                (hint.empty() ? "" : " (did you mean '" + hint + "'?)"),
+            "unknown-dof");
+}
+
+DofId ModelBuilder::dof_ref(const MapReader& m, const std::string& key) const {
+  return dof_by_name(m.string(key), m.field(key), m.value_location(key));
+}
+
+EndPoint ModelBuilder::end_ref(const MapReader& m, const std::string& key) const {
+  const YAML::Node& v = m.value(key);
+  if (v.IsScalar()) {
+    if (v.Scalar() == "ground") return EndPoint::fixed();
+    return EndPoint::at(dof_ref(m, key));
+  }
+  if (v.IsMap()) {
+    const MapReader g = m.open(key, m.field(key), {"ground"});
+    return EndPoint::moving(time_function(g, "ground"));
+  }
+  m.fail(key,
+         m.field(key) + " must be a DOF name, 'ground' or {ground: <time function>}, got " +
+             io_detail::describe_node(v),
+         "type");
+}
+
+void ModelBuilder::check_two_ends(const MapReader& m, const EndPoint& a,
+                                  const EndPoint& b) const {
+  if (!a.is_dof() && !b.is_dof()) {
+    ctx_.fail(m.location(), m.what() + " has both ends on the ground: it would act on no DOF",
+              "same-ends");
+  }
+  if (a.is_dof() && b.is_dof() && a.dof == b.dof) {
+    ctx_.fail(m.location(),
+              m.what() + " has both ends on DOF '" + model_.system.dof_name(a.dof) + "'",
+              "same-ends");
+  }
+}
+
+std::shared_ptr<const TimeFunction> ModelBuilder::time_function(const MapReader& m,
+                                                                const std::string& key) const {
+  const YAML::Node& v = m.value(key);
+  const std::string field = m.field(key);
+  if (v.IsScalar()) {
+    return make_constant(io_detail::read_number(ctx_, v, field, Bound::any, m.value_location(key)));
+  }
+  if (!v.IsMap()) {
+    m.fail(key,
+           field + " must be a number or a time function {harmonic: {...}} or {table: {...}}, got " +
+               io_detail::describe_node(v),
+           "type");
+  }
+  const MapReader f = m.open(key, field, {"harmonic", "table"});
+  if (f.has("harmonic") == f.has("table")) {
+    ctx_.fail(f.location(), field + " must have exactly one of harmonic, table", "time-function");
+  }
+  if (f.has("harmonic")) {
+    const MapReader h = f.open("harmonic", "harmonic of " + field,
+                               {"amplitude", "frequency_hz", "phase", "start"});
+    return make_harmonic(h.number("amplitude"), h.number("frequency_hz", Bound::positive),
+                         h.number_or("phase", 0.0), h.number_or("start", 0.0));
+  }
+  const MapReader t = f.open("table", "table of " + field, {"times", "values"});
+  t.value("times");  // both required
+  t.value("values");
+  const std::vector<double> times = t.number_list("times");
+  const std::vector<double> values = t.number_list("values");
+  if (times.size() < 2) {
+    t.fail("times", "'times' in table of " + field + " needs at least 2 points", "table");
+  }
+  if (values.size() != times.size()) {
+    t.fail("values",
+           "'values' in table of " + field + " has " + std::to_string(values.size()) +
+               " items but 'times' has " + std::to_string(times.size()),
+           "table");
+  }
+  const auto time_items = t.sequence("times");
+  for (std::size_t i = 1; i < times.size(); ++i) {
+    if (!(times[i] > times[i - 1])) {
+      ctx_.fail(t.item_location("times", time_items[i]),
+                "'times' in table of " + field + " must be strictly increasing: times[" +
+                    std::to_string(i) + "] = " + time_items[i].Scalar() + " after " +
+                    time_items[i - 1].Scalar(),
+                "table");
+    }
+  }
+  try {
+    return make_table(times, values);
+  } catch (const std::invalid_argument& e) {
+    ctx_.fail(t.location(), "table of " + field + ": " + e.what(), "table");
+  }
+}
+
+const BeamLine& ModelBuilder::beam_ref(const MapReader& m, const std::string& key) const {
+  const std::string name = m.string(key);
+  if (auto it = beam_index_.find(name); it != beam_index_.end()) {
+    return model_.beam_lines[it->second];
+  }
+  std::vector<std::string> names;
+  for (const auto& [n, i] : beam_index_) names.push_back(n);
+  const std::string hint = io_detail::closest_match(name, names);
+  m.fail(key,
+         m.field(key) + " names an unknown beam_line '" + name + "'" +
+             (hint.empty() ? "" : " (did you mean '" + hint + "'?)"),
+         "unknown-beam");
+}
+
+MovingLoadPath ModelBuilder::load_path(const MapReader& m) const {
+  MovingLoadPath p;
+  p.x0 = m.number("x0");
+  p.speed = m.number("speed");
+  p.window_elements = static_cast<int>(m.integer_or("window_elements", 2, 2, kMaxCount));
+  return p;
+}
+
+void ModelBuilder::build_point_mass(const MapReader& m) {
+  const DofId dof = dof_ref(m, "dof");
+  const double mass = m.number("mass", Bound::positive);
+  const double gravity = m.number_or("gravity", 0.0);
+  add_component(m, [&] { return std::make_unique<PointMass>(dof, mass, gravity); });
+  inertia_dofs_.push_back(dof);
+}
+
+void ModelBuilder::build_spring_damper(const MapReader& m) {
+  const EndPoint a = end_ref(m, "a");
+  const EndPoint b = end_ref(m, "b");
+  check_two_ends(m, a, b);
+  const double k = m.number("stiffness", Bound::non_negative);
+  const double c = m.number_or("damping", 0.0, Bound::non_negative);
+  const double rest = m.number_or("rest_length", 0.0);
+  add_component(m, [&] { return std::make_unique<SpringDamper>(a, b, k, c, rest); });
+}
+
+void ModelBuilder::build_gap_spring(const MapReader& m) {
+  const EndPoint a = end_ref(m, "a");
+  const EndPoint b = end_ref(m, "b");
+  check_two_ends(m, a, b);
+  const double gap = m.number("gap", Bound::non_negative);
+  const double k_free = m.number_or("k_free", 0.0, Bound::non_negative);
+  const double k_contact = m.number("k_contact", Bound::positive);
+  const std::string side_name = m.choice_or("side", "both", {"both", "positive", "negative"});
+  const GapSide side = side_name == "positive"   ? GapSide::positive
+                       : side_name == "negative" ? GapSide::negative
+                                                 : GapSide::both;
+  const double c_contact = m.number_or("c_contact", 0.0, Bound::non_negative);
+  add_component(m, [&] {
+    return std::make_unique<GapSpring>(a, b, gap, k_free, k_contact, side, c_contact);
+  });
+}
+
+void ModelBuilder::build_hertz_spring(const MapReader& m) {
+  const EndPoint a = end_ref(m, "a");
+  const EndPoint b = end_ref(m, "b");
+  check_two_ends(m, a, b);
+  const double G = m.number("G", Bound::positive);
+  const double offset = m.number_or("offset", 0.0);
+  const double max_compression = m.number_or("max_compression", 0.01, Bound::positive);
+  add_component(m, [&] { return std::make_unique<HertzSpring>(a, b, G, offset, max_compression); });
+}
+
+void ModelBuilder::build_external_force(const MapReader& m) {
+  const DofId dof = dof_ref(m, "dof");
+  auto force = time_function(m, "force");
+  add_component(m, [&] { return std::make_unique<ExternalForce>(dof, force); });
+}
+
+void ModelBuilder::build_beam_line(const MapReader& m) {
+  const std::string name = m.string("name");
+  const double x_start = m.number_or("x_start", 0.0);
+  const double element_length = m.number("element_length", Bound::positive);
+  const int elements = static_cast<int>(m.integer("elements", 1, kMaxCount));
+  BeamSection section;
+  section.EI = m.number("EI", Bound::positive);
+  section.mass_per_length = m.number("mass_per_length", Bound::positive);
+  section.alpha_m = m.number_or("alpha_m", 0.0, Bound::non_negative);
+  section.beta_k = m.number_or("beta_k", 0.0, Bound::non_negative);
+
+  BeamSupports supports;
+  std::unordered_map<long long, std::string> held;  // node -> which list holds it
+  for (const char* list : {"pinned_nodes", "clamped_nodes"}) {
+    const auto nodes = m.integer_list(list, 0, elements);
+    const auto items = m.sequence(list);
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      if (auto it = held.find(nodes[i]); it != held.end()) {
+        ctx_.fail(m.item_location(list, items[i]),
+                  "node " + std::to_string(nodes[i]) + " of " + m.what() + " is already in '" +
+                      it->second + "'",
+                  "support-conflict");
+      }
+      held.emplace(nodes[i], list);
+      (std::string(list) == "pinned_nodes" ? supports.pinned_nodes : supports.clamped_nodes)
+          .push_back(static_cast<int>(nodes[i]));
+    }
+  }
+
+  // The names BeamLine will make must be free (it would throw on a clash, without a line).
+  const SourceLocation at = m.value_location("name");
+  for (int i = 0; i <= elements; ++i) {
+    for (const char* kind : {".w", ".r"}) {
+      const std::string dof = name + kind + std::to_string(i);
+      if (auto it = dof_origin_.find(dof); it != dof_origin_.end()) {
+        m.fail("name",
+               m.what() + " makes DOF '" + dof + "', already defined at line " +
+                   std::to_string(it->second.line),
+               "duplicate-dof");
+      }
+    }
+  }
+  try {
+    model_.beam_lines.emplace_back(model_.system, name, x_start, element_length, elements,
+                                   section, supports);
+  } catch (const std::exception& e) {
+    ctx_.fail(m.location(), m.what() + ": " + e.what(), "component");
+  }
+  beam_index_.emplace(name, model_.beam_lines.size() - 1);
+  const BeamLine& line = model_.beam_lines.back();
+  for (int i = 0; i < line.num_nodes(); ++i) {
+    for (DofId d : {line.deflection_dof(i), line.rotation_dof(i)}) {
+      if (d >= 0) register_dof(model_.system.dof_name(d), at);
+    }
+  }
+}
+
+void ModelBuilder::build_moving_force(const MapReader& m) {
+  const BeamLine& line = beam_ref(m, "beam");
+  const MovingLoadPath path = load_path(m);
+  auto force = time_function(m, "force");
+  add_component(m, [&] { return std::make_unique<MovingForce>(line, path, force); });
+}
+
+void ModelBuilder::build_moving_spring(const MapReader& m) {
+  const BeamLine& line = beam_ref(m, "beam");
+  const DofId rider = dof_ref(m, "rider");
+  const MovingLoadPath path = load_path(m);
+  const double k = m.number("stiffness", Bound::positive);
+  const double c = m.number_or("damping", 0.0, Bound::non_negative);
+  add_component(m, [&] { return std::make_unique<MovingSpring>(line, path, rider, k, c); });
+}
+
+void ModelBuilder::check_inertia() const {
+  for (const auto& [dof, at] : declared_dofs_) {
+    bool found = false;
+    for (DofId d : inertia_dofs_) found = found || d == dof;
+    if (!found) {
+      ctx_.fail(at,
+                "DOF '" + model_.system.dof_name(dof) +
+                    "' has no point_mass: every DOF of 'dofs' needs inertia (the mass matrix "
+                    "would be singular)",
+                "massless-dof");
+    }
+  }
+}
+
+void ModelBuilder::read_integrator(const MapReader& top) {
+  const MapReader s = top.open("integrator", "the integrator section",
+                               {"method", "t_end", "output_interval", "ida", "newmark"});
+  integrator_section_ = top.key_location("integrator");
+  model_.integrator_location = integrator_section_;
+  model_.integrator = s.choice_or("method", "ida", kMethods);
+  const double t_end = s.number("t_end", Bound::positive);
+  output_interval_ = s.number_or("output_interval", model_.ida.output_interval, Bound::positive);
+  model_.ida.t_end = model_.newmark.t_end = t_end;
+  model_.ida.output_interval = model_.newmark.output_interval = output_interval_;
+
+  KeyLocations shared;
+  add_written_keys(s, {"t_end", "output_interval"}, shared);
+
+  KeyLocations ida_keys = shared;
+  SourceLocation ida_at = integrator_section_;
+  if (s.has("ida")) {
+    const std::vector<std::string> keys = {"rtol", "atol", "max_order", "max_step",
+                                           "initial_step", "max_steps", "event_location",
+                                           "error_test", "linear_solver"};
+    const MapReader o = s.open("ida", "the ida section", keys);
+    IdaOptions& ida = model_.ida;
+    o.number_into("rtol", ida.rtol, Bound::positive);
+    o.number_into("atol", ida.atol, Bound::positive);
+    o.integer_into("max_order", ida.max_order, 1, 5);
+    o.number_into("max_step", ida.max_step, Bound::non_negative);
+    o.number_into("initial_step", ida.initial_step, Bound::non_negative);
+    o.integer_into("max_steps", ida.max_steps, 1, kMaxCount * 100);
+    o.boolean_into("event_location", ida.event_location);
+    if (o.has("error_test")) {
+      ida.error_test = o.choice("error_test", {"all", "displacements_only"}) == "all"
+                           ? ErrorTestScope::all
+                           : ErrorTestScope::displacements_only;
+    }
+    if (o.has("linear_solver")) {
+      ida.linear_solver = linear_solver_of(o.choice("linear_solver", kLinearSolvers));
+    }
+    add_written_keys(o, keys, ida_keys);
+    ida_at = s.key_location("ida");
+  }
+
+  KeyLocations newmark_keys = shared;
+  SourceLocation newmark_at = integrator_section_;
+  if (s.has("newmark")) {
+    const std::vector<std::string> keys = {
+        "step", "beta", "gamma", "hht_alpha", "force_tolerance", "displacement_tolerance",
+        "max_iterations", "modified_newton", "max_halvings", "linear_solver"};
+    const MapReader o = s.open("newmark", "the newmark section", keys);
+    NewmarkOptions& nm = model_.newmark;
+    o.number_into("step", nm.step, Bound::positive);
+    o.optional_number_into("beta", nm.beta);
+    o.optional_number_into("gamma", nm.gamma);
+    o.number_into("hht_alpha", nm.hht_alpha);
+    o.number_into("force_tolerance", nm.force_tolerance, Bound::positive);
+    o.number_into("displacement_tolerance", nm.displacement_tolerance, Bound::non_negative);
+    o.integer_into("max_iterations", nm.max_iterations, 1, kMaxCount);
+    o.boolean_into("modified_newton", nm.modified_newton);
+    o.integer_into("max_halvings", nm.max_halvings, 0, kMaxCount);
+    if (o.has("linear_solver")) {
+      nm.linear_solver = linear_solver_of(o.choice("linear_solver", kLinearSolvers));
+    }
+    add_written_keys(o, keys, newmark_keys);
+    newmark_at = s.key_location("newmark");
+  }
+
+  // The core's validators hold the cross-field rules (HHT range, step vs interval...).
+  // The chosen method is always checked; the other when the file configures it.
+  std::string error;
+  if ((model_.integrator == "ida" || s.has("ida")) && !model_.ida.IsValid(&error)) {
+    ctx_.fail(locate_option(error, ida_keys, ida_at), "invalid ida options: " + error,
+              "integrator-option");
+  }
+  if ((model_.integrator == "newmark" || s.has("newmark")) && !model_.newmark.IsValid(&error)) {
+    ctx_.fail(locate_option(error, newmark_keys, newmark_at), "invalid newmark options: " + error,
+              "integrator-option");
+  }
+}
+
+void ModelBuilder::read_static(const MapReader& top) {
+  model_.static_start = top.boolean_or("static_start", false);
+  if (!top.has("static_options")) return;
+  const std::vector<std::string> keys = {"function_tolerance", "step_tolerance",
+                                         "max_iterations", "line_search", "linear_solver"};
+  const MapReader o = top.open("static_options", "the static_options section", keys);
+  StaticOptions& st = model_.static_options;
+  o.number_into("function_tolerance", st.function_tolerance, Bound::positive);
+  o.number_into("step_tolerance", st.step_tolerance, Bound::positive);
+  o.integer_into("max_iterations", st.max_iterations, 1, kMaxCount);
+  o.boolean_into("line_search", st.line_search);
+  if (o.has("linear_solver")) {
+    st.linear_solver = linear_solver_of(o.choice("linear_solver", kLinearSolvers));
+  }
+  std::string error;
+  if (!st.IsValid(&error)) {
+    KeyLocations written;
+    add_written_keys(o, keys, written);
+    ctx_.fail(locate_option(error, written, top.key_location("static_options")),
+              "invalid static_options: " + error, "static-option");
+  }
+}
+
+void ModelBuilder::read_outputs(const MapReader& top) {
+  model_.outputs.interval = output_interval_;
+  if (!top.has("outputs")) {
+    for (const auto& [dof, at] : declared_dofs_) {
+      model_.outputs.dofs.push_back(model_.system.dof_name(dof));
+    }
+    return;
+  }
+  const MapReader o = top.open("outputs", "the outputs section", {"dofs", "interval"});
+  if (o.has("dofs")) {
+    const auto items = o.sequence("dofs");
+    std::unordered_map<std::string, SourceLocation> seen;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string field = "'dofs[" + std::to_string(i) + "]' in the outputs section";
+      const SourceLocation at = o.item_location("dofs", items[i]);
+      const std::string name = io_detail::read_string(ctx_, items[i], field, at);
+      dof_by_name(name, field, at);
+      if (auto it = seen.find(name); it != seen.end()) {
+        ctx_.fail(at,
+                  "DOF '" + name + "' is already recorded (line " +
+                      std::to_string(it->second.line) + ")",
+                  "duplicate-output");
+      }
+      seen.emplace(name, at);
+      model_.outputs.dofs.push_back(name);
+    }
+  } else {
+    for (const auto& [dof, at] : declared_dofs_) {
+      model_.outputs.dofs.push_back(model_.system.dof_name(dof));
+    }
+  }
+  if (o.has("interval")) {
+    const double interval = o.number("interval", Bound::positive);
+    // Recording decimates the integrator's output grid: it must fall on grid points.
+    const double ratio = interval / output_interval_;
+    const double whole = std::round(ratio);
+    if (whole < 1.0 || std::abs(ratio - whole) > 1e-9 * ratio) {
+      std::ostringstream grid;
+      grid.precision(17);
+      grid << output_interval_;
+      o.fail("interval",
+             "'interval' in the outputs section must be a whole multiple of the integrator's "
+             "output_interval (" + grid.str() + ")",
+             "output-interval");
+    }
+    model_.outputs.interval = interval;
+  }
+}
+
+}  // namespace
+
+ModelError::ModelError(std::string file_in, int line_in, int column_in, std::string message_in,
+                       std::string rule_in)
+    : std::runtime_error(format_error(file_in, line_in, column_in, message_in, rule_in)),
+      file(std::move(file_in)),
+      line(line_in),
+      column(column_in),
+      message(std::move(message_in)),
+      rule(std::move(rule_in)) {}
+
+std::uint64_t fnv1a64(const std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV offset basis
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ULL;  // FNV prime
+  }
+  return h;
+}
+
+Model parse_model(const std::string& text, const std::string& file_name_for_messages) {
+  const SchemaContext ctx(file_name_for_messages);
+  Model model;
+  model.file = file_name_for_messages;
+  model.source_hash = fnv1a64(text);
+
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    ctx.fail(SourceLocation{e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg,
+             "yaml-syntax");
+  }
+  // A trailing "---" leaves an empty document: only non-empty ones count.
+  std::vector<YAML::Node> non_empty;
+  for (const auto& d : documents) {
+    if (d.IsDefined() && !d.IsNull()) non_empty.push_back(d);
+  }
+  if (non_empty.empty()) {
+    ctx.fail(SourceLocation{1, 1}, "the model file is empty (no YAML document)", "empty-file");
+  }
+  if (non_empty.size() > 1) {
+    ctx.fail(non_empty[1], "the model file holds " + std::to_string(non_empty.size()) +
+                               " YAML documents; one is expected",
+             "multiple-documents");
+  }
+  try {
+    ModelBuilder(ctx, model).build(non_empty.front());
+  } catch (const YAML::Exception& e) {
+    // The reader avoids yaml-cpp's throwing accessors; this is a safety net.
+    ctx.fail(SourceLocation{e.mark.line + 1, e.mark.column + 1}, "YAML: " + e.msg, "yaml");
+  }
+  return model;
+}
+
+Model load_model(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) {
+    throw ModelError(path, 0, 0, "cannot read the model file: no such file", "file-not-readable");
+  }
+  if (std::filesystem::is_directory(status)) {
+    throw ModelError(path, 0, 0, "cannot read the model file: it is a directory",
+                     "file-not-readable");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw ModelError(path, 0, 0, std::string("cannot read the model file: ") + std::strerror(errno),
+                     "file-not-readable");
+  }
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (in.bad()) {
+    throw ModelError(path, 0, 0, "cannot read the model file: read error", "file-not-readable");
+  }
+  return parse_model(bytes.str(), path);
+}
+
+void override_integrator(Model& model, const std::optional<std::string>& method,
+                         const std::optional<double>& t_end) {
+  const SourceLocation at = model.integrator_location;
+  if (method) {
+    if (*method != "ida" && *method != "newmark") {
+      throw ModelError(model.file, at.line, at.column,
+                       "--integrator must be one of ida, newmark, got '" + *method + "'", "enum");
+    }
+    model.integrator = *method;
+  }
+  if (t_end) {
+    if (!std::isfinite(*t_end) || !(*t_end > 0.0)) {
+      throw ModelError(model.file, at.line, at.column,
+                       "--t-end must be a finite number > 0", "positive");
+    }
+    model.ida.t_end = model.newmark.t_end = *t_end;
+  }
+  std::string error;
+  const bool valid = model.integrator == "ida" ? model.ida.IsValid(&error)
+                                               : model.newmark.IsValid(&error);
+  if (!valid) {
+    throw ModelError(model.file, at.line, at.column,
+                     "invalid " + model.integrator + " options (with the command-line overrides): " +
+                         error,
+                     "integrator-option");
+  }
+}
+
+}  // namespace railquake

@@ -1,0 +1,377 @@
+#include "yaml_schema.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+#include <system_error>
+
+namespace railquake::io_detail {
+namespace {
+
+// yaml-cpp marks a plain scalar "?", a quoted one "!" (0.7).
+bool is_quoted(const YAML::Node& n) { return n.Tag() == "!"; }
+
+bool is_yaml_special_float(const std::string& s) {
+  static const char* const specials[] = {
+      ".inf", ".Inf", ".INF", "+.inf", "+.Inf", "+.INF", "-.inf", "-.Inf", "-.INF",
+      ".nan", ".NaN", ".NAN"};
+  return std::find(std::begin(specials), std::end(specials), s) != std::end(specials);
+}
+
+// Strict full-string conversions (std::from_chars: locale-independent, no leading blanks).
+bool parse_double(std::string s, double& out, bool& out_of_range) {
+  out_of_range = false;
+  if (!s.empty() && s.front() == '+') s.erase(0, 1);
+  if (s.empty() || s.front() == '+') return false;
+  const char* first = s.data();
+  const char* last = s.data() + s.size();
+  auto [ptr, ec] = std::from_chars(first, last, out, std::chars_format::general);
+  if (ec == std::errc::result_out_of_range && ptr == last) {
+    out_of_range = true;
+    return true;
+  }
+  return ec == std::errc() && ptr == last;
+}
+
+bool parse_integer(std::string s, long long& out) {
+  if (!s.empty() && s.front() == '+') s.erase(0, 1);
+  if (s.empty()) return false;
+  const char* last = s.data() + s.size();
+  auto [ptr, ec] = std::from_chars(s.data(), last, out);
+  return ec == std::errc() && ptr == last;
+}
+
+// Optimal string alignment distance: Levenshtein plus adjacent transpositions ("rial" is
+// one edit from "rail"), the commonest typos.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= n; ++i) {
+    for (std::size_t j = 1; j <= m; ++j) {
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    }
+  }
+  return d[n][m];
+}
+
+}  // namespace
+
+SourceLocation location_of(const YAML::Node& node) {
+  if (!node.IsDefined()) return {};
+  const YAML::Mark m = node.Mark();
+  if (m.line < 0 || m.column < 0) return {};
+  return {m.line + 1, m.column + 1};
+}
+
+std::string describe_node(const YAML::Node& node) {
+  if (!node.IsDefined() || node.IsNull()) return "nothing (an empty value)";
+  if (node.IsSequence()) return "a list";
+  if (node.IsMap()) return "a map";
+  if (is_quoted(node)) return "the quoted string \"" + node.Scalar() + "\"";
+  return "'" + node.Scalar() + "'";
+}
+
+std::string closest_match(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_distance = std::max<std::size_t>(1, std::min<std::size_t>(2, word.size() / 3));
+  for (const auto& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (d <= best_distance && (best.empty() || d < best_distance)) {
+      best = c;
+      best_distance = d;
+    }
+  }
+  return best;
+}
+
+std::string join(const std::vector<std::string>& words) {
+  std::string out;
+  for (const auto& w : words) {
+    if (!out.empty()) out += ", ";
+    out += w;
+  }
+  return out;
+}
+
+void SchemaContext::fail(SourceLocation at, const std::string& message,
+                         const std::string& rule) const {
+  throw ModelError(file_, at.line, at.column, message, rule);
+}
+
+double read_number(const SchemaContext& ctx, const YAML::Node& node, const std::string& field,
+                   Bound bound, SourceLocation at) {
+  if (!node.IsScalar() || is_quoted(node)) {
+    ctx.fail(at, field + " must be a number, got " + describe_node(node), "type");
+  }
+  const std::string& text = node.Scalar();
+  double value = 0.0;
+  bool out_of_range = false;
+  if (is_yaml_special_float(text)) {
+    ctx.fail(at, field + " must be a finite number, got " + text, "finite");
+  }
+  if (!parse_double(text, value, out_of_range)) {
+    ctx.fail(at, field + " must be a number, got " + describe_node(node), "type");
+  }
+  if (out_of_range || !std::isfinite(value)) {
+    ctx.fail(at, field + " must be a finite number, got " + text, "finite");
+  }
+  if (bound == Bound::positive && !(value > 0.0)) {
+    ctx.fail(at, field + " must be > 0, got " + text, "positive");
+  }
+  if (bound == Bound::non_negative && !(value >= 0.0)) {
+    ctx.fail(at, field + " must be >= 0, got " + text, "non-negative");
+  }
+  return value;
+}
+
+long long read_integer(const SchemaContext& ctx, const YAML::Node& node,
+                       const std::string& field, long long min, long long max,
+                       SourceLocation at) {
+  if (!node.IsScalar() || is_quoted(node)) {
+    ctx.fail(at, field + " must be a whole number, got " + describe_node(node), "type");
+  }
+  long long value = 0;
+  if (!parse_integer(node.Scalar(), value)) {
+    ctx.fail(at, field + " must be a whole number, got " + describe_node(node), "type");
+  }
+  if (value < min) {
+    ctx.fail(at, field + " must be >= " + std::to_string(min) + ", got " + node.Scalar(),
+             "range");
+  }
+  if (value > max) {
+    ctx.fail(at, field + " must be <= " + std::to_string(max) + ", got " + node.Scalar(),
+             "range");
+  }
+  return value;
+}
+
+bool read_bool(const SchemaContext& ctx, const YAML::Node& node, const std::string& field,
+               SourceLocation at) {
+  // YAML 1.2 core schema only: "yes", "on", "y" are not booleans here.
+  if (node.IsScalar() && !is_quoted(node)) {
+    const std::string& s = node.Scalar();
+    if (s == "true" || s == "True" || s == "TRUE") return true;
+    if (s == "false" || s == "False" || s == "FALSE") return false;
+  }
+  ctx.fail(at, field + " must be true or false, got " + describe_node(node), "type");
+}
+
+std::string read_string(const SchemaContext& ctx, const YAML::Node& node,
+                        const std::string& field, SourceLocation at) {
+  if (!node.IsScalar()) {
+    ctx.fail(at, field + " must be a string, got " + describe_node(node), "type");
+  }
+  if (node.Scalar().empty()) ctx.fail(at, field + " must not be empty", "empty");
+  return node.Scalar();
+}
+
+MapReader::MapReader(const SchemaContext& ctx, const YAML::Node& node, std::string what,
+                     std::vector<std::string> allowed, SourceLocation at)
+    : ctx_(ctx), node_(node), what_(std::move(what)), allowed_(std::move(allowed)) {
+  if (!node_.IsMap()) {
+    if (at.line == 0 && !node_.IsNull()) at = location_of(node_);
+    ctx_.fail(at, what_ + " must be a map (key: value lines), got " + describe_node(node_),
+              "type");
+  }
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    const YAML::Node key = it->first;
+    if (!key.IsScalar()) {
+      ctx_.fail(key, "keys in " + what_ + " must be plain words, got " + describe_node(key),
+                "type");
+    }
+    const std::string& name = key.Scalar();
+    if (std::find(allowed_.begin(), allowed_.end(), name) == allowed_.end()) {
+      ctx_.fail(key, "unknown key '" + name + "' in " + what_ + "; allowed: " + join(allowed_),
+                "unknown-key");
+    }
+    if (const Entry* first = find(name)) {
+      ctx_.fail(key,
+                "duplicate key '" + name + "' in " + what_ + " (first at line " +
+                    std::to_string(location_of(first->key_node).line) + ")",
+                "duplicate-key");
+    }
+    entries_.push_back({name, key, it->second});
+  }
+}
+
+MapReader MapReader::open(const std::string& key, std::string what,
+                          std::vector<std::string> allowed) const {
+  return MapReader(ctx_, value(key), std::move(what), std::move(allowed), value_location(key));
+}
+
+const MapReader::Entry* MapReader::find(const std::string& key) const {
+  for (const auto& e : entries_) {
+    if (e.key == key) return &e;
+  }
+  return nullptr;
+}
+
+void MapReader::check_declared(const std::string& key) const {
+  if (std::find(allowed_.begin(), allowed_.end(), key) == allowed_.end()) {
+    throw std::logic_error("railquake io: key '" + key + "' read but not declared for " + what_);
+  }
+}
+
+const MapReader::Entry& MapReader::require(const std::string& key) const {
+  check_declared(key);
+  const Entry* e = find(key);
+  if (e == nullptr) {
+    ctx_.fail(node_, "missing required key '" + key + "' in " + what_, "required");
+  }
+  return *e;
+}
+
+const YAML::Node& MapReader::value(const std::string& key) const { return require(key).value; }
+
+SourceLocation MapReader::key_location(const std::string& key) const {
+  const Entry* e = find(key);
+  return e ? location_of(e->key_node) : location();
+}
+
+SourceLocation MapReader::value_location(const std::string& key) const {
+  const Entry* e = find(key);
+  if (e == nullptr) return location();
+  // yaml-cpp puts an empty value's mark on the next line: point at its key instead.
+  if (e->value.IsNull()) return location_of(e->key_node);
+  const SourceLocation at = location_of(e->value);
+  return at.line > 0 ? at : location_of(e->key_node);
+}
+
+std::string MapReader::field(const std::string& key) const {
+  return "'" + key + "' in " + what_;
+}
+
+double MapReader::number(const std::string& key, Bound bound) const {
+  return read_number(ctx_, value(key), field(key), bound, value_location(key));
+}
+
+double MapReader::number_or(const std::string& key, double fallback, Bound bound) const {
+  check_declared(key);
+  return has(key) ? number(key, bound) : fallback;
+}
+
+void MapReader::number_into(const std::string& key, double& out, Bound bound) const {
+  check_declared(key);
+  if (has(key)) out = number(key, bound);
+}
+
+void MapReader::optional_number_into(const std::string& key, std::optional<double>& out,
+                                     Bound bound) const {
+  check_declared(key);
+  if (has(key)) out = number(key, bound);
+}
+
+long long MapReader::integer(const std::string& key, long long min, long long max) const {
+  return read_integer(ctx_, value(key), field(key), min, max, value_location(key));
+}
+
+long long MapReader::integer_or(const std::string& key, long long fallback, long long min,
+                                long long max) const {
+  check_declared(key);
+  return has(key) ? integer(key, min, max) : fallback;
+}
+
+bool MapReader::boolean_or(const std::string& key, bool fallback) const {
+  check_declared(key);
+  if (!has(key)) return fallback;
+  return read_bool(ctx_, value(key), field(key), value_location(key));
+}
+
+std::string MapReader::string(const std::string& key) const {
+  return read_string(ctx_, value(key), field(key), value_location(key));
+}
+
+std::string MapReader::string_or(const std::string& key, const std::string& fallback) const {
+  check_declared(key);
+  return has(key) ? string(key) : fallback;
+}
+
+std::string MapReader::choice(const std::string& key,
+                              const std::vector<std::string>& choices) const {
+  const YAML::Node& v = value(key);
+  if (!v.IsScalar() || v.Scalar().empty()) {
+    fail(key, field(key) + " must be one of " + join(choices) + ", got " + describe_node(v),
+         "type");
+  }
+  if (std::find(choices.begin(), choices.end(), v.Scalar()) == choices.end()) {
+    fail(key, field(key) + " must be one of " + join(choices) + ", got '" + v.Scalar() + "'",
+         "enum");
+  }
+  return v.Scalar();
+}
+
+std::string MapReader::choice_or(const std::string& key, const std::string& fallback,
+                                 const std::vector<std::string>& choices) const {
+  check_declared(key);
+  return has(key) ? choice(key, choices) : fallback;
+}
+
+std::vector<YAML::Node> MapReader::sequence(const std::string& key) const {
+  check_declared(key);
+  std::vector<YAML::Node> out;
+  if (!has(key)) return out;
+  const YAML::Node& v = value(key);
+  if (!v.IsSequence()) {
+    fail(key, field(key) + " must be a list, got " + describe_node(v), "type");
+  }
+  for (auto it = v.begin(); it != v.end(); ++it) out.push_back(*it);
+  return out;
+}
+
+SourceLocation MapReader::item_location(const std::string& key, const YAML::Node& item) const {
+  const SourceLocation at = location_of(item);
+  return (at.line > 0 && !item.IsNull()) ? at : value_location(key);
+}
+
+std::vector<double> MapReader::number_list(const std::string& key, Bound bound) const {
+  std::vector<double> out;
+  const auto items = sequence(key);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    out.push_back(read_number(ctx_, items[i], "'" + key + "[" + std::to_string(i) + "]' in " + what_,
+                              bound, item_location(key, items[i])));
+  }
+  return out;
+}
+
+std::vector<long long> MapReader::integer_list(const std::string& key, long long min,
+                                               long long max) const {
+  std::vector<long long> out;
+  const auto items = sequence(key);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    out.push_back(read_integer(ctx_, items[i],
+                               "'" + key + "[" + std::to_string(i) + "]' in " + what_, min, max,
+                               item_location(key, items[i])));
+  }
+  return out;
+}
+
+std::vector<std::string> MapReader::string_list(const std::string& key) const {
+  std::vector<std::string> out;
+  const auto items = sequence(key);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    out.push_back(read_string(ctx_, items[i],
+                              "'" + key + "[" + std::to_string(i) + "]' in " + what_,
+                              item_location(key, items[i])));
+  }
+  return out;
+}
+
+std::optional<std::pair<YAML::Node, YAML::Node>> peek_key(const YAML::Node& map,
+                                                           const std::string& key) {
+  if (!map.IsMap()) return std::nullopt;
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    if (it->first.IsScalar() && it->first.Scalar() == key) {
+      return std::make_pair(YAML::Node(it->first), YAML::Node(it->second));
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace railquake::io_detail
