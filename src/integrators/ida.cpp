@@ -96,6 +96,8 @@ bool IdaOptions::IsValid(std::string* error) const {
   if (max_order < 1 || max_order > 5) return fail("max_order (" + std::to_string(max_order) + ") must be in 1..5");
   if (!(max_step >= 0.0) || !finite(max_step)) return fail("max_step (" + std::to_string(max_step) + ") must be >= 0 (0 = no limit)");
   if (!(initial_step >= 0.0) || !finite(initial_step)) return fail("initial_step (" + std::to_string(initial_step) + ") must be >= 0 (0 = IDA's choice)");
+  if (!(min_step >= 0.0) || !finite(min_step)) return fail("min_step (" + std::to_string(min_step) + ") must be >= 0 (0 = none)");
+  if (max_step > 0.0 && min_step > max_step) return fail("min_step (" + std::to_string(min_step) + ") must be <= max_step (" + std::to_string(max_step) + ")");
   if (max_steps < 1) return fail("max_steps (" + std::to_string(max_steps) + ") must be >= 1");
   return true;
 }
@@ -141,6 +143,7 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
   IDASetMaxOrd(m, options_.max_order);
   if (options_.max_step > 0.0) IDASetMaxStep(m, options_.max_step);
   if (options_.initial_step > 0.0) IDASetInitStep(m, options_.initial_step);
+  if (options_.min_step > 0.0) IDASetMinStep(m, options_.min_step);
   IDASetMaxNumSteps(m, options_.max_steps);
   IDASetStopTime(m, options_.t_end);
 
@@ -172,7 +175,7 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
     flag = IDACalcIC(m, IDA_YA_YDP_INIT, tout1);
     if (flag < 0)
       return finish(TerminationReason::solver_failure, flag,
-                    "IDACalcIC: " + std::string(IDAGetReturnFlagName(flag)) + " " + user.last_error);
+                    "IDACalcIC: " + detail::take_flag_name(IDAGetReturnFlagName(flag)) + " " + user.last_error);
     IDAGetConsistentIC(m, y.get(), yp.get());
   }
   if (options_.error_test == ErrorTestScope::displacements_only) {
@@ -210,7 +213,7 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
     if (flag < 0) {
       reason = TerminationReason::solver_failure;
       fail_flag = flag;
-      fail_msg = std::string(IDAGetReturnFlagName(flag)) + " at t = " + std::to_string(tret) +
+      fail_msg = detail::take_flag_name(IDAGetReturnFlagName(flag)) + " at t = " + std::to_string(tret) +
                  (user.last_error.empty() ? "" : ": " + user.last_error);
       break;
     }

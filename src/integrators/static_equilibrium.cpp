@@ -161,13 +161,13 @@ RunSummary solve_static_equilibrium(Assembler& a, const StaticOptions& o, std::s
   sum.steps = sum.nonlinear_iterations;
   if (flag < 0) {
     return finish(TerminationReason::solver_failure, flag,
-                  std::string(KINGetReturnFlagName(flag)) +
+                  detail::take_flag_name(KINGetReturnFlagName(flag)) +
                       (user.last_error.empty() ? "" : ": " + user.last_error));
   }
   user.expand(detail::data(u.get()));
   std::copy(user.y.begin(), user.y.end(), y_io.begin());
   std::fill(yp_io.begin(), yp_io.end(), 0.0);
-  return finish(TerminationReason::completed, flag, flag == KIN_SUCCESS ? "" : KINGetReturnFlagName(flag));
+  return finish(TerminationReason::completed, flag, flag == KIN_SUCCESS ? std::string() : detail::take_flag_name(KINGetReturnFlagName(flag)));
 }
 
 }  // namespace railquake

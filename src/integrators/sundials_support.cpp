@@ -1,6 +1,7 @@
 #include "sundials_support.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <stdexcept>
 
 #include <sundials/sundials_context.h>
@@ -21,6 +22,13 @@ NVectorPtr make_vector(std::span<const double> values, SUNContext ctx) {
   if (!v) throw std::runtime_error("N_VNew_Serial failed");
   std::copy(values.begin(), values.end(), N_VGetArrayPointer(v.get()));
   return v;
+}
+
+std::string take_flag_name(char* name) {
+  if (!name) return "unknown flag";
+  std::string s(name);
+  free(name);
+  return s;
 }
 
 void write_pattern(SUNMatrix A, const std::vector<Assembler::Index>& col_ptr,

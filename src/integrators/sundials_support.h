@@ -48,6 +48,10 @@ struct SolverDeleter {
 };
 using SolverPtr = std::unique_ptr<_generic_SUNLinearSolver, SolverDeleter>;
 
+// IDAGetReturnFlagName / KINGetReturnFlagName return a malloc'd string the caller owns:
+// copy it and free it.
+std::string take_flag_name(char* name);
+
 // Writes a CSC pattern into a SUNMatrix_Sparse (reallocating if the nnz differs). Needed
 // before every Jacobian fill inside IDA, whose linear solver layer zeroes the whole sparse
 // matrix, index arrays included (SUNMatZero), before calling the Jacobian function.

@@ -620,8 +620,8 @@ void ModelBuilder::read_integrator(const MapReader& top) {
   SourceLocation ida_at = integrator_section_;
   if (s.has("ida")) {
     const std::vector<std::string> keys = {"rtol", "atol", "max_order", "max_step",
-                                           "initial_step", "max_steps", "event_location",
-                                           "error_test", "linear_solver"};
+                                           "initial_step", "min_step", "max_steps",
+                                           "event_location", "error_test", "linear_solver"};
     const MapReader o = s.open("ida", "the ida section", keys);
     IdaOptions& ida = model_.ida;
     o.number_into("rtol", ida.rtol, Bound::positive);
@@ -629,6 +629,7 @@ void ModelBuilder::read_integrator(const MapReader& top) {
     o.integer_into("max_order", ida.max_order, 1, 5);
     o.number_into("max_step", ida.max_step, Bound::non_negative);
     o.number_into("initial_step", ida.initial_step, Bound::non_negative);
+    o.number_into("min_step", ida.min_step, Bound::non_negative);
     o.integer_into("max_steps", ida.max_steps, 1, kMaxCount * 100);
     o.boolean_into("event_location", ida.event_location);
     if (o.has("error_test")) {

@@ -32,6 +32,10 @@ struct IdaOptions {
   int max_order = 2;              // 1..5
   double max_step = 0.0;          // 0 = no limit
   double initial_step = 0.0;      // 0 = IDA's choice
+  // A floor on |h| (IDASetMinStep): a run that needs smaller steps fails with
+  // IDA_ERR_FAIL/IDA_CONV_FAIL instead of creeping (e.g. towards a limit a component
+  // keeps rejecting). 0 = none.
+  double min_step = 0.0;
   long max_steps = 1'000'000;     // over the whole run
   bool event_location = true;
   // Displacements only by default: velocities of high rail modes otherwise dominate the

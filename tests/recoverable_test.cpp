@@ -1,0 +1,100 @@
+// The three-way callback return: a component that reports a recoverable failure (here a
+// Hertz spring compressed past its physical limit) makes IDA retry with a shorter step and
+// Newmark halve its step; a limit the true solution itself violates ends the run with
+// solver_failure and a message, never a crash or a silently accepted state.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "railquake/contact/hertz_spring.h"
+#include "railquake/elements/point_mass.h"
+#include "railquake/integrators/ida.h"
+#include "railquake/integrators/newmark.h"
+#include "test_support.h"
+
+namespace railquake {
+namespace {
+
+constexpr double kG = 4.42e-8, kMass = 2000.0, kSpeed = 0.5;  // wheelset landing at 0.5 m/s
+
+// Maximum compression of an undamped Hertz impact (energy balance):
+// 1/2 m v^2 = (2/5) d^(5/2) / G^(3/2)  ->  d = (5/4 m v^2 G^(3/2))^(2/5)
+double max_compression() { return std::pow(1.25 * kMass * kSpeed * kSpeed * std::pow(kG, 1.5), 0.4); }
+
+System landing(double limit) {
+  System s;
+  const DofId w = s.add_dof("wheel", 1e-4, -kSpeed);  // 0.1 mm above the rail, falling
+  s.add<PointMass>(w, kMass);
+  s.add<HertzSpring>(EndPoint::at(w), EndPoint::fixed(), kG, 0.0, limit);
+  return s;
+}
+
+struct Peak final : Observer {
+  double min_q = 0.0;
+  bool on_output(double, std::span<const double> y, std::span<const double>) override {
+    min_q = std::min(min_q, y[0]);
+    return true;
+  }
+};
+
+TEST(Recoverable, IdaRetriesShorterStepsNearTheLimit) {
+  const double dmax = max_compression();  // 0.51 mm
+  System s = landing(1.02 * dmax);        // the limit is 2 % above the true peak
+  Assembler a(s);
+  testing::State st(a);
+  IdaOptions o;
+  o.t_end = 2e-3;
+  o.output_interval = 1e-6;
+  o.rtol = 1e-8;
+  o.atol = 1e-12;
+  o.max_order = 5;
+  o.error_test = ErrorTestScope::all;
+  o.initial_step = 1e-4;  // a first try far too long for the contact: must be cut
+  Peak peak;
+  const RunSummary sum = IdaIntegrator(o).run(a, st.y, st.yp, &peak);
+  ASSERT_TRUE(sum.ok()) << sum.report();
+  EXPECT_GT(sum.nonlinear_failures + sum.error_test_failures, 0) << sum.report();
+  // The closed form of the energy balance: rtol 1e-8 gives 1e-6 relative on the peak.
+  EXPECT_NEAR(-peak.min_q, dmax, 1e-6 * dmax);
+}
+
+TEST(Recoverable, NewmarkHalvesOnRecoverableFailure) {
+  const double dmax = max_compression();
+  System s = landing(1.02 * dmax);
+  Assembler a(s);
+  testing::State st(a);
+  NewmarkOptions o;
+  o.t_end = 8e-3;
+  o.step = 2e-3;  // the predictor q + h v compresses 0.9 mm, past the 0.52 mm limit: halve
+  o.max_halvings = 12;
+  o.force_tolerance = 1e-3;
+  const RunSummary sum = NewmarkIntegrator(o).run(a, st.y, st.yp);
+  ASSERT_TRUE(sum.ok()) << sum.report();
+  EXPECT_GT(sum.step_halvings, 0) << sum.report();
+}
+
+TEST(Recoverable, ALimitBelowThePhysicalPeakFailsCleanly) {
+  System s = landing(0.5 * max_compression());
+  Assembler a(s);
+  testing::State st(a);
+  IdaOptions o;
+  o.t_end = 2e-3;
+  o.min_step = 1e-9;  // else IDA creeps towards the limit with ever shorter steps
+  const RunSummary ida = IdaIntegrator(o).run(a, st.y, st.yp);
+  EXPECT_EQ(ida.reason, TerminationReason::solver_failure);
+  EXPECT_NE(ida.message.find("IDA_"), std::string::npos) << ida.message;
+
+  System s2 = landing(0.5 * max_compression());
+  Assembler a2(s2);
+  testing::State st2(a2);
+  NewmarkOptions n;
+  n.t_end = 2e-3;
+  n.step = 1e-5;
+  n.max_halvings = 4;
+  const RunSummary nm = NewmarkIntegrator(n).run(a2, st2.y, st2.yp);
+  EXPECT_EQ(nm.reason, TerminationReason::solver_failure);
+  EXPECT_NE(nm.message.find("recoverable"), std::string::npos) << nm.message;
+}
+
+}  // namespace
+}  // namespace railquake
