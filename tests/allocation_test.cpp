@@ -1,0 +1,84 @@
+// Assembly does no heap allocation per call (numerics.md: index maps precomputed, no search,
+// no allocation per step), in the manner of Drake's LimitMalloc: operator new is replaced
+// in this test executable and counts while a guard is active.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "railquake/elements/gap_spring.h"
+#include "railquake/elements/point_mass.h"
+#include "railquake/elements/spring_damper.h"
+#include "railquake/track/beam_line.h"
+#include "railquake/track/moving_load.h"
+#include "test_support.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+std::atomic<bool> g_counting{false};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace railquake {
+namespace {
+
+struct CountAllocations {
+  CountAllocations() { g_allocations = 0; g_counting = true; }
+  ~CountAllocations() { g_counting = false; }
+  long count() const { return g_allocations.load(); }
+};
+
+TEST(Allocation, ResidualJacobianRootsAndAcceptAllocateNothing) {
+  System s;
+  BeamLine beam(s, "rail", 0.0, 0.625, 32, BeamSection{6.4e6, 60.8, 0.0, 1e-5}, {{0, 32}, {}});
+  const DofId wheel = s.add_dof("wheel"), body = s.add_dof("body");
+  s.add<PointMass>(wheel, 1000.0, 9.81);
+  s.add<PointMass>(body, 8000.0, 9.81);
+  s.add<SpringDamper>(EndPoint::at(body), EndPoint::at(wheel), 1.2e6, 4e4);
+  s.add<GapSpring>(EndPoint::at(body), EndPoint::at(wheel), 0.01, 0.0, 1e8);
+  s.add<MovingSpring>(beam, MovingLoadPath{1.0, 10.0, 8}, wheel, 1.3e9, 1e4);
+  Assembler a(s);
+  testing::State st(a);
+  std::vector<double> F(st.y.size()), values(static_cast<std::size_t>(a.nnz())),
+      g(static_cast<std::size_t>(a.num_roots()));
+  a.residual(0.0, st.y, st.yp, F);  // warm-up
+  long count = 0;
+  {
+    CountAllocations guard;
+    for (int i = 0; i < 100; ++i) {
+      const double t = 1e-3 * i;  // 1 m of travel, inside the window of 8 elements
+      a.residual(t, st.y, st.yp, F);
+      a.jacobian(t, st.y, st.yp, 1e4, values);
+      a.roots(t, st.y, st.yp, g);
+      a.accept_step(t, st.y, st.yp);
+    }
+    count = guard.count();
+  }
+  EXPECT_EQ(count, 0);
+  EXPECT_EQ(a.pattern_rebuilds(), 0);
+}
+
+TEST(Allocation, TheCounterWorks) {
+  long count = 0;
+  {
+    CountAllocations guard;
+    auto* p = new std::vector<double>(10);
+    delete p;
+    count = guard.count();
+  }
+  EXPECT_EQ(count, 2);
+}
+
+}  // namespace
+}  // namespace railquake
