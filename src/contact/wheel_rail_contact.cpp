@@ -1,0 +1,195 @@
+#include "railquake/contact/wheel_rail_contact.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <ceres/jet.h>
+
+namespace railquake {
+namespace {
+
+using Jet = ceres::Jet<double, 8>;  // derivatives over local [q(4), v(4)]
+
+double value_of(double x) { return x; }
+double value_of(const Jet& x) { return x.a; }
+// f(x) given f and f' at value_of(x), carrying x's derivative part.
+double lift(double f, double, double) { return f; }
+Jet lift(double f, double df, const Jet& x) { return Jet(f, df * x.v); }
+
+template <class T>
+T constant(double c) { return T(c); }
+
+}  // namespace
+
+bool WheelRailParameters::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) { if (error) *error = m; return false; };
+  auto positive = [](double x) { return x > 0.0 && std::isfinite(x); };
+  if (!positive(nominal_radius)) return fail("nominal_radius must be > 0");
+  if (!positive(contact_half_distance)) return fail("contact_half_distance must be > 0");
+  if (!positive(hertz_G)) return fail("hertz_G must be > 0");
+  if (!positive(reference_load)) return fail("reference_load must be > 0");
+  if (!(f11 >= 0.0) || !(f22 >= 0.0) || !(f23 >= 0.0) || !std::isfinite(f11 + f22 + f23))
+    return fail("creep coefficients f11, f22, f23 must be >= 0");
+  if (!(friction >= 0.0) || !std::isfinite(friction)) return fail("friction must be >= 0");
+  if (!positive(creep_speed_floor)) return fail("creep_speed_floor must be > 0");
+  if (!(flange_clearance >= 0.0) || !std::isfinite(flange_clearance))
+    return fail("flange_clearance must be >= 0");
+  if (!(flange_angle > 0.0 && flange_angle < 1.5707963267948966))
+    return fail("flange_angle must be in (0, pi/2) rad");
+  if (!positive(flange_height)) return fail("flange_height must be > 0");
+  if (!positive(rail_lateral_stiffness)) return fail("rail_lateral_stiffness must be > 0");
+  if (!positive(max_compression)) return fail("max_compression must be > 0");
+  if (!geometry) return fail("geometry is missing");
+  return true;
+}
+
+double WheelRailState::derailment_quotient() const {
+  if (!in_contact || vertical_force <= 0.0) return 0.0;
+  return -lateral_force_outward / vertical_force;
+}
+
+WheelRailContact::WheelRailContact(WheelsetDofs w, int side, WheelPath path,
+                                   WheelRailParameters params,
+                                   std::shared_ptr<const RailInput> rails)
+    : Component({w.y, w.z, w.roll, w.yaw}, 0), side_(side), path_(path), p_(std::move(params)),
+      rails_(std::move(rails)) {
+  if (side != 1 && side != -1) throw std::invalid_argument("wheel side must be +1 (left) or -1 (right)");
+  if (w.y < 0 || w.z < 0 || w.roll < 0 || w.yaw < 0)
+    throw std::invalid_argument("a wheel/rail contact needs the wheelset's y, z, roll and yaw DOFs");
+  if (!(path.speed >= 0.0) || !std::isfinite(path.speed) || !std::isfinite(path.x0))
+    throw std::invalid_argument("wheel speed must be >= 0 and x0 finite");
+  if (path.heading != 1 && path.heading != -1) throw std::invalid_argument("heading must be +1 or -1");
+  if (!rails_) throw std::invalid_argument("a wheel/rail contact needs a rail input");
+  std::string why;
+  if (!p_.IsValid(&why)) throw std::invalid_argument("wheel/rail parameters: " + why);
+}
+
+RailPointMotion WheelRailContact::rail(double t) const {
+  const double x = path_.x0 + path_.heading * path_.speed * t;
+  // The vehicle's left rail is the line's left when running in +x, its right otherwise.
+  const RailSide line_side = (side_ * path_.heading) > 0 ? RailSide::left : RailSide::right;
+  RailPointMotion m = rails_->motion(line_side, x, t, path_.heading * path_.speed);
+  m.y *= path_.heading;  // into the vehicle frame (y to the vehicle's left)
+  m.vy *= path_.heading;
+  return m;
+}
+
+template <class T>
+EvalStatus WheelRailContact::evaluate(double t, const std::array<T, 4>& q,
+                                      const std::array<T, 4>& v, std::array<T, 4>& Q,
+                                      WheelRailState* out) const {
+  using std::cos;
+  using std::pow;
+  using std::sin;
+  using std::sqrt;
+  const double s = side_, b = p_.contact_half_distance, r0 = p_.nominal_radius;
+  const double V = path_.speed;
+  const RailPointMotion rm = rail(t);
+  const T& y = q[0];
+  const T& z = q[1];
+  const T& roll = q[2];
+  const T& yaw = q[3];
+
+  const T eta = s * (y - rm.y);
+  const ContactPoint g = p_.geometry->at(value_of(eta));
+  const T dr = lift(g.radius_change, g.radius_change_slope, eta);
+  const T a = lift(g.angle, g.angle_slope, eta);
+  const T d = rm.z - (z + s * b * roll) + dr;  // compression, Eq. 2-3
+  const T dn = d * cos(a);
+  if (value_of(dn) > p_.max_compression) return EvalStatus::recoverable;
+  const bool contact = value_of(dn) > 0.0;
+  const T N = contact ? T(pow(dn / p_.hertz_G, 1.5)) : constant<T>(0.0);
+
+  const T h = -d;
+  const T h_pos = value_of(h) > 0.0 ? h : constant<T>(0.0);
+  const T dy = eta - (p_.flange_clearance + h_pos / std::tan(p_.flange_angle));
+  const bool flange = value_of(dy) >= 0.0 && value_of(h) < p_.flange_height;
+  const T Qf = flange ? T(p_.rail_lateral_stiffness * dy) : constant<T>(0.0);
+
+  // Creep, with slip velocities (defined at V = 0 too).
+  const T wx = -V * dr / r0 - s * b * v[3];
+  const T wy = v[0] + r0 * v[2] - rm.vy - V * yaw;
+  const T wsp = v[3] - s * (V / r0) * sin(a);
+  const double Ve = std::max(V, p_.creep_speed_floor);
+  T Fx = constant<T>(0.0), Fy = constant<T>(0.0), u = constant<T>(0.0);
+  if (contact) {
+    const T scale = pow(N / p_.reference_load, 2.0 / 3.0);
+    const T Fx_lin = -p_.f11 * scale * wx / Ve;
+    const T Fy_lin = flange ? constant<T>(0.0) : T(-(p_.f22 * wy + p_.f23 * wsp) * scale / Ve);
+    const T F2 = Fx_lin * Fx_lin + Fy_lin * Fy_lin;
+    T eps = constant<T>(1.0);
+    if (value_of(F2) > 1e-24 && p_.friction > 0.0) {
+      u = sqrt(F2) / (p_.friction * N);
+      eps = value_of(u) <= 3.0 ? T(1.0 - u / 3.0 + u * u / 27.0) : T(1.0 / u);
+    } else if (p_.friction == 0.0) {
+      eps = constant<T>(0.0);
+    }
+    Fx = eps * Fx_lin;
+    Fy = eps * Fy_lin;
+  }
+  const T Fz = N * cos(a);
+  const T Fy_total = Fy - s * N * sin(a) - s * Qf;
+  Q[0] = Fy_total;
+  Q[1] = Fz;
+  Q[2] = s * b * Fz + r0 * Fy_total;
+  Q[3] = -s * b * Fx;
+  if (out) {
+    out->x = path_.x0 + path_.heading * V * t;
+    out->lateral_displacement = value_of(y) - rm.y;
+    out->eta = value_of(eta);
+    out->rise = value_of(h);
+    out->normal_force = value_of(N);
+    out->vertical_force = value_of(Fz);
+    out->lateral_force = value_of(Fy_total);
+    out->lateral_force_outward = s * value_of(Fy_total);
+    out->creep_longitudinal = value_of(Fx);
+    out->creep_lateral = value_of(Fy);
+    out->flange_force = value_of(Qf);
+    out->saturation = value_of(u);
+    out->in_contact = contact;
+    out->flange_contact = flange;
+  }
+  return EvalStatus::ok;
+}
+
+EvalStatus WheelRailContact::DoResidual(const LocalState& s, LocalVector r) const {
+  std::array<double, 4> q{s.q[0], s.q[1], s.q[2], s.q[3]}, v{s.v[0], s.v[1], s.v[2], s.v[3]}, Q{};
+  const EvalStatus st = evaluate(s.t, q, v, Q, nullptr);
+  if (st != EvalStatus::ok) return st;
+  for (int i = 0; i < 4; ++i) r[i] = -Q[i];  // F_v = ... - f_ext
+  return EvalStatus::ok;
+}
+
+EvalStatus WheelRailContact::DoJacobian(const LocalState& s, double, LocalMatrix J) const {
+  std::array<Jet, 4> q, v, Q;
+  for (int i = 0; i < 4; ++i) {
+    q[i] = Jet(s.q[i], i);
+    v[i] = Jet(s.v[i], 4 + i);
+  }
+  const EvalStatus st = evaluate(s.t, q, v, Q, nullptr);
+  if (st != EvalStatus::ok) return st;
+  for (int i = 0; i < 4; ++i)
+    for (int k = 0; k < 8; ++k) J(i, k) = -Q[i].v[k];
+  return EvalStatus::ok;
+}
+
+WheelRailState WheelRailContact::state(const LocalState& s) const {
+  std::array<double, 4> q{s.q[0], s.q[1], s.q[2], s.q[3]}, v{s.v[0], s.v[1], s.v[2], s.v[3]}, Q{};
+  WheelRailState out;
+  evaluate(s.t, q, v, Q, &out);
+  return out;
+}
+
+void WheelRailContact::roots(const LocalState& s, std::span<double> g) const {
+  const RailPointMotion rm = rail(s.t);
+  const double sd = side_, b = p_.contact_half_distance;
+  const double eta = sd * (s.q[0] - rm.y);
+  const ContactPoint cp = p_.geometry->at(eta);
+  const double d = rm.z - (s.q[1] + sd * b * s.q[2]) + cp.radius_change;
+  const double h = -d;
+  g[0] = d * std::cos(cp.angle);
+  g[1] = eta - (p_.flange_clearance + std::max(h, 0.0) / std::tan(p_.flange_angle));
+  g[2] = p_.flange_height - h;
+}
+
+}  // namespace railquake

@@ -1,0 +1,171 @@
+// Wheel/rail contact of one wheel: Jacobian (automatic differentiation) against finite
+// differences in each regime, and the contact law against its closed forms: Hertz static
+// deflection, linear creep at small creepage (F = f22 xi), saturation at mu N, flange
+// force k_p dy, and the rail input's convective irregularity rate.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "railquake/contact/wheel_rail_contact.h"
+#include "railquake/system/jacobian_check.h"
+
+namespace railquake {
+namespace {
+
+const WheelRailParameters kParams{};
+constexpr double kV = 75.0;
+const double kStatic = kParams.hertz_G * std::pow(56.4e3, 2.0 / 3.0);  // static compression
+
+std::shared_ptr<const RailInput> still_rails() { return std::make_shared<PrescribedRails>(PrescribedRailsSpec{}); }
+
+WheelRailContact make(int side, double speed = kV, std::shared_ptr<const RailInput> rails = still_rails()) {
+  return WheelRailContact(WheelsetDofs{0, 1, 2, 3}, side, WheelPath{0.0, speed, 1}, kParams,
+                          std::move(rails));
+}
+
+// Local state [q(4), v(4)] for a given lateral, vertical position etc.
+Eigen::VectorXd state(double y, double z, double roll, double yaw, double vy = 0.0,
+                      double vz = 0.0, double vroll = 0.0, double vyaw = 0.0) {
+  Eigen::VectorXd x(8);
+  x << y, z, roll, yaw, vy, vz, vroll, vyaw;
+  return x;
+}
+
+WheelRailState evaluate(const WheelRailContact& c, const Eigen::VectorXd& x, double t = 0.0) {
+  LocalState s;
+  s.t = t;
+  s.q = std::span<const double>(x.data(), 4);
+  s.v = std::span<const double>(x.data() + 4, 4);
+  return c.state(s);
+}
+
+void expect_jacobian(const WheelRailContact& c, const Eigen::VectorXd& x, const char* regime) {
+  const Eigen::VectorXd xp = Eigen::VectorXd::Zero(8);
+  JacobianCheckOptions o;
+  o.tolerance = 1e-6;  // AD vs central differences with h ~ 1e-8: O(h^2 f''') and round-off
+  const auto r = check_component_jacobian(c, 0.0, x, xp, 100.0, o);
+  EXPECT_TRUE(r.ok) << regime << ": " << r.report();
+}
+
+TEST(WheelRail, JacobianInEveryRegime) {
+  for (int side : {1, -1}) {
+    const WheelRailContact c = make(side);
+    // tread contact, small creep (unsaturated)
+    const auto tread = state(0.001, -kStatic, 1e-4, 1e-4, 0.01, 0.0, 0.002, 0.001);
+    EXPECT_FALSE(evaluate(c, tread).flange_contact);
+    EXPECT_LT(evaluate(c, tread).saturation, 3.0);
+    expect_jacobian(c, tread, "tread");
+    // saturated creep (large lateral slip)
+    const auto sat = state(0.001, -kStatic, 0.0, 0.0, 2.0);
+    EXPECT_GT(evaluate(c, sat).saturation, 3.0);
+    expect_jacobian(c, sat, "saturated");
+    // flange contact: 8 mm towards this wheel's flange
+    const auto fl = state(side * 0.008, -kStatic, 0.0, 0.0, 0.01);
+    EXPECT_TRUE(evaluate(c, fl).flange_contact);
+    expect_jacobian(c, fl, "flange");
+    // lifted (wheel raised 2 mm): no force at all
+    const auto up = state(0.0, 0.002, 0.0, 0.0, 0.1);
+    EXPECT_FALSE(evaluate(c, up).in_contact);
+    expect_jacobian(c, up, "lifted");
+  }
+  // standstill (V = 0): regularised friction
+  const WheelRailContact still = make(1, 0.0);
+  expect_jacobian(still, state(0.001, -kStatic, 0.0, 0.0, 0.003), "standstill");
+}
+
+TEST(WheelRail, HertzForceAtTheStaticDeflection) {
+  // d = G P^(2/3) (paper Eq. 3, G = 4.42e-8): at that compression, on the tread centre,
+  // the normal force is the static wheel load 56.4 kN (angle atan(1/40): vertical part
+  // N cos a). Exact up to round-off: 1e-9 relative.
+  const WheelRailState s = evaluate(make(1), state(0.0, -kStatic, 0.0, 0.0));
+  const double a = std::atan(1.0 / 40.0);
+  const double expected = std::pow(kStatic * std::cos(a) / kParams.hertz_G, 1.5);
+  EXPECT_NEAR(s.normal_force, expected, 1e-9 * expected);
+  EXPECT_NEAR(s.normal_force, 56.4e3, 0.01 * 56.4e3);  // cos a = 0.9997: within 1 %
+  EXPECT_NEAR(s.rise, -kStatic, 1e-15);
+}
+
+TEST(WheelRail, LinearCreepAtSmallCreepage) {
+  // Lateral creepage xi_y = 1e-5 from a lateral velocity 7.5e-4 m/s at V = 75 m/s, wheel on
+  // the tread centre at static load: F_y = -f22 xi_y (1 - u/3 + ...) with u = f22 xi/(mu N)
+  // = 5.3e-3, so the linear law holds to u/3 = 0.18 %: bound 3e-3. The conicity's spin
+  // creepage (V/r0) sin a would add 1.1 kN and move u to 0.07 (the saturation curve then
+  // lowers the slope by 4 %), so f23 = 0 here; the difference of two slips removes any
+  // constant part.
+  WheelRailParameters p = kParams;
+  p.f23 = 0.0;
+  const WheelRailContact c(WheelsetDofs{0, 1, 2, 3}, 1, WheelPath{0.0, kV, 1}, p, still_rails());
+  const double xi = 1e-5;
+  const WheelRailState s1 = evaluate(c, state(0.0, -kStatic, 0, 0, xi * kV));
+  const WheelRailState s0 = evaluate(c, state(0.0, -kStatic, 0, 0, 0.0));
+  const double N_scale = std::pow(s0.normal_force / kParams.reference_load, 2.0 / 3.0);
+  EXPECT_NEAR(s1.creep_lateral - s0.creep_lateral, -kParams.f22 * N_scale * xi,
+              3e-3 * kParams.f22 * N_scale * xi);
+}
+
+TEST(WheelRail, CreepSaturatesAtMuN) {
+  // Large slip: |F| = mu N exactly beyond u = 3 (Shen-Hedrick-Elkins).
+  const WheelRailState s = evaluate(make(1), state(0.0, -kStatic, 0, 0, 5.0));
+  EXPECT_NEAR(std::hypot(s.creep_lateral, s.creep_longitudinal), kParams.friction * s.normal_force,
+              1e-9 * s.normal_force);
+}
+
+TEST(WheelRail, FlangeForceIsKpTimesDy) {
+  // 9 mm towards the flange with 6 mm clearance, wheel on the tread: dy = 3 mm minus the
+  // (negative) rise term, which is zero since h < 0 in contact: Q_f = k_p * 3 mm.
+  for (int side : {1, -1}) {
+    const WheelRailState s = evaluate(make(side), state(side * 0.009, -kStatic, 0, 0));
+    ASSERT_TRUE(s.flange_contact);
+    const double dy = 0.009 - kParams.flange_clearance;
+    EXPECT_NEAR(s.flange_force, kParams.rail_lateral_stiffness * dy, 1e-6);
+    // The flange pushes the wheel back towards the track centre.
+    EXPECT_LT(side * s.lateral_force, 0.0);
+  }
+}
+
+TEST(WheelRail, FlangeGapGrowsWithRise) {
+  // Axle lifted 10 mm at 11 mm lateral: the rise is h = 10 mm - gamma * 11 mm (the cone's
+  // radius grows towards the flange) = 9.725 mm, so u = 6 mm + h / tan 65 deg = 10.53 mm and
+  // the flange touches with dy = 0.47 mm; at 10 mm lateral it is clear.
+  const WheelRailContact c = make(1);
+  EXPECT_FALSE(evaluate(c, state(0.010, 0.010, 0, 0)).flange_contact);
+  const WheelRailState s = evaluate(c, state(0.011, 0.010, 0, 0));
+  ASSERT_TRUE(s.flange_contact);
+  const double h = 0.010 - 0.011 / 40.0;
+  EXPECT_NEAR(s.rise, h, 1e-15);
+  EXPECT_NEAR(s.flange_force, kParams.rail_lateral_stiffness * (0.011 - 0.006 - h / std::tan(kParams.flange_angle)), 1e-6);
+}
+
+TEST(WheelRail, IrregularityEntersWithItsConvectiveRate) {
+  // Alignment e_y = a sin(2 pi x / L): seen by a wheel at speed V, the rail's lateral velocity
+  // is V e_y'(x); it enters the lateral slip w_y = y' - y_R' - V yaw.
+  PrescribedRailsSpec spec;
+  spec.alignment_left = make_sine_irregularity(0.004, 25.0);
+  spec.alignment_right = spec.alignment_left;
+  auto rails = std::make_shared<PrescribedRails>(spec);
+  const RailPointMotion m = rails->motion(RailSide::left, 0.0, 0.0, kV);
+  EXPECT_NEAR(m.vy, kV * 0.004 * 2.0 * std::numbers::pi / 25.0, 1e-12);
+  // A wheelset following the rail exactly (y = e_y, y' = V e_y') has no lateral slip: the
+  // creep force equals that of a wheelset at rest on still, straight rails.
+  const WheelRailContact moving = make(1, kV, rails);
+  const WheelRailContact straight = make(1);
+  const WheelRailState a = evaluate(moving, state(0.0, -kStatic, 0, 0, m.vy));
+  const WheelRailState b = evaluate(straight, state(0.0, -kStatic, 0, 0, 0.0));
+  EXPECT_NEAR(a.creep_lateral, b.creep_lateral, 1e-9);
+}
+
+TEST(WheelRail, RejectsBadParameters) {
+  WheelRailParameters p;
+  p.flange_angle = 2.0;
+  std::string why;
+  EXPECT_FALSE(p.IsValid(&why));
+  EXPECT_EQ(why, "flange_angle must be in (0, pi/2) rad");
+  EXPECT_THROW(WheelRailContact(WheelsetDofs{0, 1, 2, 3}, 1, WheelPath{0, 10, 1}, p, still_rails()),
+               std::invalid_argument);
+  EXPECT_THROW(WheelRailContact(WheelsetDofs{0, 1, 2, -1}, 1, WheelPath{0, 10, 1}, kParams, still_rails()),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace railquake
