@@ -13,6 +13,7 @@ Assembler::Assembler(System& system) : system_(system) {
   int z = 0, roots = 0;
   for (std::size_t c = 0; c < comps.size(); ++c) {
     slots_[c].component = comps[c].get();
+    slot_of_.emplace(comps[c].get(), static_cast<int>(c));
     z_offset_[c] = z;
     z += comps[c]->num_internal();
     slots_[c].root_offset = roots;
@@ -121,6 +122,14 @@ LocalState Assembler::gather(Slot& s, double t, std::span<const double> y,
   st.vp = ypa.subspan(nd, nd);
   st.zp = ypa.subspan(2 * nd, nz);
   return st;
+}
+
+LocalState Assembler::local_state(const Component& c, double t, std::span<const double> y,
+                                  std::span<const double> yp) {
+  auto it = slot_of_.find(&c);
+  if (it == slot_of_.end()) throw std::invalid_argument("component is not part of this system");
+  update_coupling();
+  return gather(slots_[it->second], t, y, yp);
 }
 
 void Assembler::initial_state(std::span<double> y, std::span<double> yp) const {

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -66,6 +67,11 @@ class Assembler {
   // Rebuilds the maps of components whose coupling changed; true when the pattern changed.
   bool update_coupling();
 
+  // The local state of one of the system's components at (t, y, y'), for observers and
+  // outputs (valid until the next call on this assembler; not for use inside a residual).
+  LocalState local_state(const Component& c, double t, std::span<const double> y,
+                         std::span<const double> yp);
+
   std::int64_t residual_evaluations() const { return residual_evaluations_; }
   std::int64_t jacobian_evaluations() const { return jacobian_evaluations_; }
   std::int64_t pattern_rebuilds() const { return pattern_rebuilds_; }
@@ -93,6 +99,7 @@ class Assembler {
   int num_roots_ = 0;
   std::vector<int> z_offset_;
   std::vector<Slot> slots_;
+  std::unordered_map<const Component*, int> slot_of_;
   std::vector<Index> col_ptr_, row_index_;
   std::vector<Index> fq_pos_q_, fq_pos_v_;  // positions of the F_q entries (cj and -1)
   std::uint64_t pattern_generation_ = 0;

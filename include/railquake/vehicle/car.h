@@ -1,0 +1,109 @@
+// A railway car as data (model.md section 1): seven rigid bodies (car body and two truck
+// frames with y, z, roll, pitch, yaw; four wheelsets with y, z, roll, yaw: 31 DOFs), the
+// primary and secondary suspension as Connectors between attachment points, and one
+// WheelRailContact per wheel (8). A train is N such cars joined by couplers and inter-car
+// yaw dampers.
+//
+// Vehicle frame: x in the running direction, y to the left, z up, origin at rail level under
+// the car's centre. Positions of the bodies: trucks at x = +-L, wheelsets at +-L +- a; CG
+// heights Hb (body), HT (truck), r0 (axle). Defaults: the Shinkansen-type intermediate car
+// of shared/design/parameters.md; [P] paper, [S] public source, [D] derived, [E] estimate.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "railquake/contact/wheel_rail_contact.h"
+#include "railquake/system/assembler.h"
+#include "railquake/system/system.h"
+#include "railquake/track/rail_input.h"
+#include "railquake/vehicle/body.h"
+#include "railquake/vehicle/connector.h"
+#include "railquake/vehicle/rigid_body.h"
+
+namespace railquake {
+
+struct VehicleParameters {
+  // Masses [kg] and inertias [kg m^2]
+  double body_mass = 32.0e3;                                  // [P]
+  double body_roll_inertia = 7.0e4, body_pitch_inertia = 1.5e6, body_yaw_inertia = 1.5e6;  // [E]
+  double truck_mass = 3.0e3;                                  // [P]
+  double truck_roll_inertia = 2260, truck_pitch_inertia = 2710, truck_yaw_inertia = 3160;  // [S]
+  double wheelset_mass = 2.0e3;                               // [P]
+  double wheelset_roll_inertia = 1045, wheelset_yaw_inertia = 1045;  // [D]
+  double wheelset_spin_inertia = 133;                         // [D]
+  // Geometry [m]
+  double car_length = 25.0;                                   // [P]
+  double truck_half_distance = 8.75;                          // L [S]
+  double half_wheelbase = 1.25;                               // a [S]
+  double primary_half_span = 1.00;                            // b1 [S]
+  double air_spring_half_span = 1.23;                         // b2 [S]
+  double yaw_damper_half_span = 1.35;                         // b0 [S]
+  double body_cg_height = 1.52;                               // Hb [S]
+  double truck_cg_height = 0.51;                              // HT [S]
+  double air_spring_height = 0.90;                            // [S]
+  double lateral_damper_height = 0.80;                        // [E]
+  double stopper_height = 0.80;                               // [E]
+  double yaw_damper_height = 0.70;                            // [E]
+  // Secondary suspension, per air spring (half side of one truck)
+  double air_spring_vertical = 2.0e5, air_spring_lateral = 2.0e5, air_spring_longitudinal = 2.0e5;  // [P] N/m
+  double air_spring_vertical_damping = 2.5e4;                 // [P] N s/m
+  double lateral_damping = 2.0e4;                             // [P] one per truck, N s/m
+  // Yaw damper (one per side per truck): bilinear force-velocity in series with a spring
+  double yaw_damping_low = 2.45e6, yaw_damping_knee = 0.004, yaw_damping_high = 5.0e4;  // [S]
+  double yaw_damper_series_stiffness = 8.8e6;                 // [S] N/m
+  // Body-truck lateral stopper (one per truck): free gap, then a force table [P] gap, [S] table
+  double stopper_gap = 0.020;
+  std::vector<double> stopper_displacement{0.026, 0.032, 0.038, 0.044, 0.048};
+  std::vector<double> stopper_force{2.0e3, 5.0e3, 11.0e3, 25.5e3, 49.0e3};
+  // Primary suspension, per axle box (half side of one wheelset)
+  double axle_spring_vertical = 1.2e6;                        // [P] N/m
+  double axle_damping_vertical = 4.0e4;                       // [P] N s/m
+  double axle_box_longitudinal = 14.7e6, axle_box_lateral = 6.5e6;  // [S] N/m
+  // Couplers between cars, at the car ends [E]
+  double coupler_height = 1.0;
+  double coupler_lateral = 5.0e5, coupler_vertical = 5.0e5;   // N/m
+  double intercar_yaw_damping = 2.0e5, intercar_damper_half_span = 1.2;  // N s/m, m
+  // Wheel/rail contact (r0 and b there)
+  WheelRailParameters contact;
+
+  double total_mass() const { return body_mass + 2 * truck_mass + 4 * wheelset_mass; }
+  // Static wheel load on level track: total weight / 8 (56.4 kN for the default car).
+  double static_wheel_load(double g = kStandardGravity) const { return total_mass() * g / 8.0; }
+  bool IsValid(std::string* error) const;
+};
+
+struct TrainSpec {
+  int cars = 1;               // 1..16
+  double speed = 0.0;         // [m/s], >= 0
+  int heading = 1;            // +1: runs in +x; -1: reverse
+  double x_front = 0.0;       // line position of the first car's centre at t = 0
+  bool IsValid(std::string* error) const;
+};
+
+// What was built, for outputs, criteria and initial guesses.
+struct CarHandles {
+  BodyDofs body;
+  std::array<BodyDofs, 2> trucks;
+  std::array<BodyDofs, 4> wheelsets;               // front to rear
+  std::array<const WheelRailContact*, 8> wheels{};  // ws0 left, ws0 right, ws1 left, ...
+  std::string name;
+};
+
+struct TrainHandles {
+  std::vector<CarHandles> cars;
+};
+
+// Adds the train to the system (bodies, suspension, contacts on `rails`, couplers).
+// std::invalid_argument on invalid parameters.
+TrainHandles build_train(System& system, const VehicleParameters& vehicle, const TrainSpec& train,
+                         std::shared_ptr<const RailInput> rails);
+
+// A starting guess for the static solve (KINSOL from zero fails: the Hertz springs have
+// no stiffness at zero compression): each wheel at its static Hertz compression, the
+// suspension deflected by the static load path. Writes displacements into y.
+void static_initial_guess(const Assembler& assembler, const VehicleParameters& vehicle,
+                          const TrainHandles& train, std::span<double> y);
+
+}  // namespace railquake

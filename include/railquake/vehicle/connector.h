@@ -1,0 +1,71 @@
+// A suspension connector (model.md section 1): one element class for every spring, damper,
+// Maxwell damper and stopper of the car, acting between attachment point a (on one body)
+// and point b (on another body, or the ground with optional prescribed motion) along a
+// fixed unit direction e.
+//
+// Kinematics (vehicle/body.h): the elongation along e is linear in the DOFs of both bodies,
+//   d  = (u_a - u_b) . e = sum_k G_k q_k + e . (u_ground,a(t) - u_ground,b(t)),
+//   d' = sum_k G_k v_k   + e . (v_ground,a(t) - v_ground,b(t)),
+// with G = kinematic_row(a, e) - kinematic_row(b, e) merged over the DOFs of both bodies.
+// Loads: the law's tension f(d, d', z) acts as +f e on b and -f e on a. Its virtual work
+// f e . (du_b - du_a) = -f dd = -f sum G_k dq_k gives the generalised force -f G_k on DOF
+// k, so the residual rows are (F_v = M v' + f_int - f_ext)
+//   F_v,k += G_k f,       F_z = the law's rate laws,
+// and the Jacobian, by the chain rule on d and d',
+//   dF_v,k/dq_j = G_k f_d G_j,  dF_v,k/dv_j = G_k f_d' G_j,  dF_v,k/dz = G_k f_z,
+//   dF_z/dq_j = F_z,d G_j,      dF_z/dv_j = F_z,d' G_j,       dF_z/dz (+ cj dF_z/dz').
+// The linearisation in the rotations is the connector's only approximation (small
+// rotations: e stays fixed in space, the attachment points move by theta x r).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "railquake/system/component.h"
+#include "railquake/vehicle/body.h"
+#include "railquake/vehicle/connector_law.h"
+
+namespace railquake {
+
+class Connector final : public Component {
+ public:
+  // direction: unit vector (|e| within 1e-6 of 1, then normalised exactly: six typed
+  // significant digits of a direction cosine leave |e| - 1 of order 1e-6 and no less).
+  // std::invalid_argument on a null law, a law with too many internal variables, a
+  // direction that is not unit or not finite, a non-finite offset, prescribed motion on a
+  // point that lies on a body, or when the connector moves no DOF (both ends on the ground,
+  // or e has zero coefficient on every DOF of both bodies).
+  Connector(BodyPoint a, BodyPoint b, const Eigen::Vector3d& direction,
+            std::shared_ptr<const ConnectorLaw> law);
+  std::string_view type_name() const override { return "connector"; }
+
+  const ConnectorLaw& law() const { return *law_; }
+  const BodyPoint& point_a() const { return a_; }
+  const BodyPoint& point_b() const { return b_; }
+  const Eigen::Vector3d& direction() const { return e_; }
+  // G_k per local DOF. dofs(): those of a's kinematic row, then b's not already listed,
+  // each in BodyAxis order, without DOFs whose merged coefficient is exactly zero.
+  const std::vector<double>& coefficients() const { return coefficient_; }
+
+  double relative_displacement(const LocalState& s) const;  // d
+  double relative_rate(const LocalState& s) const;          // d'
+  double force(const LocalState& s) const;                  // tension f on b along e
+
+  bool internal_is_differential(int k) const override { return law_->internal_is_differential(k); }
+  double internal_initial_value(int k) const override { return law_->internal_initial_value(k); }
+  int num_roots() const override { return law_->num_roots(); }
+  void roots(const LocalState& s, std::span<double> g) const override;
+
+ protected:
+  EvalStatus DoResidual(const LocalState& s, LocalVector r) const override;
+  EvalStatus DoJacobian(const LocalState& s, double cj, LocalMatrix J) const override;
+
+ private:
+  ConnectorMotion motion(const LocalState& s) const;
+  BodyPoint a_, b_;
+  Eigen::Vector3d e_;
+  std::shared_ptr<const ConnectorLaw> law_;
+  std::vector<double> coefficient_;
+};
+
+}  // namespace railquake
