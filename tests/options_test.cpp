@@ -2,6 +2,9 @@
 // with invalid options ends with TerminationReason::invalid_options, nothing computed.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "railquake/elements/point_mass.h"
 #include "railquake/elements/spring_damper.h"
 #include "railquake/integrators/ida.h"
@@ -64,6 +67,26 @@ TEST(Options, InvalidOptionsEndTheRunBeforeAnyWork) {
   EXPECT_EQ(sum.steps, 0);
   EXPECT_EQ(sum.residual_evaluations, 0);
   EXPECT_EQ(st.y[a.q_index(x)], 0.1);
+}
+
+}  // namespace
+}  // namespace railquake
+
+namespace railquake {
+namespace {
+
+TEST(TimeFunction, RampedHarmonicRateIsTheDerivative) {
+  // Central differences of value() against rate() at points in the ramps and the hold:
+  // h = 1e-6 s gives truncation ~ h^2 f''' ~ 1e-9 of the amplitude.
+  const auto f = make_ramped_harmonic(0.05, 1.5, 8.0, 2.0);
+  for (double t : {0.1, 0.7, 1.4, 2.0, 3.3, 4.6, 5.2}) {
+    const double h = 1e-6;
+    EXPECT_NEAR(f->rate(t), (f->value(t + h) - f->value(t - h)) / (2 * h), 1e-7) << t;
+  }
+  EXPECT_EQ(f->value(-1.0), 0.0);
+  EXPECT_EQ(f->value(6.0), 0.0);                        // after 8 cycles of 1.5 Hz = 5.33 s
+  EXPECT_NEAR(f->value(2.5), 0.05 * std::sin(2 * std::numbers::pi * 1.5 * 2.5), 1e-15);  // hold
+  EXPECT_THROW(make_ramped_harmonic(0.05, 1.5, 4.0, 2.0), std::invalid_argument);
 }
 
 }  // namespace

@@ -179,9 +179,9 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
     IDAGetConsistentIC(m, y.get(), yp.get());
   }
   if (options_.error_test == ErrorTestScope::displacements_only) {
-    // Only q in the local error test: v and z count as "algebraic" for the test alone.
-    std::vector<double> mask(n, 0.0);
-    for (DofId d = 0; d < a.num_dofs(); ++d) mask[a.q_index(d)] = 1.0;
+    // q and differential z in the local error test: v counts as "algebraic" for the test.
+    std::vector<double> mask = id_values;
+    for (DofId d = 0; d < a.num_dofs(); ++d) mask[a.v_index(d)] = 0.0;
     auto idq = detail::make_vector(mask, ctx);
     IDASetId(m, idq.get());
     IDASetSuppressAlg(m, SUNTRUE);

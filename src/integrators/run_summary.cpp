@@ -44,8 +44,7 @@ std::string RunSummary::report() const {
   return s.str();
 }
 
-namespace {
-std::string escape(const std::string& in) {
+std::string json_escape(const std::string& in) {
   std::string out;
   for (char c : in) {
     if (c == '"' || c == '\\') { out += '\\'; out += c; }
@@ -57,13 +56,12 @@ std::string escape(const std::string& in) {
   }
   return out;
 }
-}  // namespace
 
 std::string RunSummary::to_json() const {
   std::ostringstream s;
   s.precision(17);
-  s << "{\"integrator\":\"" << escape(integrator) << "\",\"termination\":\"" << to_string(reason)
-    << "\",\"solver_flag\":" << solver_flag << ",\"message\":\"" << escape(message)
+  s << "{\"integrator\":\"" << json_escape(integrator) << "\",\"termination\":\"" << to_string(reason)
+    << "\",\"solver_flag\":" << solver_flag << ",\"message\":\"" << json_escape(message)
     << "\",\"t_start\":" << t_start << ",\"t_final\":" << t_final << ",\"steps\":" << steps
     << ",\"residual_evaluations\":" << residual_evaluations
     << ",\"jacobian_evaluations\":" << jacobian_evaluations

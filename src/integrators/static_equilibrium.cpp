@@ -23,6 +23,8 @@ bool StaticOptions::IsValid(std::string* error) const {
   if (!(step_tolerance > 0.0) || !std::isfinite(step_tolerance))
     return fail("step_tolerance (" + std::to_string(step_tolerance) + ") must be > 0");
   if (max_iterations < 1) return fail("max_iterations (" + std::to_string(max_iterations) + ") must be >= 1");
+  if (!(jacobian_shift >= 0.0) || !std::isfinite(jacobian_shift))
+    return fail("jacobian_shift (" + std::to_string(jacobian_shift) + ") must be >= 0");
   return true;
 }
 
@@ -35,6 +37,7 @@ struct KinUserData {
   SUNLinearSolver solver = nullptr;
   std::uint64_t factor_generation = 0;
   double t = 0.0;
+  double shift = 0.0;
   std::vector<double> y, yp, F, full, reduced;
   std::string last_error;
 
@@ -62,7 +65,7 @@ int jacobian_fn(N_Vector u, N_Vector, SUNMatrix J, void* user, N_Vector, N_Vecto
   d->expand(detail::data(u));
   const EvalStatus st = d->a->jacobian(d->t, d->y, d->yp, 0.0, d->full);
   d->reduced.resize(d->red->row_index().size());
-  d->red->reduce(d->full, 0.0, 1.0, d->reduced);
+  d->red->reduce(d->full, 0.0, 1.0, d->reduced, d->shift);
   const auto& cp = d->red->col_ptr();
   const auto& ri = d->red->row_index();
   if (d->kind == LinearSolverKind::klu) {
@@ -119,6 +122,7 @@ RunSummary solve_static_equilibrium(Assembler& a, const StaticOptions& o, std::s
   user.red = &red;
   user.kind = o.linear_solver;
   user.t = o.time;
+  user.shift = o.jacobian_shift;
   user.y.assign(n, 0.0);
   user.yp.assign(n, 0.0);
   user.F.assign(n, 0.0);

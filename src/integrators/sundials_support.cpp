@@ -94,6 +94,7 @@ void ReducedJacobian::rebuild(const Assembler& a) {
   const Index n = a.size();
   const int nd = a.num_dofs();
   m_ = n - nd;
+  nd_ = nd;
   row_map_.assign(n, -1);
   std::vector<Index> col_map(n, -1);
   std::vector<char> col_is_v(n, 0);
@@ -116,6 +117,7 @@ void ReducedJacobian::rebuild(const Assembler& a) {
   for (Index j = 0; j < n; ++j)
     for (Index k = cp[j]; k < cp[j + 1]; ++k)
       if (row_map_[ri[k]] >= 0 && col_map[j] >= 0) entries.emplace_back(col_map[j], row_map_[ri[k]]);
+  for (Index k = 0; k < m_; ++k) entries.emplace_back(k, k);  // the diagonal, always (shifts)
   std::sort(entries.begin(), entries.end());
   entries.erase(std::unique(entries.begin(), entries.end()), entries.end());
   col_ptr_.assign(m_ + 1, 0);
@@ -135,12 +137,19 @@ void ReducedJacobian::rebuild(const Assembler& a) {
       target_[k] = static_cast<Index>(std::lower_bound(first, last, r) - row_index_.begin());
       is_v_column_[k] = col_is_v[j];
     }
+  diagonal_.resize(m_);
+  for (Index j = 0; j < m_; ++j) {
+    auto first = row_index_.begin() + col_ptr_[j], last = row_index_.begin() + col_ptr_[j + 1];
+    diagonal_[j] = static_cast<Index>(std::lower_bound(first, last, j) - row_index_.begin());
+  }
   generation_ = a.pattern_generation();
 }
 
 void ReducedJacobian::reduce(std::span<const double> full, double s, double weight,
-                             std::span<double> out) const {
+                             std::span<double> out, double shift) const {
   std::fill(out.begin(), out.end(), 0.0);
+  if (shift != 0.0)
+    for (Assembler::Index k = 0; k < nd_; ++k) out[diagonal_[k]] = shift;
   for (std::size_t k = 0; k < target_.size(); ++k) {
     if (target_[k] < 0) continue;
     out[target_[k]] += weight * (is_v_column_[k] ? s * full[k] : full[k]);

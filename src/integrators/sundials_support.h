@@ -97,8 +97,10 @@ class ReducedJacobian {
   Assembler::Index size() const { return m_; }
   const std::vector<Assembler::Index>& col_ptr() const { return col_ptr_; }
   const std::vector<Assembler::Index>& row_index() const { return row_index_; }
-  // Reduced values from full Jacobian values.
-  void reduce(std::span<const double> full, double s, double weight, std::span<double> out) const;
+  // Reduced values from full Jacobian values; `shift` is added on the diagonal of the q
+  // columns (a regularisation of the linear solve only, see StaticOptions::jacobian_shift).
+  void reduce(std::span<const double> full, double s, double weight, std::span<double> out,
+              double shift = 0.0) const;
   // Reduced index of a full row (F_v or F_z), or -1 for an F_q row.
   Assembler::Index reduced_row(Assembler::Index full_row) const { return row_map_[full_row]; }
   // Full index of the reduced unknown k (q or z entry of y).
@@ -111,6 +113,8 @@ class ReducedJacobian {
   std::vector<Assembler::Index> row_map_, unknown_map_;
   std::vector<Assembler::Index> target_;  // per full nonzero: reduced position or -1
   std::vector<char> is_v_column_;         // per full nonzero
+  std::vector<Assembler::Index> diagonal_;  // position of (k, k) in the reduced pattern
+  Assembler::Index nd_ = 0;
 };
 
 }  // namespace railquake::detail

@@ -40,6 +40,39 @@ class Harmonic final : public TimeFunction {
   double a_, w_, phase_, start_;
 };
 
+class RampedHarmonic final : public TimeFunction {
+ public:
+  RampedHarmonic(double a, double f, double cycles, double ramp)
+      : a_(a), w_(2.0 * std::numbers::pi * f), T_(cycles / f), Tr_(ramp / f) {}
+  double value(double t) const override {
+    if (t <= 0.0 || t >= T_) return 0.0;
+    return a_ * envelope(t) * std::sin(w_ * t);
+  }
+  double rate(double t) const override {
+    if (t <= 0.0 || t >= T_) return 0.0;
+    return a_ * (envelope_rate(t) * std::sin(w_ * t) + envelope(t) * w_ * std::cos(w_ * t));
+  }
+  std::string describe() const override {
+    std::ostringstream s;
+    s << "ramped harmonic amplitude " << a_ << " omega " << w_ << " duration " << T_;
+    return s.str();
+  }
+
+ private:
+  double envelope(double t) const {
+    if (Tr_ > 0.0 && t < Tr_) return 0.5 * (1.0 - std::cos(std::numbers::pi * t / Tr_));
+    if (Tr_ > 0.0 && t > T_ - Tr_) return 0.5 * (1.0 - std::cos(std::numbers::pi * (T_ - t) / Tr_));
+    return 1.0;
+  }
+  double envelope_rate(double t) const {
+    const double k = std::numbers::pi / Tr_;
+    if (Tr_ > 0.0 && t < Tr_) return 0.5 * k * std::sin(k * t);
+    if (Tr_ > 0.0 && t > T_ - Tr_) return -0.5 * k * std::sin(k * (T_ - t));
+    return 0.0;
+  }
+  double a_, w_, T_, Tr_;
+};
+
 class Table final : public TimeFunction {
  public:
   Table(std::vector<double> t, std::vector<double> v) : t_(std::move(t)), v_(std::move(v)) {}
@@ -81,6 +114,18 @@ std::shared_ptr<const TimeFunction> make_harmonic(double amplitude, double frequ
     throw std::invalid_argument("harmonic parameters must be finite");
   if (frequency_hz < 0.0) throw std::invalid_argument("harmonic frequency_hz must be >= 0");
   return std::make_shared<Harmonic>(amplitude, frequency_hz, phase, start);
+}
+
+std::shared_ptr<const TimeFunction> make_ramped_harmonic(double amplitude, double frequency_hz,
+                                                         double cycles, double ramp_cycles) {
+  if (!std::isfinite(amplitude)) throw std::invalid_argument("ramped harmonic amplitude must be finite");
+  if (!(frequency_hz > 0.0) || !std::isfinite(frequency_hz))
+    throw std::invalid_argument("ramped harmonic frequency_hz must be > 0");
+  if (!(ramp_cycles >= 0.0) || !std::isfinite(ramp_cycles))
+    throw std::invalid_argument("ramped harmonic ramp_cycles must be >= 0");
+  if (!(cycles > 2.0 * ramp_cycles) || !std::isfinite(cycles))
+    throw std::invalid_argument("ramped harmonic cycles must exceed 2 ramp_cycles");
+  return std::make_shared<RampedHarmonic>(amplitude, frequency_hz, cycles, ramp_cycles);
 }
 
 std::shared_ptr<const TimeFunction> make_table(std::vector<double> times,

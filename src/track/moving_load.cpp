@@ -44,8 +44,13 @@ void MovingBeamLoad::anchor_at(int lo) {
 }
 
 // Window [lo, lo + W - 1] holding the load's element e with room ahead in the direction
-// of travel; re-anchor only when that room is used up.
+// of travel for at least `ahead` more elements; re-anchor only when that room is used up.
 void MovingBeamLoad::reset_to_time(double t) {
+  last_accepted_t_ = t;
+  anchor_for(t, 1);
+}
+
+void MovingBeamLoad::anchor_for(double t, int ahead) {
   const int n = line_.num_elements(), W = path_.window_elements;
   const double x = path_.position(t);
   int e = line_.element_at(x);
@@ -58,15 +63,23 @@ void MovingBeamLoad::reset_to_time(double t) {
     }
     e = forward ? 0 : n - 1;  // the element it will enter
   }
-  const bool room = anchor_ >= 0 && (forward ? (e >= anchor_ && e <= anchor_ + W - 2)
-                                             : (e >= anchor_ + 1 && e <= anchor_ + W - 1));
+  const bool room = anchor_ >= 0 && (forward ? (e >= anchor_ && e + ahead <= anchor_ + W - 1)
+                                             : (e - ahead >= anchor_ && e <= anchor_ + W - 1));
   if (room) return;
   int lo = forward ? e : e - (W - 1);
   lo = std::clamp(lo, 0, std::max(0, n - W));
   anchor_at(lo);
 }
 
-void MovingBeamLoad::accept_step(const LocalState& s) { reset_to_time(s.t); }
+// Look ahead by the distance the last accepted step covered (plus the element itself), so
+// that a next step as long as the last stays inside the window: a fixed-step integrator
+// advancing more than one element per step is then not rejected at every re-anchoring.
+void MovingBeamLoad::accept_step(const LocalState& s) {
+  const double travelled = std::abs(path_.speed) * std::max(0.0, s.t - last_accepted_t_);
+  last_accepted_t_ = s.t;
+  const int ahead = 1 + static_cast<int>(std::ceil(travelled / line_.element_length()));
+  anchor_for(s.t, std::min(ahead, path_.window_elements - 1));
+}
 
 EvalStatus MovingBeamLoad::locate(double t, int& element, double& xi,
                                   std::array<int, 4>& local) const {

@@ -16,7 +16,10 @@ namespace railquake {
 
 enum class ErrorTestScope {
   all,                // every component of y in IDA's local error test
-  displacements_only  // q only: v and z marked algebraic for the test (IDASetSuppressAlg)
+  // q and the differential internal variables z (a damper stroke, a hysteretic
+  // displacement) in the test; the velocities v are marked algebraic for the test alone
+  // (IDASetId + IDASetSuppressAlg).
+  displacements_only
 };
 
 struct IdaOptions {

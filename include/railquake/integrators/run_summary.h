@@ -15,6 +15,9 @@ enum class TerminationReason {
 };
 const char* to_string(TerminationReason r);
 
+// A string as a JSON string's contents (quotes, backslashes and control characters escaped).
+std::string json_escape(const std::string& s);
+
 struct RunSummary {
   std::string integrator;  // "ida", "newmark", "kinsol"
   TerminationReason reason = TerminationReason::invalid_options;

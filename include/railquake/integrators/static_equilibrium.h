@@ -20,6 +20,13 @@ struct StaticOptions {
   double step_tolerance = 1e-14;      // KINSOL scsteptol
   int max_iterations = 200;
   bool line_search = true;
+  // Added to the diagonal of the Newton matrix on the displacement unknowns [N/m], 0 = off.
+  // It changes the Newton direction, not the residual, so a converged solution is still an
+  // exact equilibrium. It is for systems with a null space that gravity leaves unloaded:
+  // a car standing still has no lateral stiffness from creep (creep is a rate law), so its
+  // lateral position is not determined and the plain Newton matrix is singular. 1 N/m
+  // against suspension stiffnesses of 1e5-1e9 N/m leaves the other directions unchanged.
+  double jacobian_shift = 0.0;
   LinearSolverKind linear_solver = LinearSolverKind::klu;
   bool IsValid(std::string* error) const;
 };

@@ -6,8 +6,10 @@
 // load's element, which changes the coupling and makes assembly rebuild the pattern.
 //   window_elements = 2 : the exact coupling, re-built at every node crossing;
 //   window_elements = k : a superset pattern, re-anchored every k-1 elements.
-// A load found outside its window returns EvalStatus::recoverable (the step was too long
-// for the window): the integrator retries with a shorter step.
+// The room kept ahead is what the last accepted step covered, so a fixed step of k elements
+// needs window_elements >= k + 2. A load found outside its window returns
+// EvalStatus::recoverable (the step was too long for the window): the integrator retries
+// with a shorter step (IDA cuts it; Newmark needs max_halvings > 0).
 #pragma once
 
 #include <memory>
@@ -43,6 +45,8 @@ class MovingBeamLoad : public Component {
 
  private:
   void anchor_at(int element);
+  void anchor_for(double t, int ahead);
+  double last_accepted_t_ = 0.0;
   BeamLine line_;  // a copy: small (DOF ids), and no lifetime tie to the caller
   MovingLoadPath path_;
   std::vector<DofId> extra_;
