@@ -30,6 +30,7 @@ std::vector<double> static_state(OneCar& c, Assembler& a, RunSummary* out = null
   static_initial_guess(a, c.p, c.h, st.y);
   StaticOptions o;
   o.function_tolerance = 1e-6;  // N; forces up to 1e5 N, round-off ~1e-10 N
+  o.jacobian_shift = 1.0;       // N/m: at rest the car has no lateral creep stiffness
   const RunSummary sum = solve_static_equilibrium(a, o, st.y, st.yp);
   if (out) *out = sum;
   EXPECT_EQ(sum.reason, TerminationReason::completed) << sum.report();

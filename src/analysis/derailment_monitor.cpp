@@ -20,6 +20,7 @@ bool DerailmentMonitorOptions::IsValid(std::string* error) const {
   if (!(lateral_limit > 0.0) || !std::isfinite(lateral_limit)) return fail("lateral_limit must be > 0");
   if (!(rise_limit > 0.0) || !std::isfinite(rise_limit)) return fail("rise_limit must be > 0");
   if (!(mode_window > 0.0) || !std::isfinite(mode_window)) return fail("mode_window must be > 0");
+  if (!(quotient_min_load >= 0.0) || !std::isfinite(quotient_min_load)) return fail("quotient_min_load must be >= 0");
   return true;
 }
 
@@ -56,7 +57,7 @@ bool DerailmentMonitor::check(double t, std::span<const double> y) {
     WheelMaxima& m = maxima_[i];
     m.lateral_displacement = std::max(m.lateral_displacement, std::abs(s.lateral_displacement));
     m.rise = std::max(m.rise, s.rise);
-    m.derailment_quotient = std::max(m.derailment_quotient, s.derailment_quotient());
+    m.derailment_quotient = std::max(m.derailment_quotient, s.derailment_quotient(o_.quotient_min_load));
     m.flange_force = std::max(m.flange_force, s.flange_force);
     m.normal_force = std::max(m.normal_force, s.normal_force);
     if (m.rise_exceeded_at < 0.0 && s.rise > o_.rise_limit) m.rise_exceeded_at = t;

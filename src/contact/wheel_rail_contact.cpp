@@ -39,12 +39,13 @@ bool WheelRailParameters::IsValid(std::string* error) const {
   if (!positive(flange_height)) return fail("flange_height must be > 0");
   if (!positive(rail_lateral_stiffness)) return fail("rail_lateral_stiffness must be > 0");
   if (!positive(max_compression)) return fail("max_compression must be > 0");
+  if (!positive(flange_slip_speed)) return fail("flange_slip_speed must be > 0");
   if (!geometry) return fail("geometry is missing");
   return true;
 }
 
-double WheelRailState::derailment_quotient() const {
-  if (!in_contact || vertical_force <= 0.0) return 0.0;
+double WheelRailState::derailment_quotient(double min_vertical_force) const {
+  if (!in_contact || vertical_force <= std::max(0.0, min_vertical_force)) return 0.0;
   return -lateral_force_outward / vertical_force;
 }
 
@@ -82,6 +83,7 @@ EvalStatus WheelRailContact::evaluate(double t, const std::array<T, 4>& q,
   using std::pow;
   using std::sin;
   using std::sqrt;
+  using std::tanh;
   const double s = side_, b = p_.contact_half_distance, r0 = p_.nominal_radius;
   const double V = path_.speed;
   const RailPointMotion rm = rail(t);
@@ -127,8 +129,21 @@ EvalStatus WheelRailContact::evaluate(double t, const std::array<T, 4>& q,
     Fx = eps * Fx_lin;
     Fy = eps * Fy_lin;
   }
-  const T Fz = N * cos(a);
-  const T Fy_total = Fy - s * N * sin(a) - s * Qf;
+  // Flange contact acts along the flange face's normal n = (-s sin af, cos af) in (y, z):
+  // its lateral part is the rail's spring force Q_f, so N_f = Q_f / sin af, and it also
+  // lifts the wheel by Q_f cot af. Coulomb friction mu N_f opposes sliding along the face
+  // t = (s cos af, sin af), regularised as tanh(w_t / flange_slip_speed).
+  T Fy_flange = constant<T>(0.0), Fz_flange = constant<T>(0.0);
+  if (flange) {
+    const double af = p_.flange_angle, sa = std::sin(af), ca = std::cos(af);
+    const T Nf = Qf / sa;
+    const T wt = s * (v[0] + r0 * v[2] - rm.vy) * ca + (v[1] + s * b * v[2] - rm.vz) * sa;
+    const T friction = p_.friction * Nf * tanh(wt / p_.flange_slip_speed);
+    Fy_flange = -s * Nf * sa - friction * s * ca;
+    Fz_flange = Nf * ca - friction * sa;
+  }
+  const T Fz = N * cos(a) + Fz_flange;
+  const T Fy_total = Fy - s * N * sin(a) + Fy_flange;
   Q[0] = Fy_total;
   Q[1] = Fz;
   Q[2] = s * b * Fz + r0 * Fy_total;

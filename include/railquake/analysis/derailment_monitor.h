@@ -41,6 +41,9 @@ struct DerailmentMonitorOptions {
   double lateral_limit = 0.070;  // [m]
   double rise_limit = 0.030;     // [m]
   double mode_window = 1.0;      // [s]
+  // Q/P is taken only while the wheel's vertical force exceeds this (10 % of the default
+  // static wheel load) [E]: at lift-off and landing P -> 0 and Q/P has no meaning.
+  double quotient_min_load = 5.6e3;  // [N]
   bool stop_at_derailment = false;
   bool IsValid(std::string* error) const;
 };

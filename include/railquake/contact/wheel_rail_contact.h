@@ -9,7 +9,11 @@
 //   -s N sin a (towards the track centre).
 // Lateral (Eq. 4-6): flange contact when  dy = eta - u(h) >= 0, with the flange gap
 //   u(h) = clearance + max(h, 0) / tan(flange angle) growing with the wheel rise h = -d,
-//   while h < flange height: flange force k_p dy on the wheel towards the centre. During
+//   while h < flange height: the rail's lateral (tilting) spring gives Q_f = k_p dy, the
+//   lateral part of a normal force N_f = Q_f / sin(af) on the flange face (angle af), whose
+//   vertical part Q_f cot(af) lifts the wheel, with Coulomb friction mu N_f opposing the
+//   sliding along the face (regularised by tanh(w_t / flange_slip_speed)): this is what
+//   makes a wheel climb when Q/P exceeds Nadal's limit (tan af - mu) / (1 + mu tan af). During
 //   flange contact the lateral creep force is not applied ("only the flange pressure
 //   acts", paper); the longitudinal creep (steering) is.
 // Creep (Kalker's linear theory, coefficients scaled by (N / N_ref)^(2/3)), written with
@@ -52,6 +56,7 @@ struct WheelRailParameters {
   double flange_height = 0.030;           // [m] [P]
   double rail_lateral_stiffness = 3.0e7;  // k_p per wheel [N/m] [E] (~ one fastener's share)
   double max_compression = 0.005;         // beyond: non-physical, recoverable [m]
+  double flange_slip_speed = 0.01;        // tanh regularisation of flange friction [m/s] [E]
   std::shared_ptr<const ContactGeometry> geometry = make_conical_tread(1.0 / 40.0);  // [S]
 
   bool IsValid(std::string* error) const;
@@ -77,8 +82,8 @@ struct WheelRailState {
   double eta = 0.0;                  // towards the flange [m]
   double rise = 0.0;                 // h = -d [m] (negative while in contact)
   double normal_force = 0.0;         // N [N]
-  double vertical_force = 0.0;       // P = N cos a [N], on the wheel
-  double lateral_force = 0.0;        // total on the wheel along y [N]
+  double vertical_force = 0.0;       // P: tread N cos a + flange lift [N], on the wheel
+  double lateral_force = 0.0;        // total on the wheel along y (tread, creep, flange) [N]
   double lateral_force_outward = 0.0;  // s * lateral_force: > 0 pushes the wheel outwards
   double creep_longitudinal = 0.0, creep_lateral = 0.0;  // saturated creep forces [N]
   double flange_force = 0.0;         // k_p dy >= 0 [N]
@@ -86,8 +91,9 @@ struct WheelRailState {
   bool in_contact = false, flange_contact = false;
   // Derailment quotient Q / P: Q the lateral force the wheel puts on its rail, positive
   // outwards (the rail pushed away from the track centre, as by a climbing flange), P the
-  // vertical force; 0 when lifted.
-  double derailment_quotient() const;
+  // vertical force; 0 when P <= min_vertical_force (a wheel landing or lifting carries P -> 0
+  // and Q/P would be meaningless).
+  double derailment_quotient(double min_vertical_force = 0.0) const;
 };
 
 class WheelRailContact final : public Component {

@@ -1,0 +1,53 @@
+// IDA and Newmark on the same car shaken laterally (1 Hz, 50 mm, 270 km/h, 2 s: flange
+// contact every half cycle) agree on the maxima. Measured on 3 s (Debug): max wheel lateral
+// displacement 8.2912 mm (IDA rtol 1e-6) vs 8.2916 mm (Newmark h = 2e-4 s) vs 8.2909 mm
+// (h = 1e-4 s); max flange force 68.735 vs 68.748 kN. Bounds: 0.3 % on the displacement and
+// 1 % on the flange force (a stiff 30 MN/m contact sampled by different steps).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "railquake/integrators/ida.h"
+#include "railquake/integrators/newmark.h"
+#include "../vehicle_support.h"
+
+namespace railquake {
+namespace {
+
+struct Maxima { double lateral = 0.0, flange = 0.0; };
+
+template <class Integrator, class Options>
+Maxima run(Options o) {
+  PrescribedRailsSpec spec;
+  spec.lateral = make_harmonic(0.05, 1.0);
+  testing::TrainOnRails t(spec, 75.0);
+  DerailmentMonitor m = t.monitor();
+  o.t_end = 2.0;
+  o.output_interval = 0.01;
+  const RunSummary s = Integrator(o).run(*t.assembler, t.y, t.yp, &m);
+  EXPECT_EQ(s.reason, TerminationReason::completed) << s.report();
+  Maxima out;
+  for (const auto& w : m.wheel_maxima()) {
+    out.lateral = std::max(out.lateral, w.lateral_displacement);
+    out.flange = std::max(out.flange, w.flange_force);
+  }
+  return out;
+}
+
+TEST(VehicleIntegrators, IdaAndNewmarkAgreeOnAShakenCar) {
+  IdaOptions ida;
+  ida.rtol = 1e-6;
+  ida.atol = 1e-9;
+  NewmarkOptions nm;
+  nm.step = 2e-4;
+  nm.force_tolerance = 1e-3;  // N, on 1e5 N forces
+  nm.modified_newton = true;
+  nm.max_halvings = 6;
+  const Maxima a = run<IdaIntegrator>(ida), b = run<NewmarkIntegrator>(nm);
+  EXPECT_GT(a.flange, 0.0);  // the flange was reached: the comparison covers the contact
+  EXPECT_NEAR(a.lateral, b.lateral, 3e-3 * a.lateral);
+  EXPECT_NEAR(a.flange, b.flange, 1e-2 * a.flange);
+}
+
+}  // namespace
+}  // namespace railquake
