@@ -149,7 +149,8 @@ TEST(ModelFileError, UnknownKeyListsTheAllowedOnes) {
             "allowed: type, name, a, b, stiffness, damping, rest_length [unknown-key]");
   EXPECT_EQ(error_of(std::string(kGood) + "solver: ida\n"),
             "test.yaml:15:1: error: unknown key 'solver' in the model; allowed: name, "
-            "description, dofs, components, integrator, static_start, static_options, outputs "
+            "description, train, dofs, components, integrator, static_start, static_options, "
+            "outputs "
             "[unknown-key]");
 }
 
@@ -381,7 +382,7 @@ TEST(ModelFileError, OtherRules) {
   EXPECT_EQ(error_of(std::string(kGood).insert(std::string(kGood).find("integrator:"),
                                                force_line + "{sine: 1}}\n")),
             "test.yaml:12:44: error: unknown key 'sine' in 'force' in external_force "
-            "(components[2]); allowed: harmonic, table [unknown-key]");
+            "(components[2]); allowed: harmonic, ramped_harmonic, table [unknown-key]");
 }
 
 TEST(ModelFileError, MissingFileIsAModelErrorToo) {

@@ -3,6 +3,10 @@
 //   railquake run MODEL.yaml [--integrator ida|newmark] [--out DIR] [--t-end T]
 // Exit status: 0 success; 1 the solver (or writing the results) failed; 2 bad input (model
 // file, command line, output directory), with "file:line:col: error: ..." on stderr.
+// A derailment is a result, not an error: a run that derails (and possibly stops there,
+// monitor.stop_at_derailment) exits 0.
+// With a train the run also has a DerailmentMonitor on every wheel (chained with the
+// results writer), its report on stdout and a "train" object in summary.json.
 // Every exception is caught here: bad input never crashes the program.
 #include <cmath>
 #include <cstdio>
@@ -19,6 +23,7 @@
 #include "railquake/integrators/static_equilibrium.h"
 #include "railquake/io/model_file.h"
 #include "railquake/io/results_writer.h"
+#include "railquake/io/train_results.h"
 #include "railquake/system/assembler.h"
 #include "railquake/version.h"
 
@@ -68,26 +73,45 @@ int run_model(const RunArguments& args) {
     return kExitBadInput;
   }
 
+  Assembler assembler(model.system);
+  std::shared_ptr<HistoryColumns> wheel_columns;
+  if (model.train && model.outputs.wheels) {
+    wheel_columns = make_wheel_history_columns(assembler, model.train->handles);
+  }
   std::optional<ResultsWriter> writer;
   try {
-    writer.emplace(model, args.out_dir);
+    writer.emplace(model, args.out_dir, wheel_columns);
   } catch (const ResultsError& e) {
     std::cerr << "railquake: error: " << e.what() << "\n";
     return kExitBadInput;
+  }
+  std::optional<DerailmentMonitor> monitor;
+  if (model.train) {
+    monitor.emplace(assembler, monitored_wheels(model.train->handles),
+                    monitored_cars(model.train->handles), model.train->monitor);
   }
 
   std::cout << "railquake " << kVersion << ": model '" << model.name << "' (" << model.file
             << "), " << model.system.num_dofs() << " DOFs, "
             << model.system.components().size() << " components, integrator "
             << model.integrator << "\n";
+  if (model.train) {
+    const ModelTrain& t = *model.train;
+    std::cout << "train: " << t.spec.cars << " car(s) at " << t.spec.speed << " m/s ("
+              << t.spec.speed * 3.6 << " km/h), "
+              << (t.spec.heading > 0 ? "forward" : "reverse") << ", vehicle "
+              << (t.vehicle_file.empty() ? std::string("inline") : t.vehicle_file) << "\n";
+  }
 
-  Assembler assembler(model.system);
   std::vector<double> y(static_cast<std::size_t>(assembler.size()));
   std::vector<double> yp(y.size());
   assembler.initial_state(y, yp);
 
   std::optional<RunSummary> static_summary;
   if (model.static_start) {
+    // From zero the Hertz springs carry nothing (KINSOL would not start): the wheels at
+    // their static compression, the suspension at its static deflection.
+    if (model.train) static_initial_guess(assembler, model.train->vehicle, model.train->handles, y);
     static_summary = solve_static_equilibrium(assembler, model.static_options, y, yp);
     std::cout << static_summary->report() << "\n";
     if (!static_summary->ok()) {
@@ -96,6 +120,7 @@ int run_model(const RunArguments& args) {
       not_run.reason = TerminationReason::solver_failure;
       not_run.message = "not run: the static equilibrium failed";
       try {
+        if (monitor) writer->add_summary_section("train", train_summary_json(*model.train, *monitor));
         writer->finish(not_run, &*static_summary);
       } catch (const ResultsError& e) {
         std::cerr << "railquake: error: " << e.what() << "\n";
@@ -106,15 +131,20 @@ int run_model(const RunArguments& args) {
     }
   }
 
+  std::vector<Observer*> observers = {&*writer};
+  if (monitor) observers.push_back(&*monitor);
+  ObserverChain observer(observers);
   RunSummary summary;
   if (model.integrator == "newmark") {
-    summary = NewmarkIntegrator(model.newmark).run(assembler, y, yp, &*writer);
+    summary = NewmarkIntegrator(model.newmark).run(assembler, y, yp, &observer);
   } else {
-    summary = IdaIntegrator(model.ida).run(assembler, y, yp, &*writer);
+    summary = IdaIntegrator(model.ida).run(assembler, y, yp, &observer);
   }
   std::cout << summary.report() << "\n";
+  if (monitor) std::cout << monitor->report();
 
   try {
+    if (monitor) writer->add_summary_section("train", train_summary_json(*model.train, *monitor));
     writer->finish(summary, static_summary ? &*static_summary : nullptr);
   } catch (const ResultsError& e) {
     std::cerr << "railquake: error: " << e.what() << "\n";

@@ -18,6 +18,7 @@
 #include "railquake/elements/spring_damper.h"
 #include "railquake/integrators/linear_solver.h"
 #include "railquake/seismic/time_function.h"
+#include "railquake/io/vehicle_file.h"
 #include "railquake/track/moving_load.h"
 #include "yaml_schema.h"
 
@@ -26,6 +27,9 @@ namespace railquake {
 using io_detail::Bound;
 using io_detail::MapReader;
 using io_detail::SchemaContext;
+using io_detail::KeyLocations;
+using io_detail::add_written_keys;
+using io_detail::locate_option;
 using io_detail::location_of;
 
 namespace {
@@ -47,48 +51,6 @@ LinearSolverKind linear_solver_of(const std::string& s) {
   return k;
 }
 
-bool is_identifier_char(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
-}
-
-// Position in `message` where `word` first appears as a whole word; npos if nowhere.
-std::size_t find_word(const std::string& message, const std::string& word) {
-  for (std::size_t p = message.find(word); p != std::string::npos;
-       p = message.find(word, p + 1)) {
-    const bool left_ok = p == 0 || !is_identifier_char(message[p - 1]);
-    const std::size_t end = p + word.size();
-    const bool right_ok = end >= message.size() || !is_identifier_char(message[end]);
-    if (left_ok && right_ok) return p;
-  }
-  return std::string::npos;
-}
-
-// The option keys a validator message may name, with where the file wrote them.
-using KeyLocations = std::vector<std::pair<std::string, SourceLocation>>;
-
-// Points at the option the validator's message names first (if the file wrote it), else
-// at the section: the validators know the rule, the reader knows where the value is.
-SourceLocation locate_option(const std::string& message, const KeyLocations& keys,
-                             SourceLocation section) {
-  std::size_t best = std::string::npos;
-  SourceLocation at = section;
-  for (const auto& [key, location] : keys) {
-    const std::size_t p = find_word(message, key);
-    if (p != std::string::npos && (best == std::string::npos || p < best)) {
-      best = p;
-      at = location;
-    }
-  }
-  return at;
-}
-
-void add_written_keys(const MapReader& m, const std::vector<std::string>& keys,
-                      KeyLocations& out) {
-  for (const auto& k : keys) {
-    if (m.has(k)) out.emplace_back(k, m.value_location(k));
-  }
-}
-
 class ModelBuilder {
  public:
   ModelBuilder(const SchemaContext& ctx, Model& model) : ctx_(ctx), model_(model) {}
@@ -104,11 +66,17 @@ class ModelBuilder {
   static const std::vector<ComponentKind>& component_kinds();
   static std::vector<std::string> component_type_names();
 
+  void read_train(const MapReader& top);
+  void read_vehicle_into(const MapReader& train, ModelTrain& out) const;
+  std::shared_ptr<const RailInput> read_rails(const MapReader& train) const;
+  std::shared_ptr<const LineFunction> line_function(const MapReader& m,
+                                                    const std::string& key) const;
   void read_dofs(const MapReader& top);
   void read_components(const MapReader& top);
   void read_integrator(const MapReader& top);
   void read_static(const MapReader& top);
   void read_outputs(const MapReader& top);
+  void default_output_dofs();
   void check_inertia() const;
 
   void build_point_mass(const MapReader& m);
@@ -179,16 +147,193 @@ std::vector<std::string> ModelBuilder::component_type_names() {
 
 void ModelBuilder::build(const YAML::Node& root) {
   const MapReader top(ctx_, root, "the model",
-                      {"name", "description", "dofs", "components", "integrator",
+                      {"name", "description", "train", "dofs", "components", "integrator",
                        "static_start", "static_options", "outputs"});
   model_.name = top.string("name");
   model_.description = top.string_or("description", "");
+  // The train first: its DOFs can then be named by `components` and `outputs`, and a
+  // `dofs` entry that takes one of its names is reported at that entry.
+  read_train(top);
   read_dofs(top);
   read_components(top);
   check_inertia();
   read_integrator(top);
   read_static(top);
   read_outputs(top);
+}
+
+void ModelBuilder::read_vehicle_into(const MapReader& t, ModelTrain& out) const {
+  if (!t.has("vehicle")) return;  // the default car
+  const YAML::Node& v = t.value("vehicle");
+  const SourceLocation at = t.value_location("vehicle");
+  if (v.IsMap()) {
+    out.vehicle = io_detail::read_vehicle(ctx_, v, at);
+    return;
+  }
+  if (!v.IsScalar() || v.Scalar().empty()) {
+    t.fail("vehicle",
+           t.field("vehicle") + " must be a vehicle file (a path) or a map of vehicle "
+                                "parameters, got " + io_detail::describe_node(v),
+           "type");
+  }
+  // Relative to the model file, so that a model and its vehicle move together.
+  std::filesystem::path path(v.Scalar());
+  if (path.is_relative()) path = std::filesystem::path(ctx_.file()).parent_path() / path;
+  const std::string resolved = path.lexically_normal().string();
+  const std::string bytes =
+      io_detail::read_file_bytes(resolved, "vehicle file '" + resolved + "'", &ctx_, at);
+  out.vehicle = parse_vehicle(bytes, resolved);  // its errors are located in that file
+  out.vehicle_file = resolved;
+  out.vehicle_hash = fnv1a64(bytes);
+}
+
+std::shared_ptr<const LineFunction> ModelBuilder::line_function(const MapReader& m,
+                                                                const std::string& key) const {
+  const std::string field = m.field(key);
+  const YAML::Node& v = m.value(key);
+  if (!v.IsMap()) {
+    m.fail(key,
+           field + " must be a line function {sine: {...}} or {table: {...}}, got " +
+               io_detail::describe_node(v),
+           "type");
+  }
+  const MapReader f = m.open(key, field, {"sine", "table"});
+  if (f.has("sine") == f.has("table")) {
+    ctx_.fail(f.location(), field + " must have exactly one of sine, table", "line-function");
+  }
+  if (f.has("sine")) {
+    const MapReader s = f.open("sine", "sine of " + field, {"amplitude", "wavelength", "phase"});
+    return make_sine_irregularity(s.number("amplitude"), s.number("wavelength", Bound::positive),
+                                  s.number_or("phase", 0.0));
+  }
+  const MapReader t = f.open("table", "table of " + field, {"x", "value"});
+  t.value("x");  // both required
+  t.value("value");
+  const std::vector<double> x = t.number_list("x");
+  const std::vector<double> value = t.number_list("value");
+  if (x.size() < 2) t.fail("x", "'x' in table of " + field + " needs at least 2 points", "table");
+  if (value.size() != x.size()) {
+    t.fail("value",
+           "'value' in table of " + field + " has " + std::to_string(value.size()) +
+               " items but 'x' has " + std::to_string(x.size()),
+           "table");
+  }
+  const auto x_items = t.sequence("x");
+  for (std::size_t i = 1; i < x.size(); ++i) {
+    if (!(x[i] > x[i - 1])) {
+      ctx_.fail(t.item_location("x", x_items[i]),
+                "'x' in table of " + field + " must be strictly increasing: x[" +
+                    std::to_string(i) + "] = " + x_items[i].Scalar() + " after " +
+                    x_items[i - 1].Scalar(),
+                "table");
+    }
+  }
+  try {
+    return make_table_irregularity(x, value);
+  } catch (const std::invalid_argument& e) {
+    ctx_.fail(t.location(), "table of " + field + ": " + e.what(), "table");
+  }
+}
+
+std::shared_ptr<const RailInput> ModelBuilder::read_rails(const MapReader& t) const {
+  PrescribedRailsSpec spec;
+  if (t.has("rails")) {
+    const MapReader r = t.open("rails", "the rails section",
+                               {"lateral", "vertical", "alignment", "alignment_left",
+                                "alignment_right", "level", "level_left", "level_right"});
+    if (r.has("lateral")) spec.lateral = time_function(r, "lateral");
+    if (r.has("vertical")) spec.vertical = time_function(r, "vertical");
+    // `alignment` / `level` set both rails; the per-rail keys set one. Not both.
+    const struct {
+      const char* both;
+      const char* left;
+      const char* right;
+      std::shared_ptr<const LineFunction>* out_left;
+      std::shared_ptr<const LineFunction>* out_right;
+    } irregularities[] = {
+        {"alignment", "alignment_left", "alignment_right", &spec.alignment_left,
+         &spec.alignment_right},
+        {"level", "level_left", "level_right", &spec.level_left, &spec.level_right},
+    };
+    for (const auto& irr : irregularities) {
+      if (r.has(irr.both)) {
+        for (const char* one : {irr.left, irr.right}) {
+          if (r.has(one)) {
+            r.fail(one,
+                   r.field(one) + " conflicts with '" + irr.both + "' (line " +
+                       std::to_string(r.key_location(irr.both).line) +
+                       "), which sets both rails",
+                   "conflict");
+          }
+        }
+        *irr.out_left = *irr.out_right = line_function(r, irr.both);
+      }
+      if (r.has(irr.left)) *irr.out_left = line_function(r, irr.left);
+      if (r.has(irr.right)) *irr.out_right = line_function(r, irr.right);
+    }
+  }
+  return std::make_shared<PrescribedRails>(std::move(spec));
+}
+
+void ModelBuilder::read_train(const MapReader& top) {
+  if (!top.has("train")) return;
+  const SourceLocation section = top.key_location("train");
+  const MapReader t = top.open("train", "the train section",
+                               {"vehicle", "cars", "speed_kmh", "speed", "direction", "x_front",
+                                "rails", "monitor"});
+  ModelTrain train;
+  read_vehicle_into(t, train);
+
+  train.spec.cars = static_cast<int>(t.integer_or("cars", 1, 1, 16));
+  if (t.has("speed_kmh") && t.has("speed")) {
+    t.fail("speed", "the train section must have exactly one of speed_kmh, speed (both given; "
+                    "speed_kmh at line " + std::to_string(t.key_location("speed_kmh").line) + ")",
+           "speed");
+  }
+  if (!t.has("speed_kmh") && !t.has("speed")) {
+    ctx_.fail(t.location(),
+              "missing required key 'speed_kmh' or 'speed' in the train section", "required");
+  }
+  train.spec.speed = t.has("speed") ? t.number("speed", Bound::non_negative)
+                                    : t.number("speed_kmh", Bound::non_negative) / 3.6;
+  train.spec.heading =
+      t.choice_or("direction", "forward", {"forward", "reverse"}) == "forward" ? 1 : -1;
+  train.spec.x_front = t.number_or("x_front", 0.0);
+  train.rails = read_rails(t);
+
+  if (t.has("monitor")) {
+    const std::vector<std::string> keys = {"lateral_limit", "rise_limit", "mode_window",
+                                           "quotient_min_load", "stop_at_derailment"};
+    const MapReader o = t.open("monitor", "the monitor section", keys);
+    DerailmentMonitorOptions& mo = train.monitor;
+    o.number_into("lateral_limit", mo.lateral_limit, Bound::positive);
+    o.number_into("rise_limit", mo.rise_limit, Bound::positive);
+    o.number_into("mode_window", mo.mode_window, Bound::positive);
+    o.number_into("quotient_min_load", mo.quotient_min_load, Bound::non_negative);
+    o.boolean_into("stop_at_derailment", mo.stop_at_derailment);
+    std::string error;
+    if (!mo.IsValid(&error)) {
+      KeyLocations written;
+      add_written_keys(o, keys, written);
+      ctx_.fail(locate_option(error, written, t.key_location("monitor")),
+                "invalid monitor options: " + error, "monitor-option");
+    }
+  }
+
+  std::string error;
+  if (!train.spec.IsValid(&error)) {
+    ctx_.fail(section, "invalid train: " + error, "train");  // the reader's bounds come first
+  }
+  const DofId first = model_.system.num_dofs();
+  try {
+    train.handles = build_train(model_.system, train.vehicle, train.spec, train.rails);
+  } catch (const std::exception& e) {
+    ctx_.fail(section, std::string("the train section: ") + e.what(), "component");
+  }
+  for (DofId d = first; d < model_.system.num_dofs(); ++d) {
+    register_dof(model_.system.dof_name(d), section);
+  }
+  model_.train = std::move(train);
 }
 
 void ModelBuilder::register_dof(const std::string& name, SourceLocation at) {
@@ -228,6 +373,7 @@ void ModelBuilder::read_dofs(const MapReader& top) {
 
 void ModelBuilder::read_components(const MapReader& top) {
   const auto items = top.sequence("components");
+  if (items.empty() && model_.train) return;  // a model may be only a train
   if (items.empty()) {
     top.fail("components", "the model must have at least one component in 'components'",
              "required");
@@ -401,15 +547,32 @@ std::shared_ptr<const TimeFunction> ModelBuilder::time_function(const MapReader&
                io_detail::describe_node(v),
            "type");
   }
-  const MapReader f = m.open(key, field, {"harmonic", "table"});
-  if (f.has("harmonic") == f.has("table")) {
-    ctx_.fail(f.location(), field + " must have exactly one of harmonic, table", "time-function");
+  const MapReader f = m.open(key, field, {"harmonic", "ramped_harmonic", "table"});
+  if (int(f.has("harmonic")) + int(f.has("ramped_harmonic")) + int(f.has("table")) != 1) {
+    ctx_.fail(f.location(), field + " must have exactly one of harmonic, ramped_harmonic, table",
+              "time-function");
   }
   if (f.has("harmonic")) {
     const MapReader h = f.open("harmonic", "harmonic of " + field,
                                {"amplitude", "frequency_hz", "phase", "start"});
     return make_harmonic(h.number("amplitude"), h.number("frequency_hz", Bound::positive),
                          h.number_or("phase", 0.0), h.number_or("start", 0.0));
+  }
+  if (f.has("ramped_harmonic")) {
+    const MapReader h = f.open("ramped_harmonic", "ramped_harmonic of " + field,
+                               {"amplitude", "frequency_hz", "cycles", "ramp_cycles"});
+    const double amplitude = h.number("amplitude");
+    const double frequency = h.number("frequency_hz", Bound::positive);
+    const double cycles = h.number("cycles", Bound::positive);
+    const double ramp = h.number("ramp_cycles", Bound::non_negative);
+    if (!(2.0 * ramp < cycles)) {
+      h.fail("ramp_cycles", h.field("ramp_cycles") + " must be less than cycles / 2 (ramp up "
+                                "and down fit in the burst), got " +
+                                h.value("ramp_cycles").Scalar() + " with cycles " +
+                                h.value("cycles").Scalar(),
+             "range");
+    }
+    return make_ramped_harmonic(amplitude, frequency, cycles, ramp);
   }
   const MapReader t = f.open("table", "table of " + field, {"times", "values"});
   t.value("times");  // both required
@@ -682,16 +845,23 @@ void ModelBuilder::read_integrator(const MapReader& top) {
 }
 
 void ModelBuilder::read_static(const MapReader& top) {
-  model_.static_start = top.boolean_or("static_start", false);
+  // A train starts from its static equilibrium unless told otherwise: from zero its Hertz
+  // springs carry nothing and the car would fall onto the rails.
+  model_.static_start = top.boolean_or("static_start", model_.train.has_value());
+  // A car at rest has no lateral creep stiffness: its lateral position is undetermined in
+  // statics (StaticOptions::jacobian_shift); 1 N/m regularises the Newton direction only.
+  if (model_.train) model_.static_options.jacobian_shift = 1.0;
   if (!top.has("static_options")) return;
   const std::vector<std::string> keys = {"function_tolerance", "step_tolerance",
-                                         "max_iterations", "line_search", "linear_solver"};
+                                         "max_iterations", "line_search", "linear_solver",
+                                         "jacobian_shift"};
   const MapReader o = top.open("static_options", "the static_options section", keys);
   StaticOptions& st = model_.static_options;
   o.number_into("function_tolerance", st.function_tolerance, Bound::positive);
   o.number_into("step_tolerance", st.step_tolerance, Bound::positive);
   o.integer_into("max_iterations", st.max_iterations, 1, kMaxCount);
   o.boolean_into("line_search", st.line_search);
+  o.number_into("jacobian_shift", st.jacobian_shift, Bound::non_negative);
   if (o.has("linear_solver")) {
     st.linear_solver = linear_solver_of(o.choice("linear_solver", kLinearSolvers));
   }
@@ -704,15 +874,28 @@ void ModelBuilder::read_static(const MapReader& top) {
   }
 }
 
+void ModelBuilder::default_output_dofs() {
+  for (const auto& [dof, at] : declared_dofs_) {
+    model_.outputs.dofs.push_back(model_.system.dof_name(dof));
+  }
+  // With a train: each car body's lateral displacement and roll (the derailment mode's
+  // two signals).
+  if (model_.train) {
+    for (const CarHandles& car : model_.train->handles.cars) {
+      for (int axis : {body_y, body_roll}) {
+        model_.outputs.dofs.push_back(model_.system.dof_name(car.body.dof[axis]));
+      }
+    }
+  }
+}
+
 void ModelBuilder::read_outputs(const MapReader& top) {
   model_.outputs.interval = output_interval_;
   if (!top.has("outputs")) {
-    for (const auto& [dof, at] : declared_dofs_) {
-      model_.outputs.dofs.push_back(model_.system.dof_name(dof));
-    }
+    default_output_dofs();
     return;
   }
-  const MapReader o = top.open("outputs", "the outputs section", {"dofs", "interval"});
+  const MapReader o = top.open("outputs", "the outputs section", {"dofs", "interval", "wheels"});
   if (o.has("dofs")) {
     const auto items = o.sequence("dofs");
     std::unordered_map<std::string, SourceLocation> seen;
@@ -731,9 +914,11 @@ void ModelBuilder::read_outputs(const MapReader& top) {
       model_.outputs.dofs.push_back(name);
     }
   } else {
-    for (const auto& [dof, at] : declared_dofs_) {
-      model_.outputs.dofs.push_back(model_.system.dof_name(dof));
-    }
+    default_output_dofs();
+  }
+  model_.outputs.wheels = o.boolean_or("wheels", false);
+  if (model_.outputs.wheels && !model_.train) {
+    o.fail("wheels", "'wheels' in the outputs section needs a 'train' section", "no-train");
   }
   if (o.has("interval")) {
     const double interval = o.number("interval", Bound::positive);
@@ -778,29 +963,9 @@ Model parse_model(const std::string& text, const std::string& file_name_for_mess
   Model model;
   model.file = file_name_for_messages;
   model.source_hash = fnv1a64(text);
-
-  std::vector<YAML::Node> documents;
+  const YAML::Node root = io_detail::load_single_document(ctx, text, "model file");
   try {
-    documents = YAML::LoadAll(text);
-  } catch (const YAML::Exception& e) {
-    ctx.fail(SourceLocation{e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg,
-             "yaml-syntax");
-  }
-  // A trailing "---" leaves an empty document: only non-empty ones count.
-  std::vector<YAML::Node> non_empty;
-  for (const auto& d : documents) {
-    if (d.IsDefined() && !d.IsNull()) non_empty.push_back(d);
-  }
-  if (non_empty.empty()) {
-    ctx.fail(SourceLocation{1, 1}, "the model file is empty (no YAML document)", "empty-file");
-  }
-  if (non_empty.size() > 1) {
-    ctx.fail(non_empty[1], "the model file holds " + std::to_string(non_empty.size()) +
-                               " YAML documents; one is expected",
-             "multiple-documents");
-  }
-  try {
-    ModelBuilder(ctx, model).build(non_empty.front());
+    ModelBuilder(ctx, model).build(root);
   } catch (const YAML::Exception& e) {
     // The reader avoids yaml-cpp's throwing accessors; this is a safety net.
     ctx.fail(SourceLocation{e.mark.line + 1, e.mark.column + 1}, "YAML: " + e.msg, "yaml");
@@ -809,26 +974,7 @@ Model parse_model(const std::string& text, const std::string& file_name_for_mess
 }
 
 Model load_model(const std::string& path) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status)) {
-    throw ModelError(path, 0, 0, "cannot read the model file: no such file", "file-not-readable");
-  }
-  if (std::filesystem::is_directory(status)) {
-    throw ModelError(path, 0, 0, "cannot read the model file: it is a directory",
-                     "file-not-readable");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw ModelError(path, 0, 0, std::string("cannot read the model file: ") + std::strerror(errno),
-                     "file-not-readable");
-  }
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  if (in.bad()) {
-    throw ModelError(path, 0, 0, "cannot read the model file: read error", "file-not-readable");
-  }
-  return parse_model(bytes.str(), path);
+  return parse_model(io_detail::read_file_bytes(path, "model file"), path);
 }
 
 void override_integrator(Model& model, const std::optional<std::string>& method,

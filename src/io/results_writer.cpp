@@ -49,14 +49,17 @@ std::string json_number(double x) {
   return buf;
 }
 
-ResultsWriter::ResultsWriter(const Model& model, std::filesystem::path directory)
+ResultsWriter::ResultsWriter(const Model& model, std::filesystem::path directory,
+                             std::shared_ptr<HistoryColumns> extra)
     : directory_(std::move(directory)),
       model_name_(model.name),
       model_file_(model.file),
       integrator_(model.integrator),
       source_hash_(model.source_hash),
       names_(model.outputs.dofs),
-      interval_(model.outputs.interval) {
+      interval_(model.outputs.interval),
+      extra_(std::move(extra)) {
+  if (extra_) extra_values_.assign(extra_->names().size(), 0.0);
   const System& system = model.system;
   for (const auto& name : names_) {
     const auto d = system.find_dof(name);
@@ -84,6 +87,11 @@ ResultsWriter::ResultsWriter(const Model& model, std::filesystem::path directory
   for (const auto& name : names_) {
     ok = ok && std::fprintf(history_, ",%s.q,%s.v", name.c_str(), name.c_str()) >= 0;
   }
+  if (extra_) {
+    for (const auto& name : extra_->names()) {
+      ok = ok && std::fprintf(history_, ",%s", name.c_str()) >= 0;
+    }
+  }
   ok = ok && std::fputc('\n', history_) != EOF;
   if (!ok) {
     const std::string reason = errno_text();
@@ -103,7 +111,7 @@ bool ResultsWriter::fail_write(const std::string& what) {
 }
 
 bool ResultsWriter::on_output(double t, std::span<const double> y,
-                              std::span<const double> /*yp*/) {
+                              std::span<const double> yp) {
   if (history_ == nullptr) return fail_write("results: history.csv is already closed");
   if (static_cast<int>(y.size()) < state_size_min_) {
     return fail_write("results: state of size " + std::to_string(y.size()) +
@@ -130,10 +138,24 @@ bool ResultsWriter::on_output(double t, std::span<const double> y,
     if (!(std::abs(q) <= max_abs_q_[i])) max_abs_q_[i] = std::abs(q);
     if (!(std::abs(v) <= max_abs_v_[i])) max_abs_v_[i] = std::abs(v);
   }
+  if (extra_) {
+    extra_->values(t, y, yp, extra_values_);
+    for (double x : extra_values_) ok = ok && std::fprintf(history_, ",%.17g", x) >= 0;
+  }
   ok = ok && std::fputc('\n', history_) != EOF;
   if (!ok) return fail_write("cannot write '" + history_path().string() + "': " + errno_text());
   ++rows_;
   return true;
+}
+
+void ResultsWriter::add_summary_section(const std::string& key, std::string json) {
+  for (auto& [k, v] : sections_) {
+    if (k == key) {
+      v = std::move(json);
+      return;
+    }
+  }
+  sections_.emplace_back(key, std::move(json));
 }
 
 void ResultsWriter::finish(const RunSummary& run, const RunSummary* static_summary) {
@@ -168,9 +190,10 @@ void ResultsWriter::finish(const RunSummary& run, const RunSummary* static_summa
       if (i > 0) json += ", ";
       json += json_string(names_[i]) + ": " + (rows_ > 0 ? json_number(values[i]) : "null");
     }
-    json += pass == 0 ? "},\n" : "}}\n";
+    json += pass == 0 ? "},\n" : "}}";
   }
-  json += "}\n";
+  for (const auto& [key, value] : sections_) json += ",\n  " + json_string(key) + ": " + value;
+  json += "\n}\n";
 
   const std::string path = summary_path().string();
   std::FILE* f = std::fopen(path.c_str(), "w");

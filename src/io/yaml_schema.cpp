@@ -1,8 +1,13 @@
 #include "yaml_schema.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <system_error>
 
@@ -361,6 +366,91 @@ std::vector<std::string> MapReader::string_list(const std::string& key) const {
                               item_location(key, items[i])));
   }
   return out;
+}
+
+namespace {
+
+bool is_identifier_char(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+}
+
+// Position in `message` where `word` first appears as a whole word; npos if nowhere.
+std::size_t find_word(const std::string& message, const std::string& word) {
+  for (std::size_t p = message.find(word); p != std::string::npos;
+       p = message.find(word, p + 1)) {
+    const bool left_ok = p == 0 || !is_identifier_char(message[p - 1]);
+    const std::size_t end = p + word.size();
+    const bool right_ok = end >= message.size() || !is_identifier_char(message[end]);
+    if (left_ok && right_ok) return p;
+  }
+  return std::string::npos;
+}
+
+}  // namespace
+
+SourceLocation locate_option(const std::string& message, const KeyLocations& keys,
+                             SourceLocation section) {
+  std::size_t best = std::string::npos;
+  SourceLocation at = section;
+  for (const auto& [key, location] : keys) {
+    const std::size_t p = find_word(message, key);
+    if (p != std::string::npos && (best == std::string::npos || p < best)) {
+      best = p;
+      at = location;
+    }
+  }
+  return at;
+}
+
+void add_written_keys(const MapReader& m, const std::vector<std::string>& keys,
+                      KeyLocations& out) {
+  for (const auto& k : keys) {
+    if (m.has(k)) out.emplace_back(k, m.value_location(k));
+  }
+}
+
+YAML::Node load_single_document(const SchemaContext& ctx, const std::string& text,
+                                const std::string& what) {
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    ctx.fail(SourceLocation{e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg,
+             "yaml-syntax");
+  }
+  // A trailing "---" leaves an empty document: only non-empty ones count.
+  std::vector<YAML::Node> non_empty;
+  for (const auto& d : documents) {
+    if (d.IsDefined() && !d.IsNull()) non_empty.push_back(d);
+  }
+  if (non_empty.empty()) {
+    ctx.fail(SourceLocation{1, 1}, "the " + what + " is empty (no YAML document)", "empty-file");
+  }
+  if (non_empty.size() > 1) {
+    ctx.fail(non_empty[1], "the " + what + " holds " + std::to_string(non_empty.size()) +
+                               " YAML documents; one is expected",
+             "multiple-documents");
+  }
+  return non_empty.front();
+}
+
+std::string read_file_bytes(const std::string& path, const std::string& what,
+                            const SchemaContext* ctx, SourceLocation at) {
+  auto fail = [&](const std::string& reason) {
+    const std::string message = "cannot read the " + what + ": " + reason;
+    if (ctx != nullptr) ctx->fail(at, message, "file-not-readable");
+    throw ModelError(path, 0, 0, message, "file-not-readable");
+  };
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) fail("no such file");
+  if (std::filesystem::is_directory(status)) fail("it is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(std::strerror(errno));
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (in.bad()) fail("read error");
+  return bytes.str();
 }
 
 std::optional<std::pair<YAML::Node, YAML::Node>> peek_key(const YAML::Node& map,

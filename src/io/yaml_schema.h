@@ -16,6 +16,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "railquake/io/model_file.h"
+#include "railquake/vehicle/car.h"
 
 namespace railquake::io_detail {
 
@@ -153,5 +154,30 @@ std::optional<std::pair<YAML::Node, YAML::Node>> peek_key(const YAML::Node& map,
 
 // "a, b, c"
 std::string join(const std::vector<std::string>& words);
+
+// The one YAML document of `text` (`what` names the file kind in messages, e.g. "model
+// file"): rules yaml-syntax, empty-file, multiple-documents.
+YAML::Node load_single_document(const SchemaContext& ctx, const std::string& text,
+                                const std::string& what);
+// The bytes of the file at `path`; ModelError (rule file-not-readable) located at `at` in
+// `ctx`'s file, or in `path` itself with no position when ctx is null.
+std::string read_file_bytes(const std::string& path, const std::string& what,
+                            const SchemaContext* ctx = nullptr, SourceLocation at = {});
+
+// The option keys a validator's message may name, with where the file wrote them.
+using KeyLocations = std::vector<std::pair<std::string, SourceLocation>>;
+// Points at the option the validator's message names first (if the file wrote it), else
+// at `section`: the validators know the rule, the reader knows where the value is.
+SourceLocation locate_option(const std::string& message, const KeyLocations& keys,
+                             SourceLocation section);
+// Appends (key, value location) for each of `keys` that `m` has.
+void add_written_keys(const MapReader& m, const std::vector<std::string>& keys,
+                      KeyLocations& out);
+
+// The vehicle schema (vehicle_file.h) read from a map node: used by the vehicle file and
+// by a model's inline `train.vehicle`. `at`: where to point if the node is not a map.
+// VehicleParameters::IsValid is run: its failures point at the key its message names.
+VehicleParameters read_vehicle(const SchemaContext& ctx, const YAML::Node& node,
+                               SourceLocation at);
 
 }  // namespace railquake::io_detail

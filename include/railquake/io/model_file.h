@@ -11,7 +11,23 @@
 //   description?: <string>
 //   dofs?:                               # mechanical DOFs of the model itself
 //     - {name: <string>, displacement?: 0, velocity?: 0}
-//   components:                          # required, at least one
+//   train?:                              # a train of cars on prescribed rails
+//     vehicle?: <path> | <map>           # (defaults) a vehicle file, relative to the model
+//                                        # file, or the same schema inline (vehicle_file.h)
+//     cars?: 1                           # 1..16
+//     speed_kmh | speed: <number>        # exactly one; >= 0 (km/h, or m/s)
+//     direction?: forward | reverse      # (forward) runs in +x or -x
+//     x_front?: 0                        # line position of the first car's centre at t = 0
+//     rails?: {lateral?, vertical?: <time function>,     # the whole track moved (shake table)
+//              alignment?, level?: <line function>,      # both rails, or per rail:
+//              alignment_left?, alignment_right?, level_left?, level_right?}
+//     monitor?: {lateral_limit? (0.070), rise_limit? (0.030), mode_window? (1.0),
+//                quotient_min_load? (5.6e3), stop_at_derailment? (false)}
+//     A line function is {sine: {amplitude, wavelength (> 0), phase? (0)}} or
+//     {table: {x: [...strictly increasing], value: [...]}} (zero outside the table).
+//     The train makes DOFs "car<k>.body.<y|z|roll|pitch|yaw>", "car<k>.truck<j>.<...>",
+//     "car<k>.ws<i>.<y|z|roll|yaw>" (31 per car), usable wherever a DOF name can be.
+//   components:                          # required, at least one, unless there is a train
 //     - type: point_mass      dof, mass (> 0), gravity? (0; +9.80665 for a vertical-up DOF)
 //     - type: spring_damper   a, b, stiffness (>= 0), damping? (0, >= 0), rest_length? (0)
 //     - type: gap_spring      a, b, gap (>= 0), k_free? (0, >= 0), k_contact (> 0),
@@ -28,7 +44,9 @@
 //     An end a/b is a DOF name, the word `ground` (fixed), or {ground: <time function>}
 //     (prescribed support motion).
 //     A time function is a number (constant), {harmonic: {amplitude, frequency_hz (> 0),
-//     phase? (0), start? (0)}} or {table: {times: [...strictly increasing], values: [...]}}.
+//     phase? (0), start? (0)}}, {ramped_harmonic: {amplitude, frequency_hz (> 0),
+//     cycles (> 0), ramp_cycles (>= 0, 2 ramp_cycles < cycles)}} (make_ramped_harmonic) or
+//     {table: {times: [...strictly increasing], values: [...]}}.
 //     A beam_line named B makes DOFs "B.w<i>" (deflection) and "B.r<i>" (rotation) for the
 //     nodes i = 0..elements that are not held; they can be used wherever a DOF name can.
 //   integrator:                          # required
@@ -41,38 +59,60 @@
 //                max_iterations, modified_newton, max_halvings, linear_solver: klu | dense}
 //     (defaults and value rules: IdaOptions / NewmarkOptions, whose IsValid() is run)
 //   static_start?: false                 # solve static equilibrium (KINSOL) before the run
+//                                        # (true when there is a train: the train's
+//                                        # static_initial_guess, then KINSOL)
 //   static_options?: {function_tolerance, step_tolerance, max_iterations, line_search,
-//                     linear_solver: klu | dense}   (StaticOptions)
+//                     linear_solver: klu | dense, jacobian_shift (1 with a train, else 0)}
+//                     (StaticOptions)
 //   outputs?:
-//     dofs?: [<DOF name>, ...]           # (the DOFs of `dofs:`) recorded q and v
+//     dofs?: [<DOF name>, ...]           # (the DOFs of `dofs:`, then each car's body y and
+//                                        # roll) recorded q and v
 //     interval?: <number>                # (output_interval) a whole multiple of it
+//     wheels?: false                     # with a train: each wheel's lateral displacement
+//                                        # relative to its rail and rise, in history.csv
 //
 // Every DOF of `dofs:` must carry a point_mass (a DOF without inertia makes M singular).
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "railquake/analysis/derailment_monitor.h"
 #include "railquake/integrators/ida.h"
 #include "railquake/integrators/newmark.h"
 #include "railquake/integrators/static_equilibrium.h"
 #include "railquake/system/system.h"
 #include "railquake/track/beam_line.h"
+#include "railquake/track/rail_input.h"
+#include "railquake/vehicle/car.h"
 
 namespace railquake {
 
 struct ModelOutputs {
   std::vector<std::string> dofs;  // DOF names recorded (q and v)
   double interval = 1e-3;         // recording interval [s], a multiple of the output grid
+  bool wheels = false;            // per-wheel lateral displacement and rise (with a train)
 };
 
 // 1-based line and column in the model file; 0 where there is none (e.g. unreadable file).
 struct SourceLocation {
   int line = 0;
   int column = 0;
+};
+
+// The `train:` section as built into the model's system.
+struct ModelTrain {
+  VehicleParameters vehicle;
+  std::string vehicle_file;         // the vehicle file as opened; "" when given inline
+  std::uint64_t vehicle_hash = 0;   // FNV-1a 64 of the vehicle file's bytes; 0 when inline
+  TrainSpec spec;
+  std::shared_ptr<const RailInput> rails;  // the PrescribedRails the wheels run on
+  DerailmentMonitorOptions monitor;
+  TrainHandles handles;             // what build_train made (points into Model::system)
 };
 
 struct Model {
@@ -83,11 +123,12 @@ struct Model {
 
   System system;
   std::vector<BeamLine> beam_lines;
+  std::optional<ModelTrain> train;  // set when the file has a `train:` section
 
   std::string integrator = "ida";  // "ida" or "newmark"
   IdaOptions ida;
   NewmarkOptions newmark;
-  bool static_start = false;
+  bool static_start = false;       // default true when there is a train
   StaticOptions static_options;
   ModelOutputs outputs;
 

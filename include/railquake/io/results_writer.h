@@ -3,12 +3,14 @@
 // <out>/summary.json (what was run, with which code, and how it went: the reproducibility
 // record of a run).
 //
-// history.csv: header "t,<dof>.q,<dof>.v,..." (outputs' order), one row per recorded time,
-//   numbers as %.17g (round-trip exact).
+// history.csv: header "t,<dof>.q,<dof>.v,..." (outputs' order), then the extra columns'
+//   names if any (HistoryColumns: e.g. "<wheel>.lateral,<wheel>.rise"), one row per
+//   recorded time, numbers as %.17g (round-trip exact).
 // summary.json: {"model": {name, file, source_hash}, "integrator", "railquake_version",
 //   "sundials_build", "static_equilibrium": RunSummary or null, "run": RunSummary,
 //   "outputs": {interval, rows, history, max_abs_displacement: {dof: max |q|},
-//   max_abs_velocity: {dof: max |v|}}}.
+//   max_abs_velocity: {dof: max |v|}}, then each section added by add_summary_section
+//   (e.g. "train": ..., train_results.h)}.
 //
 // Rows are written through a stdio buffer with a fixed-size format buffer: recording does
 // not allocate inside the integrator's step loop.
@@ -17,9 +19,11 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "railquake/integrators/observer.h"
@@ -34,11 +38,25 @@ class ResultsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Columns of history.csv computed from the state rather than read from it (quantities that
+// are not DOFs, e.g. a wheel's displacement relative to its rail). values() is called at
+// every recorded row and must not allocate.
+class HistoryColumns {
+ public:
+  virtual ~HistoryColumns() = default;
+  virtual const std::vector<std::string>& names() const = 0;
+  // Writes names().size() values into `out`.
+  virtual void values(double t, std::span<const double> y, std::span<const double> yp,
+                      std::span<double> out) = 0;
+};
+
 class ResultsWriter final : public Observer {
  public:
   // Creates `directory` (with its parents) and history.csv with its header. The model's
-  // output DOFs must exist in its system. ResultsError when any of it fails.
-  ResultsWriter(const Model& model, std::filesystem::path directory);
+  // output DOFs must exist in its system. ResultsError when any of it fails. `extra`
+  // (may be null) adds its columns after the DOFs'.
+  ResultsWriter(const Model& model, std::filesystem::path directory,
+                std::shared_ptr<HistoryColumns> extra = nullptr);
   ~ResultsWriter() override;
   ResultsWriter(const ResultsWriter&) = delete;
   ResultsWriter& operator=(const ResultsWriter&) = delete;
@@ -51,6 +69,10 @@ class ResultsWriter final : public Observer {
   // Closes history.csv and writes summary.json. `static_summary` may be null (no static
   // start). ResultsError on any write failure, including one met during the run.
   void finish(const RunSummary& run, const RunSummary* static_summary);
+
+  // Adds `"key": json` to summary.json after "outputs"; `json` is one JSON value. A key
+  // added twice keeps the last value.
+  void add_summary_section(const std::string& key, std::string json);
 
   const std::filesystem::path& directory() const { return directory_; }
   std::filesystem::path history_path() const { return directory_ / "history.csv"; }
@@ -77,6 +99,9 @@ class ResultsWriter final : public Observer {
   std::string write_error_;
   std::int64_t rows_ = 0;
   std::vector<double> max_abs_q_, max_abs_v_;
+  std::shared_ptr<HistoryColumns> extra_;
+  std::vector<double> extra_values_;
+  std::vector<std::pair<std::string, std::string>> sections_;
 };
 
 // JSON string literal (quotes and escapes), and a number (%.17g; null when not finite).
