@@ -1,0 +1,12 @@
+# Google Benchmark programs (style.md, "benchmarks"): each states its protocol at the top.
+# Build with -DBUILD_BENCHMARKS=ON -DCMAKE_BUILD_TYPE=Release; benchmarks/run-all builds and
+# runs them all, benchmarks/compare-sundials-builds compares the two SUNDIALS builds.
+find_package(benchmark REQUIRED)
+
+foreach(name bench_linear_solver bench_work_precision)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE railquake benchmark::benchmark)
+  target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic)
+  target_compile_definitions(${name} PRIVATE
+    RAILQUAKE_SUNDIALS_BUILD="${RAILQUAKE_SUNDIALS_BUILD}")
+endforeach()
