@@ -54,7 +54,7 @@ std::string read_text(const fs::path& path) {
 #define RQ_CONTACT_DOUBLES(X)                                                                 \
   X(nominal_radius) X(contact_half_distance) X(hertz_G) X(reference_load) X(f11) X(f22)      \
   X(f23) X(friction) X(creep_speed_floor) X(flange_clearance) X(flange_height)               \
-  X(rail_lateral_stiffness) X(max_compression)
+  X(rail_lateral_stiffness) X(max_compression) X(flange_slip_speed) X(flange_tip_rounding)
 
 // Field-by-field exact comparison; the tread geometry by its values on a grid of eta
 // (both sides of the centre, into the flange region).
@@ -177,7 +177,8 @@ TEST(TrainModelVehicle, BadInputsArePinned) {
             "v.yaml:2:3: error: unknown key 'frcition' in the contact section; allowed: "
             "nominal_radius, contact_half_distance, hertz_G, reference_load, f11, f22, f23, "
             "friction, creep_speed_floor, flange_clearance, flange_height, "
-            "rail_lateral_stiffness, max_compression, flange_angle_deg, tread [unknown-key]");
+            "rail_lateral_stiffness, max_compression, flange_slip_speed, flange_tip_rounding, "
+            "flange_angle_deg, tread [unknown-key]");
   EXPECT_EQ(vehicle_error("body_mas: 32000\n").rfind(
                 "v.yaml:1:1: error: unknown key 'body_mas' in the vehicle; allowed: name, "
                 "description, body_mass, ",

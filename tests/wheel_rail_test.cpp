@@ -137,6 +137,28 @@ TEST(WheelRail, FlangeGapGrowsWithRise) {
   EXPECT_NEAR(s.flange_force, kParams.rail_lateral_stiffness * (0.011 - 0.006 - h / std::tan(kParams.flange_angle)), 1e-6);
 }
 
+TEST(WheelRail, FlangeFaceLiftsTheWheelAndFadesAtTheTip) {
+  // Flange contact at rest (no sliding along the face: friction tanh(0) = 0): the face
+  // normal at 65 deg carries N_f = Q_f / sin 65, whose vertical part Q_f cot 65 lifts the
+  // wheel on top of the tread's N cos a.
+  const WheelRailContact c = make(1, 0.0);
+  const WheelRailState s = evaluate(c, state(0.009, -kStatic, 0, 0));
+  ASSERT_TRUE(s.flange_contact);
+  const double a = std::atan(1.0 / 40.0);
+  EXPECT_NEAR(s.vertical_force - s.normal_force * std::cos(a),
+              s.flange_force / std::tan(kParams.flange_angle), 1e-6);
+  // Axle 27.5 mm up at 30 mm lateral: rise h = 27.5 - 30/40 = 26.75 mm, inside the last
+  // 5 mm of the 30 mm flange: the force is k_p dy (30 - 26.75)/5 of its untapered value.
+  const WheelRailState t = evaluate(c, state(0.030, 0.0275, 0, 0));
+  ASSERT_TRUE(t.flange_contact);
+  const double h = 0.0275 - 0.030 / 40.0;
+  const double dy = 0.030 - 0.006 - h / std::tan(kParams.flange_angle);
+  EXPECT_NEAR(t.flange_force, kParams.rail_lateral_stiffness * dy * (0.030 - h) / 0.005, 1e-6);
+  // Past the tip: no flange force.
+  EXPECT_FALSE(evaluate(c, state(0.040, 0.035, 0, 0)).flange_contact);
+  expect_jacobian(c, state(0.030, 0.0275, 0, 0, 0.01, 0.02), "flange tip");
+}
+
 TEST(WheelRail, IrregularityEntersWithItsConvectiveRate) {
   // Alignment e_y = a sin(2 pi x / L): seen by a wheel at speed V, the rail's lateral velocity
   // is V e_y'(x); it enters the lateral slip w_y = y' - y_R' - V yaw.

@@ -40,6 +40,8 @@ bool WheelRailParameters::IsValid(std::string* error) const {
   if (!positive(rail_lateral_stiffness)) return fail("rail_lateral_stiffness must be > 0");
   if (!positive(max_compression)) return fail("max_compression must be > 0");
   if (!positive(flange_slip_speed)) return fail("flange_slip_speed must be > 0");
+  if (!positive(flange_tip_rounding) || !(flange_tip_rounding < flange_height))
+    return fail("flange_tip_rounding must be in (0, flange_height)");
   if (!geometry) return fail("geometry is missing");
   return true;
 }
@@ -106,7 +108,13 @@ EvalStatus WheelRailContact::evaluate(double t, const std::array<T, 4>& q,
   const T h_pos = value_of(h) > 0.0 ? h : constant<T>(0.0);
   const T dy = eta - (p_.flange_clearance + h_pos / std::tan(p_.flange_angle));
   const bool flange = value_of(dy) >= 0.0 && value_of(h) < p_.flange_height;
-  const T Qf = flange ? T(p_.rail_lateral_stiffness * dy) : constant<T>(0.0);
+  // The flange tip is rounded: over the last flange_tip_rounding of the flange height the
+  // flange force fades linearly to zero, so a wheel at the tip does not chatter between a
+  // full flange force and none.
+  T tip = constant<T>(1.0);
+  if (flange && value_of(h) > p_.flange_height - p_.flange_tip_rounding)
+    tip = (p_.flange_height - h) / p_.flange_tip_rounding;
+  const T Qf = flange ? T(p_.rail_lateral_stiffness * dy * tip) : constant<T>(0.0);
 
   // Creep, with slip velocities (defined at V = 0 too).
   const T wx = -V * dr / r0 - s * b * v[3];

@@ -96,6 +96,8 @@ const std::vector<NumberField<WP>>& contact_numbers() {
       {"flange_height", &WP::flange_height, Bound::positive},
       {"rail_lateral_stiffness", &WP::rail_lateral_stiffness, Bound::positive},
       {"max_compression", &WP::max_compression, Bound::positive},
+      {"flange_slip_speed", &WP::flange_slip_speed, Bound::positive},
+      {"flange_tip_rounding", &WP::flange_tip_rounding, Bound::positive},
   };
   return fields;
 }

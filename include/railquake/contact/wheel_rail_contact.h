@@ -9,7 +9,8 @@
 //   -s N sin a (towards the track centre).
 // Lateral (Eq. 4-6): flange contact when  dy = eta - u(h) >= 0, with the flange gap
 //   u(h) = clearance + max(h, 0) / tan(flange angle) growing with the wheel rise h = -d,
-//   while h < flange height: the rail's lateral (tilting) spring gives Q_f = k_p dy, the
+//   while h < flange height (fading linearly to zero over the last flange_tip_rounding: the
+//   tip is rounded): the rail's lateral (tilting) spring gives Q_f = k_p dy, the
 //   lateral part of a normal force N_f = Q_f / sin(af) on the flange face (angle af), whose
 //   vertical part Q_f cot(af) lifts the wheel, with Coulomb friction mu N_f opposing the
 //   sliding along the face (regularised by tanh(w_t / flange_slip_speed)): this is what
@@ -57,6 +58,7 @@ struct WheelRailParameters {
   double rail_lateral_stiffness = 3.0e7;  // k_p per wheel [N/m] [E] (~ one fastener's share)
   double max_compression = 0.005;         // beyond: non-physical, recoverable [m]
   double flange_slip_speed = 0.01;        // tanh regularisation of flange friction [m/s] [E]
+  double flange_tip_rounding = 0.005;     // flange force fades to 0 over the last 5 mm [m] [E]
   std::shared_ptr<const ContactGeometry> geometry = make_conical_tread(1.0 / 40.0);  // [S]
 
   bool IsValid(std::string* error) const;
