@@ -74,6 +74,8 @@ add_executable(railquake_cli src/cli/main.cpp)
 set_target_properties(railquake_cli PROPERTIES OUTPUT_NAME railquake
   INSTALL_RPATH "${SUNDIALS_DIR}/../..")
 target_link_libraries(railquake_cli PRIVATE railquake CLI11::CLI11)
+target_compile_definitions(railquake_cli PRIVATE
+  RAILQUAKE_STUDIES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/studies")
 target_compile_options(railquake_cli PRIVATE -Wall -Wextra -Wpedantic)
 
 # --- install + exported config ---------------------------------------------------------

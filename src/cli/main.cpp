@@ -18,6 +18,15 @@
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "railquake/study/shake_table_file.h"
+
 #include "railquake/integrators/ida.h"
 #include "railquake/integrators/newmark.h"
 #include "railquake/integrators/static_equilibrium.h"
@@ -160,6 +169,72 @@ int run_model(const RunArguments& args) {
   return kExitOk;
 }
 
+struct ShakeTableArguments {
+  std::string study_path, out_dir = "results";
+  int jobs = 0;
+  bool plot = true;
+};
+
+// railquake shake-table STUDY.yaml: bisection per (speed, frequency) on a thread pool,
+// progress on stderr, CSV + JSON, and the figure (studies/plot_shake_table.py, matplotlib).
+int run_shake_table_command(const ShakeTableArguments& args) {
+  using namespace railquake;
+  ShakeTableStudy study;
+  try {
+    study = load_shake_table_study(args.study_path);
+  } catch (const ModelError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(args.out_dir, ec);
+  if (ec) {
+    std::cerr << "railquake: error: cannot create output directory '" << args.out_dir
+              << "': " << ec.message() << "\n";
+    return kExitBadInput;
+  }
+  const int jobs = args.jobs > 0 ? args.jobs : std::max(1u, std::thread::hardware_concurrency());
+  std::cout << "railquake " << kVersion << ": shake-table study '" << study.name << "' ("
+            << study.file << "), " << study.speeds_kmh.size() * study.frequencies_hz.size()
+            << " (speed, frequency) searches on " << jobs << " thread(s)\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  auto progress = [&](const ShakeTableProgress& p) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double eta = p.done > 0 ? elapsed / p.done * (p.total - p.done) : 0.0;
+    std::fprintf(stderr, "\r  %d/%d done, %d failed, %.0f s elapsed, ~%.0f s left   ", p.done,
+                 p.total, p.failures, elapsed, eta);
+    if (p.done == p.total) std::fprintf(stderr, "\n");
+  };
+  const std::vector<ShakeTableLimit> limits = run_shake_table(study, jobs, progress);
+  const std::filesystem::path out(args.out_dir);
+  const std::string csv = (out / "shake_table.csv").string(), json = (out / "shake_table.json").string();
+  std::ofstream(csv) << shake_table_csv(limits);
+  std::ofstream(json) << shake_table_json(study, limits);
+  if (!std::ifstream(csv) || !std::ifstream(json)) {
+    std::cerr << "railquake: error: could not write " << csv << " / " << json << "\n";
+    return kExitSolverFailure;
+  }
+  int failures = 0;
+  std::cout << "speed_kmh  frequency_hz  limit_mm  acceleration_gal  mode  status\n";
+  for (const auto& l : limits) {
+    if (l.status == ShakeTableLimit::Status::solver_failure) ++failures;
+    std::printf("%8.0f  %12.2f  %8.1f  %16.0f  %s  %s%s\n", l.speed_kmh, l.frequency_hz,
+                1e3 * l.limit_amplitude, 100.0 * l.limit_acceleration(), to_string(l.mode),
+                to_string(l.status), l.message.empty() ? "" : (" (" + l.message + ")").c_str());
+  }
+  std::cout << "results: " << csv << ", " << json << "\n";
+  if (args.plot) {
+    const std::string script = std::string(RAILQUAKE_STUDIES_DIR) + "/plot_shake_table.py";
+    const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd = python + " '" + script + "' '" + csv + "' '" + (out / "shake_table").string() + "'";
+    if (std::system(cmd.c_str()) == 0)
+      std::cout << "figure: " << (out / "shake_table").string() << ".png, .svg\n";
+    else
+      std::cerr << "railquake: warning: the figure was not made (needs python3-matplotlib): " << cmd << "\n";
+  }
+  return failures == 0 ? kExitOk : kExitSolverFailure;
+}
+
 int run_cli(int argc, char** argv) {
   CLI::App app{"railquake: train-structure seismic derailment simulation", "railquake"};
   app.set_version_flag("--version", version_text(), "Print the version and SUNDIALS build");
@@ -177,6 +252,13 @@ int run_cli(int argc, char** argv) {
   CLI::Option* t_end_option =
       run->add_option("--t-end", t_end, "Override the end time [s]")->check(kPositiveTime);
 
+  ShakeTableArguments shake;
+  CLI::App* shake_cmd = app.add_subcommand("shake-table", "Run a shake-table study file");
+  shake_cmd->add_option("STUDY", shake.study_path, "Study file (YAML, see studies/shake_table.yaml)")->required();
+  shake_cmd->add_option("--out", shake.out_dir, "Output directory (created)")->capture_default_str();
+  shake_cmd->add_option("--jobs", shake.jobs, "Threads (default: all cores)")->check(CLI::Range(1, 1024));
+  shake_cmd->add_flag("!--no-plot", shake.plot, "Do not make the figure");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -186,7 +268,8 @@ int run_cli(int argc, char** argv) {
   if (integrator_option->count() > 0) args.integrator = integrator;
   if (t_end_option->count() > 0) args.t_end = t_end;
   if (run->parsed()) return run_model(args);
-  std::cerr << app.help() << "railquake: error: a command is required (run)\n";
+  if (shake_cmd->parsed()) return run_shake_table_command(shake);
+  std::cerr << app.help() << "railquake: error: a command is required (run, shake-table)\n";
   return kExitBadInput;
 }
 

@@ -1,0 +1,27 @@
+// The shake-table study file (studies/shake_table.yaml): strict YAML, every error one
+// ModelError with file:line:col and the rule. Schema:
+//
+//   study: shake_table                      # required, says what the file is
+//   name?: <string>
+//   description?: <string>
+//   vehicle: <path>                         # vehicle file, relative to this file
+//   speeds_kmh: [0, 270]                    # required, each >= 0
+//   frequencies_hz: [..] | {from, to, step} # required, each > 0
+//   input?: {cycles: 10, ramp_cycles: 2, settle_time: 1.0}
+//   search?: {amplitude_min: 0, amplitude_max: 0.3, resolution: 0.001}   [m]
+//   ida?: {rtol, atol, max_order, max_step, min_step, max_steps, event_location,
+//          error_test: all | displacements_only}
+//   monitor?: {lateral_limit: 0.070, rise_limit: 0.030, mode_window: 1.0,
+//              quotient_min_load: 5600}
+#pragma once
+
+#include <string>
+
+#include "railquake/study/shake_table.h"
+
+namespace railquake {
+
+ShakeTableStudy load_shake_table_study(const std::string& path);
+ShakeTableStudy parse_shake_table_study(const std::string& text, const std::string& file);
+
+}  // namespace railquake

@@ -1,0 +1,115 @@
+#include "railquake/study/shake_table_file.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include "../io/yaml_schema.h"
+#include "railquake/io/vehicle_file.h"
+
+namespace railquake {
+
+using io_detail::Bound;
+using io_detail::MapReader;
+using io_detail::SchemaContext;
+
+namespace {
+
+std::vector<double> read_frequencies(const MapReader& top) {
+  const YAML::Node& node = top.value("frequencies_hz");
+  if (node.IsSequence()) {
+    std::vector<double> f = top.number_list("frequencies_hz", Bound::positive);
+    if (f.empty()) top.fail("frequencies_hz", "frequencies_hz must not be empty", "empty-list");
+    return f;
+  }
+  const MapReader r = top.open("frequencies_hz", "frequencies_hz", {"from", "to", "step"});
+  const double from = r.number("from", Bound::positive), to = r.number("to", Bound::positive),
+               step = r.number("step", Bound::positive);
+  if (to < from) r.fail("to", "'to' (" + std::to_string(to) + ") must be >= 'from'", "range");
+  const long n = static_cast<long>(std::floor((to - from) / step + 1e-9)) + 1;
+  if (n > 1000) r.fail("step", "frequencies_hz would have more than 1000 entries", "range");
+  std::vector<double> f;
+  for (long k = 0; k < n; ++k) f.push_back(from + k * step);  // from + k step: no drift
+  return f;
+}
+
+}  // namespace
+
+ShakeTableStudy parse_shake_table_study(const std::string& text, const std::string& file) {
+  const SchemaContext ctx(file);
+  const YAML::Node doc = io_detail::load_single_document(ctx, text, "study file");
+  const MapReader top(ctx, doc, "the study file",
+                      {"study", "name", "description", "vehicle", "speeds_kmh", "frequencies_hz",
+                       "input", "search", "ida", "monitor"});
+  if (top.choice("study", {"shake_table"}) != "shake_table") top.fail("study", "unknown study", "enum");
+  ShakeTableStudy st;
+  st.file = file;
+  st.source_hash = fnv1a64(text);
+  st.name = top.string_or("name", st.name);
+
+  // The vehicle file, relative to the study file.
+  const std::string vehicle = top.string("vehicle");
+  std::filesystem::path vp(vehicle);
+  if (vp.is_relative()) vp = std::filesystem::path(file).parent_path() / vp;
+  st.vehicle_file = vp.lexically_normal().string();
+  const std::string vtext = io_detail::read_file_bytes(st.vehicle_file, "vehicle file '" + st.vehicle_file + "'",
+                                                        &ctx, top.value_location("vehicle"));
+  st.vehicle = parse_vehicle(vtext, st.vehicle_file);
+
+  st.speeds_kmh = top.number_list("speeds_kmh", Bound::non_negative);
+  if (st.speeds_kmh.empty()) top.fail("speeds_kmh", "speeds_kmh must not be empty", "empty-list");
+  st.frequencies_hz = read_frequencies(top);
+
+  if (top.has("input")) {
+    const MapReader in = top.open("input", "the input section", {"cycles", "ramp_cycles", "settle_time"});
+    in.number_into("cycles", st.cycles, Bound::positive);
+    in.number_into("ramp_cycles", st.ramp_cycles, Bound::non_negative);
+    in.number_into("settle_time", st.settle_time, Bound::non_negative);
+    if (!(st.cycles > 2.0 * st.ramp_cycles))
+      in.fail(in.has("cycles") ? "cycles" : "ramp_cycles", "cycles must exceed 2 ramp_cycles", "range");
+  }
+  if (top.has("search")) {
+    const MapReader s = top.open("search", "the search section", {"amplitude_min", "amplitude_max", "resolution"});
+    s.number_into("amplitude_min", st.amplitude_min, Bound::non_negative);
+    s.number_into("amplitude_max", st.amplitude_max, Bound::positive);
+    s.number_into("resolution", st.resolution, Bound::positive);
+    if (!(st.amplitude_max > st.amplitude_min))
+      s.fail("amplitude_max", "amplitude_max must exceed amplitude_min", "range");
+  }
+  st.ida.rtol = 1e-4;  // study default: maxima to ~0.1 % (tests/slow/vehicle_integrators_test)
+  st.ida.atol = 1e-7;
+  st.ida.max_steps = 400000;
+  st.ida.min_step = 1e-10;
+  if (top.has("ida")) {
+    const MapReader o = top.open("ida", "the ida section",
+                                 {"rtol", "atol", "max_order", "max_step", "min_step", "max_steps",
+                                  "event_location", "error_test"});
+    o.number_into("rtol", st.ida.rtol, Bound::positive);
+    o.number_into("atol", st.ida.atol, Bound::positive);
+    o.integer_into("max_order", st.ida.max_order, 1, 5);
+    o.number_into("max_step", st.ida.max_step, Bound::non_negative);
+    o.number_into("min_step", st.ida.min_step, Bound::non_negative);
+    o.integer_into("max_steps", st.ida.max_steps, 1, 100000000);
+    o.boolean_into("event_location", st.ida.event_location);
+    if (o.has("error_test"))
+      st.ida.error_test = o.choice("error_test", {"all", "displacements_only"}) == "all"
+                              ? ErrorTestScope::all
+                              : ErrorTestScope::displacements_only;
+  }
+  if (top.has("monitor")) {
+    const MapReader m = top.open("monitor", "the monitor section",
+                                 {"lateral_limit", "rise_limit", "mode_window", "quotient_min_load"});
+    m.number_into("lateral_limit", st.monitor.lateral_limit, Bound::positive);
+    m.number_into("rise_limit", st.monitor.rise_limit, Bound::positive);
+    m.number_into("mode_window", st.monitor.mode_window, Bound::positive);
+    m.number_into("quotient_min_load", st.monitor.quotient_min_load, Bound::non_negative);
+  }
+  std::string why;
+  if (!st.IsValid(&why)) ctx.fail(top.location(), "invalid study: " + why, "study-option");
+  return st;
+}
+
+ShakeTableStudy load_shake_table_study(const std::string& path) {
+  return parse_shake_table_study(io_detail::read_file_bytes(path, "study file"), path);
+}
+
+}  // namespace railquake
