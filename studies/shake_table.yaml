@@ -23,6 +23,7 @@ ida:
   atol: 1.0e-7
   max_order: 2
   error_test: displacements_only
+  event_location: false  # 11x faster on trains at equal maxima (benchmarks/bench_train.cpp)
   min_step: 1.0e-10   # a case that needs smaller steps fails with its reason
   max_steps: 400000
 monitor:

@@ -117,15 +117,16 @@ TEST(ModelFile, ShippedVerificationModelLoads) {
 TEST(ModelFile, WrittenOptionsAreKeptAndOmittedOnesDefault) {
   const std::string text = std::string(kGood) +
                            "  method: newmark\n"
-                           "  ida: {max_order: 2, event_location: false}\n"
+                           "  ida: {max_order: 3, event_location: true}\n"
                            "  newmark: {step: 1.0e-3, hht_alpha: -0.1, linear_solver: dense}\n"
                            "static_start: true\n"
                            "static_options: {max_iterations: 50}\n"
                            "outputs: {dofs: [m], interval: 0.02}\n";
   const Model m = parse_model(text, "test.yaml");
   EXPECT_EQ(m.integrator, "newmark");
-  EXPECT_EQ(m.ida.max_order, 2);
-  EXPECT_FALSE(m.ida.event_location);
+  // Both differ from the defaults (order 2, events off), so they prove the write is kept.
+  EXPECT_EQ(m.ida.max_order, 3);
+  EXPECT_TRUE(m.ida.event_location);
   EXPECT_DOUBLE_EQ(m.ida.rtol, IdaOptions{}.rtol);
   EXPECT_DOUBLE_EQ(m.newmark.hht_alpha, -0.1);
   EXPECT_EQ(m.newmark.linear_solver, LinearSolverKind::dense);

@@ -64,6 +64,7 @@ TEST(VehicleDynamics, MonitorRecordsFlangeContactAndNoDerailmentAtSmallInput) {
   o.t_end = 1.0;
   o.rtol = 1e-4;
   o.atol = 1e-7;
+  o.event_location = true;  // (off by default for trains: see IdaOptions)
   const RunSummary s = IdaIntegrator(o).run(*t.assembler, t.y, t.yp, &m);
   ASSERT_TRUE(s.ok()) << s.report();
   EXPECT_FALSE(m.first_derailment().derailed);

@@ -732,6 +732,7 @@ MaxwellRun run_maxwell(double mass, const PiecewiseLinearCurve& damper, double x
   o.rtol = 1e-10;
   o.atol = 1e-14;  // m and m/s: x0 is 5e-4 .. 5e-3 m
   o.max_order = 5;  // smooth between the knee events: full order
+  o.event_location = true;  // stop at the knee (off by default, see IdaOptions)
   o.error_test = ErrorTestScope::all;  // the stroke (an internal variable) included
   struct ForceWatch final : Observer {
     const Assembler* a;
@@ -855,6 +856,7 @@ TEST(VehiclePartsDynamics, TableStopperImpactsConserveEnergy) {
   o.rtol = 1e-10;
   o.atol = 1e-13;
   o.max_order = 5;  // smooth between the events at every kink
+  o.event_location = true;  // stop at every kink (off by default, see IdaOptions)
   o.error_test = ErrorTestScope::all;
   testing::Recorder rec({a.q_index(b.dof[body_y]), a.v_index(b.dof[body_y])});
   const RunSummary sum = IdaIntegrator(o).run(a, st.y, st.yp, &rec);
