@@ -39,19 +39,11 @@ struct Train {
     y.assign(static_cast<std::size_t>(assembler->size()), 0.0);
     yp = y;
     assembler->initial_state(y, yp);
-    static_initial_guess(*assembler, vehicle, handles, y);
-    StaticOptions so;
-    so.jacobian_shift = 1.0;
-    solve_static_equilibrium(*assembler, so, y, yp);
+    static_ok = solve_train_static(*assembler, vehicle, handles, y, yp).ok();
   }
+  bool static_ok = false;
   DerailmentMonitor monitor() {
-    std::vector<MonitoredWheel> wheels;
-    std::vector<MonitoredCar> cars;
-    for (std::size_t c = 0; c < handles.cars.size(); ++c) {
-      cars.push_back({handles.cars[c].body.dof[body_y], handles.cars[c].body.dof[body_roll], handles.cars[c].name});
-      for (const WheelRailContact* w : handles.cars[c].wheels) wheels.push_back({w, static_cast<int>(c), w->name()});
-    }
-    return DerailmentMonitor(*assembler, wheels, cars);
+    return DerailmentMonitor(*assembler, monitored_wheels(handles), monitored_cars(handles));
   }
 };
 
@@ -64,6 +56,10 @@ void run_case(benchmark::State& state, Options o) {
   for (auto _ : state) {
     state.PauseTiming();
     Train t;
+    if (!t.static_ok) {
+      state.SkipWithError("the static equilibrium failed");
+      return;
+    }
     DerailmentMonitor m = t.monitor();
     state.ResumeTiming();
     s = Integrator(o).run(*t.assembler, t.y, t.yp, &m);

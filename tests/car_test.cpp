@@ -27,11 +27,9 @@ struct OneCar {
 
 std::vector<double> static_state(OneCar& c, Assembler& a, RunSummary* out = nullptr) {
   testing::State st(a);
-  static_initial_guess(a, c.p, c.h, st.y);
-  StaticOptions o;
+  StaticOptions o = train_static_options();
   o.function_tolerance = 1e-6;  // N; forces up to 1e5 N, round-off ~1e-10 N
-  o.jacobian_shift = 1.0;       // N/m: at rest the car has no lateral creep stiffness
-  const RunSummary sum = solve_static_equilibrium(a, o, st.y, st.yp);
+  const RunSummary sum = solve_train_static(a, c.p, c.h, st.y, st.yp, o);
   if (out) *out = sum;
   EXPECT_EQ(sum.reason, TerminationReason::completed) << sum.report();
   return st.y;

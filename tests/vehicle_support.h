@@ -27,23 +27,14 @@ struct TrainOnRails {
     y.assign(static_cast<std::size_t>(assembler->size()), 0.0);
     yp = y;
     assembler->initial_state(y, yp);
-    static_initial_guess(*assembler, vehicle, handles, y);
-    StaticOptions o;
+    StaticOptions o = train_static_options();
     o.function_tolerance = 1e-6;  // N; internal forces up to 1e5 N
-    o.jacobian_shift = 1.0;       // N/m: a car at rest has no lateral creep stiffness
-    const RunSummary s = solve_static_equilibrium(*assembler, o, y, yp);
+    const RunSummary s = solve_train_static(*assembler, vehicle, handles, y, yp, o);
     EXPECT_EQ(s.reason, TerminationReason::completed) << s.report();
   }
 
   DerailmentMonitor monitor(DerailmentMonitorOptions o = {}) {
-    std::vector<MonitoredWheel> wheels;
-    std::vector<MonitoredCar> cars;
-    for (std::size_t c = 0; c < handles.cars.size(); ++c) {
-      const CarHandles& car = handles.cars[c];
-      cars.push_back({car.body.dof[body_y], car.body.dof[body_roll], car.name});
-      for (const WheelRailContact* w : car.wheels) wheels.push_back({w, static_cast<int>(c), w->name()});
-    }
-    return DerailmentMonitor(*assembler, wheels, cars, o);
+    return DerailmentMonitor(*assembler, monitored_wheels(handles), monitored_cars(handles), o);
   }
 };
 

@@ -15,6 +15,24 @@ const char* to_string(DerailmentMode m) {
   return "?";
 }
 
+std::vector<MonitoredWheel> monitored_wheels(const TrainHandles& train) {
+  std::vector<MonitoredWheel> wheels;
+  for (std::size_t c = 0; c < train.cars.size(); ++c) {
+    for (const WheelRailContact* w : train.cars[c].wheels) {
+      wheels.push_back({w, static_cast<int>(c), w->name()});
+    }
+  }
+  return wheels;
+}
+
+std::vector<MonitoredCar> monitored_cars(const TrainHandles& train) {
+  std::vector<MonitoredCar> cars;
+  for (const CarHandles& car : train.cars) {
+    cars.push_back({car.body.dof[body_y], car.body.dof[body_roll], car.name});
+  }
+  return cars;
+}
+
 bool DerailmentMonitorOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& m) { if (error) *error = m; return false; };
   if (!(lateral_limit > 0.0) || !std::isfinite(lateral_limit)) return fail("lateral_limit must be > 0");

@@ -120,8 +120,9 @@ int run_model(const RunArguments& args) {
   if (model.static_start) {
     // From zero the Hertz springs carry nothing (KINSOL would not start): the wheels at
     // their static compression, the suspension at its static deflection.
-    if (model.train) static_initial_guess(assembler, model.train->vehicle, model.train->handles, y);
-    static_summary = solve_static_equilibrium(assembler, model.static_options, y, yp);
+    static_summary = model.train ? solve_train_static(assembler, model.train->vehicle,
+                                                      model.train->handles, y, yp, model.static_options)
+                                 : solve_static_equilibrium(assembler, model.static_options, y, yp);
     std::cout << static_summary->report() << "\n";
     if (!static_summary->ok()) {
       RunSummary not_run;

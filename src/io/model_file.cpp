@@ -850,7 +850,7 @@ void ModelBuilder::read_static(const MapReader& top) {
   model_.static_start = top.boolean_or("static_start", model_.train.has_value());
   // A car at rest has no lateral creep stiffness: its lateral position is undetermined in
   // statics (StaticOptions::jacobian_shift); 1 N/m regularises the Newton direction only.
-  if (model_.train) model_.static_options.jacobian_shift = 1.0;
+  if (model_.train) model_.static_options = train_static_options();
   if (!top.has("static_options")) return;
   const std::vector<std::string> keys = {"function_tolerance", "step_tolerance",
                                          "max_iterations", "line_search", "linear_solver",

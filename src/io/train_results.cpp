@@ -54,24 +54,6 @@ bool ObserverChain::on_step(double t, std::span<const double> y) {
   return go_on;
 }
 
-std::vector<MonitoredWheel> monitored_wheels(const TrainHandles& train) {
-  std::vector<MonitoredWheel> wheels;
-  for (std::size_t c = 0; c < train.cars.size(); ++c) {
-    for (const WheelRailContact* w : train.cars[c].wheels) {
-      wheels.push_back({w, static_cast<int>(c), w->name()});
-    }
-  }
-  return wheels;
-}
-
-std::vector<MonitoredCar> monitored_cars(const TrainHandles& train) {
-  std::vector<MonitoredCar> cars;
-  for (const CarHandles& car : train.cars) {
-    cars.push_back({car.body.dof[body_y], car.body.dof[body_roll], car.name});
-  }
-  return cars;
-}
-
 std::shared_ptr<HistoryColumns> make_wheel_history_columns(Assembler& assembler,
                                                            const TrainHandles& train) {
   return std::make_shared<WheelColumns>(assembler, train);

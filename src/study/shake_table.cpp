@@ -66,18 +66,12 @@ ShakeTableRun run_shake_table_case(const ShakeTableStudy& st, double speed_kmh,
   Assembler a(s);
   std::vector<double> y(static_cast<std::size_t>(a.size())), yp(y.size());
   a.initial_state(y, yp);
-  static_initial_guess(a, st.vehicle, h, y);
-  StaticOptions so;
-  so.jacobian_shift = 1.0;  // at rest the car has no lateral creep stiffness (see StaticOptions)
-  out.summary = solve_static_equilibrium(a, so, y, yp);
+  out.summary = solve_train_static(a, st.vehicle, h, y, yp);
   if (!out.summary.ok()) return out;
 
-  std::vector<MonitoredWheel> wheels;
-  const CarHandles& car = h.cars[0];
-  for (const WheelRailContact* w : car.wheels) wheels.push_back({w, 0, w->name()});
   DerailmentMonitorOptions mo = st.monitor;
   mo.stop_at_derailment = true;
-  DerailmentMonitor monitor(a, wheels, {{car.body.dof[body_y], car.body.dof[body_roll], car.name}}, mo);
+  DerailmentMonitor monitor(a, monitored_wheels(h), monitored_cars(h), mo);
   IdaOptions o = st.ida;
   o.t_start = 0.0;
   o.t_end = st.cycles / frequency_hz + st.settle_time;

@@ -206,4 +206,16 @@ void static_initial_guess(const Assembler& a, const VehicleParameters& p, const 
   }
 }
 
+StaticOptions train_static_options() {
+  StaticOptions o;
+  o.jacobian_shift = 1.0;
+  return o;
+}
+
+RunSummary solve_train_static(Assembler& a, const VehicleParameters& vehicle, const TrainHandles& train,
+                              std::span<double> y, std::span<double> yp, const StaticOptions& options) {
+  static_initial_guess(a, vehicle, train, y);
+  return solve_static_equilibrium(a, options, y, yp);
+}
+
 }  // namespace railquake

@@ -20,6 +20,7 @@
 #include "railquake/contact/wheel_rail_contact.h"
 #include "railquake/integrators/observer.h"
 #include "railquake/system/assembler.h"
+#include "railquake/vehicle/car.h"
 
 namespace railquake {
 
@@ -36,6 +37,11 @@ struct MonitoredCar {
   DofId body_lateral = -1, body_roll = -1;
   std::string label;
 };
+
+// Every wheel of a train (car index, label = the contact's name) and every car (body y and
+// roll), for a DerailmentMonitor over the whole train.
+std::vector<MonitoredWheel> monitored_wheels(const TrainHandles& train);
+std::vector<MonitoredCar> monitored_cars(const TrainHandles& train);
 
 struct DerailmentMonitorOptions {
   double lateral_limit = 0.070;  // [m]

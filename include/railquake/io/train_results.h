@@ -39,10 +39,6 @@ class ObserverChain final : public Observer {
   std::vector<Observer*> observers_;
 };
 
-// All wheels of all cars (labels = the contacts' names, "car1.ws1.left", ...) and each
-// car's body y and roll DOFs, for a DerailmentMonitor.
-std::vector<MonitoredWheel> monitored_wheels(const TrainHandles& train);
-std::vector<MonitoredCar> monitored_cars(const TrainHandles& train);
 
 // History columns "<wheel>.lateral" (lateral displacement relative to the rail [m]) and
 // "<wheel>.rise" (wheel rise [m], negative while in contact) for every wheel.

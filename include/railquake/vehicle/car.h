@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "railquake/contact/wheel_rail_contact.h"
+#include "railquake/integrators/static_equilibrium.h"
 #include "railquake/system/assembler.h"
 #include "railquake/system/system.h"
 #include "railquake/track/rail_input.h"
@@ -105,5 +106,14 @@ TrainHandles build_train(System& system, const VehicleParameters& vehicle, const
 // suspension deflected by the static load path. Writes displacements into y.
 void static_initial_guess(const Assembler& assembler, const VehicleParameters& vehicle,
                           const TrainHandles& train, std::span<double> y);
+
+// Static options for a train: the defaults with jacobian_shift = 1 N/m (a car at rest has
+// no lateral creep stiffness, so its lateral position is undetermined: see StaticOptions).
+StaticOptions train_static_options();
+
+// The train's static equilibrium: static_initial_guess, then KINSOL with `options` as given.
+RunSummary solve_train_static(Assembler& assembler, const VehicleParameters& vehicle,
+                              const TrainHandles& train, std::span<double> y, std::span<double> yp,
+                              const StaticOptions& options = train_static_options());
 
 }  // namespace railquake
