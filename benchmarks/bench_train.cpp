@@ -32,7 +32,7 @@ struct Train {
   std::vector<double> y, yp;
   Train() {
     PrescribedRailsSpec rails;
-    rails.lateral = make_harmonic(0.040, 1.5);
+    rails.lateral = make_ramped_harmonic(0.040, 1.5, 15.0, 1.0);  // from rest, 10 s
     handles = build_train(system, vehicle, TrainSpec{8, 75.0, 1, 0.0},
                           std::make_shared<PrescribedRails>(rails));
     assembler = std::make_unique<Assembler>(system);

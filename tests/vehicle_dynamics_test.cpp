@@ -14,7 +14,7 @@ TEST(VehicleDynamics, VerticalShakingKeepsTheCarSymmetric) {
   // Both rails moved up and down together (2 Hz, 5 mm): the car is left-right symmetric, so
   // lateral, roll and yaw stay zero up to round-off amplified by the solver (1e-12 m).
   PrescribedRailsSpec spec;
-  spec.vertical = make_harmonic(0.005, 2.0);
+  spec.vertical = make_ramped_harmonic(0.005, 2.0, 2.0, 0.5);  // from rest
   testing::TrainOnRails t(spec, 75.0);
   IdaOptions o;
   o.t_end = 0.5;
@@ -38,7 +38,7 @@ TEST(VehicleDynamics, LateralShakingIsMirroredBySignOfTheInput) {
   // paths, so 1e-6 of the response (IDA at rtol 1e-8).
   auto run = [](double amplitude) {
     PrescribedRailsSpec spec;
-    spec.lateral = make_harmonic(amplitude, 1.5);
+    spec.lateral = make_ramped_harmonic(amplitude, 1.5, 2.0, 0.5);  // from rest
     auto t = std::make_unique<testing::TrainOnRails>(spec, 75.0);
     IdaOptions o;
     o.t_end = 0.4;
@@ -57,7 +57,7 @@ TEST(VehicleDynamics, LateralShakingIsMirroredBySignOfTheInput) {
 
 TEST(VehicleDynamics, MonitorRecordsFlangeContactAndNoDerailmentAtSmallInput) {
   PrescribedRailsSpec spec;
-  spec.lateral = make_harmonic(0.05, 1.0);
+  spec.lateral = make_ramped_harmonic(0.05, 1.0, 2.0, 0.25);  // from rest
   testing::TrainOnRails t(spec, 0.0);
   DerailmentMonitor m = t.monitor();
   IdaOptions o;

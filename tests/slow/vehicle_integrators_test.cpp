@@ -1,8 +1,9 @@
-// IDA and Newmark on the same car shaken laterally (1 Hz, 50 mm, 270 km/h, 2 s: flange
-// contact every half cycle) agree on the maxima. Measured on 3 s (Debug): max wheel lateral
-// displacement 8.2912 mm (IDA rtol 1e-6) vs 8.2916 mm (Newmark h = 2e-4 s) vs 8.2909 mm
-// (h = 1e-4 s); max flange force 68.735 vs 68.748 kN. Bounds: 0.3 % on the displacement and
-// 1 % on the flange force (a stiff 30 MN/m contact sampled by different steps).
+// IDA and Newmark on the same car shaken laterally (1 Hz, 50 mm ramped over half a cycle,
+// 270 km/h, 2 s: flange contact every half cycle) agree on the maxima. Measured with a plain
+// 1 Hz sine over 3 s: max wheel lateral displacement 8.2912 mm (IDA rtol 1e-6) vs 8.2916 mm
+// (Newmark h = 2e-4 s) vs 8.2909 mm (h = 1e-4 s); max flange force 68.735 vs 68.748 kN.
+// Bounds: 0.3 % on the displacement and 1 % on the flange force (a stiff 30 MN/m contact
+// sampled by different steps).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,7 +20,9 @@ struct Maxima { double lateral = 0.0, flange = 0.0; };
 template <class Integrator, class Options>
 Maxima run(Options o) {
   PrescribedRailsSpec spec;
-  spec.lateral = make_harmonic(0.05, 1.0);
+  // Ramped from rest: a plain sine starts the rails at 0.31 m/s, and the static solve at
+  // t = 0 would have to balance a creep force of ~40 kN from that rail velocity.
+  spec.lateral = make_ramped_harmonic(0.05, 1.0, 3.0, 0.5);
   testing::TrainOnRails t(spec, 75.0);
   DerailmentMonitor m = t.monitor();
   o.t_end = 2.0;
