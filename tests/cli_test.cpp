@@ -18,18 +18,15 @@
 #include "railquake/io/model_file.h"
 #include "railquake/io/results_writer.h"
 #include "railquake/version.h"
+#include "cli_support.h"
 
 namespace railquake {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::CliResult;
+using testing::read_file;
 
 std::vector<std::string> read_lines(const fs::path& path) {
   std::ifstream in(path);
@@ -45,41 +42,13 @@ std::vector<double> parse_row(const std::string& line) {
   return values;
 }
 
-struct CliResult {
-  int exit_code = -1;  // -1: killed by a signal (a crash)
-  std::string out, err;
-};
-
-class Cli : public ::testing::Test {
+class Cli : public testing::CliFixture {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("railquake_cli_test_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  CliResult run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string command = std::string("'") + RAILQUAKE_CLI + "' " + args + " > '" +
-                                out.string() + "' 2> '" + err.string() + "' < /dev/null";
-    const int status = std::system(command.c_str());
-    CliResult r;
-    if (status != -1 && WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-    r.out = read_file(out);
-    r.err = read_file(err);
-    return r;
-  }
-
   fs::path write_model(const std::string& name, const std::string& text) const {
     const fs::path p = dir_ / name;
     std::ofstream(p, std::ios::binary) << text;
     return p;
   }
-
-  fs::path dir_;
 };
 
 // A mass on a spring under gravity, started from static equilibrium.

@@ -22,6 +22,8 @@
 #include "railquake/seismic/time_function.h"
 #include "railquake/vehicle/car.h"
 
+#include "cli_support.h"
+
 namespace railquake {
 namespace {
 
@@ -29,12 +31,7 @@ namespace fs = std::filesystem;
 
 std::string source_dir() { return RAILQUAKE_SOURCE_DIR; }
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string read_text(const fs::path& path) { return testing::read_file(path); }
 
 // Every double of VehicleParameters and of its WheelRailParameters (but flange_angle,
 // which the file gives in degrees), written out here by hand: independent of the reader's
@@ -464,36 +461,9 @@ TEST(TrainModelRampedHarmonic, EnvelopeAndExactRate) {
 
 // --- the command line -------------------------------------------------------------------
 
-struct CliResult {
-  int exit_code = -1;
-  std::string out, err;
-};
+using testing::CliResult;
+class TrainModelCli : public testing::CliFixture {};
 
-class TrainModelCli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("railquake_train_cli_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  CliResult run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string command = std::string("'") + RAILQUAKE_CLI + "' " + args + " > '" +
-                                out.string() + "' 2> '" + err.string() + "' < /dev/null";
-    const int status = std::system(command.c_str());
-    CliResult r;
-    if (status != -1 && WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-    r.out = read_text(out);
-    r.err = read_text(err);
-    return r;
-  }
-
-  fs::path dir_;
-};
 
 std::size_t count_of(const std::string& text, const std::string& word) {
   std::size_t n = 0;
