@@ -41,8 +41,8 @@ struct IdaOptions {
   double min_step = 0.0;
   long max_steps = 1'000'000;     // over the whole run
   // Off by default, chosen by benchmark (benchmarks/bench_train.cpp, 8-car train, 10 s of
-  // shaking at rtol 1e-4): with event location 12.4 s, without 1.08 s, the maximum wheel
-  // lateral displacement equal to 0.1 %. A train has hundreds of root functions (contacts,
+  // shaking at rtol 1e-4): with event location 13.7 s of CPU, without 1.12 s, the maximum
+  // wheel lateral displacement equal to 0.1 %. A train has hundreds of root functions (contacts,
   // stoppers, damper knees) and every stop restarts BDF at order 1. Verification cases of
   // single impacts turn it on (tests/impact_test.cpp).
   bool event_location = false;
