@@ -15,17 +15,12 @@
 #include "railquake/system/jacobian_check.h"
 #include "railquake/track/beam_line.h"
 #include "railquake/track/moving_load.h"
+#include "test_support.h"
 
 namespace railquake {
 namespace {
 
-Eigen::VectorXd random_vector(int n, double scale, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::VectorXd v(n);
-  for (int i = 0; i < n; ++i) v[i] = scale * u(gen);
-  return v;
-}
+using testing::random_vector;
 
 void expect_ok(const Component& c, const Eigen::VectorXd& y, const Eigen::VectorXd& yp,
                double t = 0.3, double cj = 250.0) {

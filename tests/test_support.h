@@ -1,8 +1,11 @@
 // Shared helpers for the tests: an observer that records chosen entries of y.
 #pragma once
 
+#include <random>
 #include <span>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "railquake/integrators/observer.h"
 #include "railquake/system/assembler.h"
@@ -25,6 +28,15 @@ class Recorder final : public Observer {
  private:
   std::vector<Assembler::Index> indices_;
 };
+
+// n uniform values in [-scale, scale] from a fixed seed (reproducible test states).
+inline Eigen::VectorXd random_vector(int n, double scale, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::VectorXd v(n);
+  for (int i = 0; i < n; ++i) v[i] = scale * u(gen);
+  return v;
+}
 
 // Initial y, y' of an assembler's system.
 struct State {

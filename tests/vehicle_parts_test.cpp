@@ -42,13 +42,7 @@ const std::vector<double> kStopperDisplacements = {0.026, 0.032, 0.038, 0.044, 0
 const std::vector<double> kStopperForces = {2.0e3, 5.0e3, 11.0e3, 25.5e3, 49.0e3};        // N
 constexpr double kStopperGap = 0.020;                                                     // m
 
-Eigen::VectorXd random_vector(int n, double scale, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::VectorXd v(n);
-  for (int i = 0; i < n; ++i) v[i] = scale * u(gen);
-  return v;
-}
+using testing::random_vector;
 
 Eigen::Vector3d random_unit(unsigned seed) {
   const Eigen::VectorXd v = random_vector(3, 1.0, seed);
