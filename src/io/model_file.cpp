@@ -51,6 +51,38 @@ LinearSolverKind linear_solver_of(const std::string& s) {
   return k;
 }
 
+// The two columns of a table map ({x: [...], value: [...]} or {times, values}): both
+// required, at least 2 points, equal lengths, the first strictly increasing; each failure
+// located at the offending item.
+std::pair<std::vector<double>, std::vector<double>> read_table_columns(
+    const MapReader& t, const std::string& field, const std::string& x_key,
+    const std::string& y_key) {
+  t.value(x_key);
+  t.value(y_key);
+  std::vector<double> x = t.number_list(x_key);
+  std::vector<double> y = t.number_list(y_key);
+  if (x.size() < 2) {
+    t.fail(x_key, "'" + x_key + "' in table of " + field + " needs at least 2 points", "table");
+  }
+  if (y.size() != x.size()) {
+    t.fail(y_key,
+           "'" + y_key + "' in table of " + field + " has " + std::to_string(y.size()) +
+               " items but '" + x_key + "' has " + std::to_string(x.size()),
+           "table");
+  }
+  const auto items = t.sequence(x_key);
+  for (std::size_t i = 1; i < x.size(); ++i) {
+    if (!(x[i] > x[i - 1])) {
+      t.context().fail(t.item_location(x_key, items[i]),
+                       "'" + x_key + "' in table of " + field + " must be strictly increasing: " +
+                           x_key + "[" + std::to_string(i) + "] = " + items[i].Scalar() +
+                           " after " + items[i - 1].Scalar(),
+                       "table");
+    }
+  }
+  return {std::move(x), std::move(y)};
+}
+
 class ModelBuilder {
  public:
   ModelBuilder(const SchemaContext& ctx, Model& model) : ctx_(ctx), model_(model) {}
@@ -207,27 +239,7 @@ std::shared_ptr<const LineFunction> ModelBuilder::line_function(const MapReader&
                                   s.number_or("phase", 0.0));
   }
   const MapReader t = f.open("table", "table of " + field, {"x", "value"});
-  t.value("x");  // both required
-  t.value("value");
-  const std::vector<double> x = t.number_list("x");
-  const std::vector<double> value = t.number_list("value");
-  if (x.size() < 2) t.fail("x", "'x' in table of " + field + " needs at least 2 points", "table");
-  if (value.size() != x.size()) {
-    t.fail("value",
-           "'value' in table of " + field + " has " + std::to_string(value.size()) +
-               " items but 'x' has " + std::to_string(x.size()),
-           "table");
-  }
-  const auto x_items = t.sequence("x");
-  for (std::size_t i = 1; i < x.size(); ++i) {
-    if (!(x[i] > x[i - 1])) {
-      ctx_.fail(t.item_location("x", x_items[i]),
-                "'x' in table of " + field + " must be strictly increasing: x[" +
-                    std::to_string(i) + "] = " + x_items[i].Scalar() + " after " +
-                    x_items[i - 1].Scalar(),
-                "table");
-    }
-  }
+  const auto [x, value] = read_table_columns(t, field, "x", "value");
   try {
     return make_table_irregularity(x, value);
   } catch (const std::invalid_argument& e) {
@@ -575,29 +587,7 @@ std::shared_ptr<const TimeFunction> ModelBuilder::time_function(const MapReader&
     return make_ramped_harmonic(amplitude, frequency, cycles, ramp);
   }
   const MapReader t = f.open("table", "table of " + field, {"times", "values"});
-  t.value("times");  // both required
-  t.value("values");
-  const std::vector<double> times = t.number_list("times");
-  const std::vector<double> values = t.number_list("values");
-  if (times.size() < 2) {
-    t.fail("times", "'times' in table of " + field + " needs at least 2 points", "table");
-  }
-  if (values.size() != times.size()) {
-    t.fail("values",
-           "'values' in table of " + field + " has " + std::to_string(values.size()) +
-               " items but 'times' has " + std::to_string(times.size()),
-           "table");
-  }
-  const auto time_items = t.sequence("times");
-  for (std::size_t i = 1; i < times.size(); ++i) {
-    if (!(times[i] > times[i - 1])) {
-      ctx_.fail(t.item_location("times", time_items[i]),
-                "'times' in table of " + field + " must be strictly increasing: times[" +
-                    std::to_string(i) + "] = " + time_items[i].Scalar() + " after " +
-                    time_items[i - 1].Scalar(),
-                "table");
-    }
-  }
+  const auto [times, values] = read_table_columns(t, field, "times", "values");
   try {
     return make_table(times, values);
   } catch (const std::invalid_argument& e) {
