@@ -106,17 +106,20 @@ class NewmarkDriver {
     const bool refresh_each = !o_.modified_newton;
     bool need_jacobian = refresh_each || h != factored_h_ || !factored_;
     double previous_norm = 0.0;
-    for (int it = 0;; ++it) {
-      // Kinematics of the Newmark rule from the current q_{n+1}, z_{n+1}.
+    // Kinematics of the Newmark rule from the current q_{n+1}, z_{n+1}: a, v, z', q' = v.
+    auto kinematics = [&] {
       for (DofId d = 0; d < nd_; ++d) {
         const auto q = a_.q_index(d), v = a_.v_index(d);
         const double acc = (y1[q] - yn[q] - h * yn[v] - h * h * (0.5 - beta) * ypn[v]) / (beta * h * h);
         yp1[v] = acc;
         y1[v] = yn[v] + h * ((1.0 - gamma) * ypn[v] + gamma * acc);
+        yp1[q] = y1[v];
       }
       for (Assembler::Index k = 2 * nd_; k < n_; ++k)
         yp1[k] = (y1[k] - yn[k] - h * (1.0 - gamma) * ypn[k]) / (gamma * h);
-      for (DofId d = 0; d < nd_; ++d) yp1[a_.q_index(d)] = y1[a_.v_index(d)];
+    };
+    for (int it = 0;; ++it) {
+      kinematics();
       // HHT: state at t_{n+1+alpha}; the inertia (v') and rates at n+1.
       for (Assembler::Index k = 0; k < n_; ++k) ya_[k] = (1.0 + alpha) * y1[k] - alpha * yn[k];
       ypa_ = yp1;
@@ -141,16 +144,7 @@ class NewmarkDriver {
       ++sum_.nonlinear_iterations;
       for (Assembler::Index k = 0; k < red_.size(); ++k) y1[red_.full_unknown(k)] += du_[k];
       if (o_.displacement_tolerance > 0.0 && inf_norm(du_) <= o_.displacement_tolerance) {
-        // Converged on the correction; finish the kinematics for this iterate.
-        for (DofId d = 0; d < nd_; ++d) {
-          const auto q = a_.q_index(d), v = a_.v_index(d);
-          const double acc = (y1[q] - yn[q] - h * yn[v] - h * h * (0.5 - beta) * ypn[v]) / (beta * h * h);
-          yp1[v] = acc;
-          y1[v] = yn[v] + h * ((1.0 - gamma) * ypn[v] + gamma * acc);
-          yp1[q] = y1[v];
-        }
-        for (Assembler::Index k = 2 * nd_; k < n_; ++k)
-          yp1[k] = (y1[k] - yn[k] - h * (1.0 - gamma) * ypn[k]) / (gamma * h);
+        kinematics();  // converged on the correction: finish this iterate's kinematics
         return StepResult::converged;
       }
     }
