@@ -128,8 +128,11 @@ LocalState Assembler::local_state(const Component& c, double t, std::span<const 
                                   std::span<const double> yp) {
   auto it = slot_of_.find(&c);
   if (it == slot_of_.end()) throw std::invalid_argument("component is not part of this system");
-  update_coupling();
-  return gather(slots_[it->second], t, y, yp);
+  Slot& slot = slots_[it->second];
+  // Maps are rebuilt in accept_step / reset_to_time; only a change made since then (outside
+  // an integrator) needs the rebuild here, so observers pay O(1) per call.
+  if (slot.version != c.coupling_version()) update_coupling();
+  return gather(slot, t, y, yp);
 }
 
 void Assembler::initial_state(std::span<double> y, std::span<double> yp) const {
