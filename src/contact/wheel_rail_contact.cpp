@@ -100,7 +100,9 @@ EvalStatus WheelRailContact::evaluate(double t, const std::array<T, 4>& q,
   const T a = lift(g.angle, g.angle_slope, eta);
   const T d = rm.z - (z + s * b * roll) + dr;  // compression, Eq. 2-3
   const T dn = d * cos(a);
-  if (value_of(dn) > p_.max_compression) return EvalStatus::recoverable;
+  // Non-physical penetration: the integrator must retry. A state query (out != nullptr:
+  // outputs, root functions) still reports the state as it is.
+  if (!out && value_of(dn) > p_.max_compression) return EvalStatus::recoverable;
   const bool contact = value_of(dn) > 0.0;
   const T N = contact ? T(pow(dn / p_.hertz_G, 1.5)) : constant<T>(0.0);
 
@@ -169,6 +171,8 @@ EvalStatus WheelRailContact::evaluate(double t, const std::array<T, 4>& q,
     out->creep_lateral = value_of(Fy);
     out->flange_force = value_of(Qf);
     out->saturation = value_of(u);
+    out->normal_compression = value_of(dn);
+    out->flange_overlap = value_of(dy);
     out->in_contact = contact;
     out->flange_contact = flange;
   }
@@ -204,15 +208,11 @@ WheelRailState WheelRailContact::state(const LocalState& s) const {
 }
 
 void WheelRailContact::roots(const LocalState& s, std::span<double> g) const {
-  const RailPointMotion rm = rail(s.t);
-  const double sd = side_, b = p_.contact_half_distance;
-  const double eta = sd * (s.q[0] - rm.y);
-  const ContactPoint cp = p_.geometry->at(eta);
-  const double d = rm.z - (s.q[1] + sd * b * s.q[2]) + cp.radius_change;
-  const double h = -d;
-  g[0] = d * std::cos(cp.angle);
-  g[1] = eta - (p_.flange_clearance + std::max(h, 0.0) / std::tan(p_.flange_angle));
-  g[2] = p_.flange_height - h;
+  // From the same evaluation as the forces, so the event functions cannot drift from the law.
+  const WheelRailState st = state(s);
+  g[0] = st.normal_compression;
+  g[1] = st.flange_overlap;
+  g[2] = p_.flange_height - st.rise;
 }
 
 }  // namespace railquake

@@ -90,6 +90,8 @@ struct WheelRailState {
   double creep_longitudinal = 0.0, creep_lateral = 0.0;  // saturated creep forces [N]
   double flange_force = 0.0;         // k_p dy >= 0 [N]
   double saturation = 0.0;           // u = |F_lin| / (mu N)
+  double normal_compression = 0.0;   // d cos a [m]: > 0 in contact (root function 0)
+  double flange_overlap = 0.0;       // dy = eta - u(h) [m]: >= 0 at the flange (root 1)
   bool in_contact = false, flange_contact = false;
   // Derailment quotient Q / P: Q the lateral force the wheel puts on its rail, positive
   // outwards (the rail pushed away from the track centre, as by a climbing flange), P the
