@@ -52,10 +52,7 @@ int jacobian_fn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector
   }
   u->values.resize(static_cast<std::size_t>(a.nnz()));
   const EvalStatus st = a.jacobian(t, data(y), data(yp), cj, u->values);
-  const auto& cp = a.col_ptr();
-  const auto& ri = a.row_index();
-  for (Assembler::Index j = 0; j < a.size(); ++j)
-    for (Assembler::Index k = cp[j]; k < cp[j + 1]; ++k) SM_ELEMENT_D(J, ri[k], j) = u->values[k];
+  detail::scatter_csc_to_dense(J, a.col_ptr(), a.row_index(), u->values);  // IDA zeroed J
   return to_flag(st);
 }
 

@@ -76,8 +76,7 @@ int jacobian_fn(N_Vector u, N_Vector, SUNMatrix J, void* user, N_Vector, N_Vecto
     }
     std::copy(d->reduced.begin(), d->reduced.end(), SM_DATA_S(J));
   } else {
-    for (Assembler::Index j = 0; j < d->red->size(); ++j)
-      for (Assembler::Index k = cp[j]; k < cp[j + 1]; ++k) SM_ELEMENT_D(J, ri[k], j) = d->reduced[k];
+    detail::scatter_csc_to_dense(J, cp, ri, d->reduced);  // KINSOL zeroed J
   }
   return static_cast<int>(st);
 }

@@ -40,6 +40,15 @@ void write_pattern(SUNMatrix A, const std::vector<Assembler::Index>& col_ptr,
   std::copy(row_index.begin(), row_index.end(), SM_INDEXVALS_S(A));
 }
 
+void scatter_csc_to_dense(SUNMatrix A, const std::vector<Assembler::Index>& col_ptr,
+                          const std::vector<Assembler::Index>& row_index,
+                          std::span<const double> values) {
+  const auto n = static_cast<Assembler::Index>(col_ptr.size()) - 1;
+  for (Assembler::Index j = 0; j < n; ++j)
+    for (Assembler::Index k = col_ptr[j]; k < col_ptr[j + 1]; ++k)
+      SM_ELEMENT_D(A, row_index[k], j) = values[k];
+}
+
 LinearSystem::LinearSystem(LinearSolverKind kind, Assembler::Index n, SUNContext ctx)
     : kind_(kind), n_(n), ctx_(ctx) {
   std::vector<double> zeros(static_cast<std::size_t>(n), 0.0);
@@ -74,9 +83,7 @@ void LinearSystem::set_values(std::span<const double> v) {
     return;
   }
   SUNMatZero(A_.get());
-  for (Assembler::Index j = 0; j < n_; ++j)
-    for (Assembler::Index k = col_ptr_[j]; k < col_ptr_[j + 1]; ++k)
-      SM_ELEMENT_D(A_.get(), row_index_[k], j) = v[k];
+  scatter_csc_to_dense(A_.get(), col_ptr_, row_index_, v);
 }
 
 int LinearSystem::setup() { return SUNLinSolSetup(LS_.get(), A_.get()); }

@@ -58,6 +58,12 @@ std::string take_flag_name(char* name);
 void write_pattern(SUNMatrix A, const std::vector<Assembler::Index>& col_ptr,
                    const std::vector<Assembler::Index>& row_index);
 
+// Writes CSC values into a dense SUNMatrix at their (row, column); entries outside the
+// pattern are left as they are (zero after SUNMatZero).
+void scatter_csc_to_dense(SUNMatrix A, const std::vector<Assembler::Index>& col_ptr,
+                          const std::vector<Assembler::Index>& row_index,
+                          std::span<const double> values);
+
 // A square linear system with its own solver: fill the pattern and values, setup, solve.
 class LinearSystem {
  public:
