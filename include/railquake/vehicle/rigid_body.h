@@ -22,12 +22,13 @@
 // terms are workless: roll' (-I Omega yaw') + yaw' (I Omega roll') = 0.
 #pragma once
 
+#include "railquake/system/constants.h"
+
 #include "railquake/system/component.h"
 #include "railquake/vehicle/body.h"
 
 namespace railquake {
 
-inline constexpr double kStandardGravity = 9.80665;  // m/s^2
 
 struct RigidBodyProperties {
   double mass = 0.0;           // kg, > 0
