@@ -49,7 +49,7 @@ endif()
 # --- the library ----------------------------------------------------------------------
 file(GLOB RAILQUAKE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cpp)
-list(FILTER RAILQUAKE_SOURCES EXCLUDE REGEX ".*/src/cli/main\\.cpp$")
+list(FILTER RAILQUAKE_SOURCES EXCLUDE REGEX ".*/src/cli/.*\\.cpp$")
 
 configure_file(src/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/railquake/version.h @ONLY)
 
@@ -70,7 +70,8 @@ set_target_properties(railquake PROPERTIES
   BUILD_RPATH "${SUNDIALS_DIR}/../.."
   INSTALL_RPATH "${SUNDIALS_DIR}/../..")
 
-add_executable(railquake_cli src/cli/main.cpp)
+file(GLOB RAILQUAKE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
+add_executable(railquake_cli ${RAILQUAKE_CLI_SOURCES})
 set_target_properties(railquake_cli PROPERTIES OUTPUT_NAME railquake
   INSTALL_RPATH "${SUNDIALS_DIR}/../..")
 target_link_libraries(railquake_cli PRIVATE railquake CLI11::CLI11)

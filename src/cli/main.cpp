@@ -1,6 +1,8 @@
 // railquake command line.
 //   railquake --version
 //   railquake run MODEL.yaml [--integrator ida|newmark] [--out DIR] [--t-end T]
+//   railquake shake-table STUDY.yaml [--out DIR] [--jobs N] [--no-plot]
+//   railquake motion info|spectrum FILE [...], railquake motion synth TARGET --seed N --out FILE
 // Exit status: 0 success; 1 the solver (or writing the results) failed; 2 bad input (model
 // file, command line, output directory), with "file:line:col: error: ..." on stderr.
 // A derailment is a result, not an error: a run that derails (and possibly stops there,
@@ -25,6 +27,7 @@
 #include <mutex>
 #include <thread>
 
+#include "motion_command.h"
 #include "railquake/study/shake_table_file.h"
 
 #include "railquake/integrators/ida.h"
@@ -260,6 +263,9 @@ int run_cli(int argc, char** argv) {
   shake_cmd->add_option("--jobs", shake.jobs, "Threads (default: all cores)")->check(CLI::Range(1, 1024));
   shake_cmd->add_flag("!--no-plot", shake.plot, "Do not make the figure");
 
+  railquake::cli::MotionArguments motion;
+  CLI::App* motion_cmd = railquake::cli::add_motion_command(app, motion);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -270,7 +276,8 @@ int run_cli(int argc, char** argv) {
   if (t_end_option->count() > 0) args.t_end = t_end;
   if (run->parsed()) return run_model(args);
   if (shake_cmd->parsed()) return run_shake_table_command(shake);
-  std::cerr << app.help() << "railquake: error: a command is required (run, shake-table)\n";
+  if (motion_cmd->parsed()) return railquake::cli::run_motion_command(motion);
+  std::cerr << app.help() << "railquake: error: a command is required (run, shake-table, motion)\n";
   return kExitBadInput;
 }
 
