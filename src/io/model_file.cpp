@@ -555,14 +555,24 @@ std::shared_ptr<const TimeFunction> ModelBuilder::time_function(const MapReader&
   }
   if (!v.IsMap()) {
     m.fail(key,
-           field + " must be a number or a time function {harmonic: {...}} or {table: {...}}, got " +
+           field + " must be a number or a time function {harmonic: {...}}, {table: {...}} or {motion: {...}}, got " +
                io_detail::describe_node(v),
            "type");
   }
-  const MapReader f = m.open(key, field, {"harmonic", "ramped_harmonic", "table"});
-  if (int(f.has("harmonic")) + int(f.has("ramped_harmonic")) + int(f.has("table")) != 1) {
-    ctx_.fail(f.location(), field + " must have exactly one of harmonic, ramped_harmonic, table",
+  const MapReader f = m.open(key, field, {"harmonic", "ramped_harmonic", "table", "motion"});
+  if (int(f.has("harmonic")) + int(f.has("ramped_harmonic")) + int(f.has("table")) +
+          int(f.has("motion")) != 1) {
+    ctx_.fail(f.location(),
+              field + " must have exactly one of harmonic, ramped_harmonic, table, motion",
               "time-function");
+  }
+  if (f.has("motion")) {
+    const MotionSpec spec = io_detail::read_motion_spec(f, "motion");
+    try {
+      return motion_time_function(spec, load_motion(spec));
+    } catch (const std::invalid_argument& e) {
+      ctx_.fail(f.value_location("motion"), field + ": " + e.what(), "motion");
+    }
   }
   if (f.has("harmonic")) {
     const MapReader h = f.open("harmonic", "harmonic of " + field,

@@ -16,6 +16,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "railquake/io/model_file.h"
+#include "railquake/io/motion_spec.h"
 #include "railquake/vehicle/car.h"
 
 namespace railquake::io_detail {
@@ -179,5 +180,9 @@ void add_written_keys(const MapReader& m, const std::vector<std::string>& keys,
 // VehicleParameters::IsValid is run: its failures point at the key its message names.
 VehicleParameters read_vehicle(const SchemaContext& ctx, const YAML::Node& node,
                                SourceLocation at);
+
+// The `motion` map of parent's `key` (motion_spec.h), paths resolved against ctx's file;
+// record and target files are checked readable here (located at their key).
+MotionSpec read_motion_spec(const MapReader& parent, const std::string& key);
 
 }  // namespace railquake::io_detail

@@ -1,0 +1,105 @@
+#include "railquake/io/motion_spec.h"
+
+#include <filesystem>
+
+#include "railquake/io/synthesis_file.h"
+#include "railquake/seismic/time_function.h"
+#include "railquake/seismic/wave_passage.h"
+#include "yaml_schema.h"
+
+namespace railquake {
+
+GroundMotion load_motion(const MotionSpec& spec) {
+  GroundMotion g;
+  if (!spec.record.empty()) {
+    g = read_record(spec.record, spec.read);
+  } else {
+    SynthesisFile f = load_synthesis_file(spec.synthesis);
+    f.options.seed = spec.seed;
+    g = synthesise(f.target, f.options).motion;
+  }
+  if (spec.pga) g = scale_to_pga(g, *spec.pga);
+  if (spec.baseline) g = baseline_correct(g, spec.baseline_options);
+  if (spec.band_pass) g = band_pass(g, *spec.band_pass);
+  return g;
+}
+
+std::shared_ptr<const TimeFunction> motion_time_function(const MotionSpec& spec,
+                                                         const GroundMotion& motion) {
+  auto f = make_motion_function(motion, spec.quantity);
+  return spec.delay == 0.0 ? f : make_delayed(f, spec.delay);
+}
+
+double dominance_time_of(const MotionSpec& spec, const GroundMotion& motion) {
+  if (spec.dominance_time) return *spec.dominance_time;
+  return dominance_time(motion, spec.dominance).time;
+}
+
+namespace io_detail {
+
+namespace {
+
+std::string resolve(const SchemaContext& ctx, const std::string& path) {
+  std::filesystem::path p(path);
+  if (p.is_relative()) p = std::filesystem::path(ctx.file()).parent_path() / p;
+  return p.lexically_normal().string();
+}
+
+std::pair<double, double> read_pair(const MapReader& m, const std::string& key) {
+  const std::vector<double> r = m.number_list(key, Bound::non_negative);
+  if (r.size() != 2) m.fail(key, m.field(key) + " must be [low, high]", "range");
+  return {r[0], r[1]};
+}
+
+}  // namespace
+
+MotionSpec read_motion_spec(const MapReader& parent, const std::string& key) {
+  const SchemaContext& ctx = parent.context();
+  const MapReader m = parent.open(key, "motion of " + parent.field(key),
+                                  {"record", "synthesis", "seed", "format", "units", "pga_gal",
+                                   "baseline", "baseline_degree", "band_pass_hz", "quantity",
+                                   "delay", "dominance_time", "dominance"});
+  MotionSpec s;
+  if (m.has("record") == m.has("synthesis")) {
+    ctx.fail(m.location(), m.what() + " must have exactly one of record, synthesis", "motion");
+  }
+  if (m.has("record")) {
+    s.record = resolve(ctx, m.string("record"));
+    // Unreadable: reported here, at the key; a bad record is reported in its own file.
+    read_file_bytes(s.record, "record '" + s.record + "'", &ctx, m.value_location("record"));
+    s.read.format = *parse_record_format(m.choice_or("format", "auto", {"auto", "at2", "knet", "two-column"}));
+    if (m.has("units")) s.read.unit = parse_acceleration_unit(m.choice("units", {"g", "gal", "m/s2"}));
+    if (m.has("seed")) m.fail("seed", m.field("seed") + " is for a synthesis, not a record", "motion");
+  } else {
+    s.synthesis = resolve(ctx, m.string("synthesis"));
+    read_file_bytes(s.synthesis, "synthesis target file '" + s.synthesis + "'", &ctx, m.value_location("synthesis"));
+    s.seed = static_cast<std::uint64_t>(m.integer("seed", 0, (1LL << 62)));
+    for (const char* k : {"format", "units"})
+      if (m.has(k)) m.fail(k, m.field(k) + " is for a record, not a synthesis", "motion");
+  }
+  if (m.has("pga_gal")) s.pga = 0.01 * m.number("pga_gal", Bound::positive);
+  m.boolean_into("baseline", s.baseline);
+  m.integer_into("baseline_degree", s.baseline_options.degree, 3, 10);
+  if (m.has("band_pass_hz")) {
+    BandPassOptions b;
+    std::tie(b.low_hz, b.high_hz) = read_pair(m, "band_pass_hz");
+    if (std::string e; !b.IsValid(&e)) m.fail("band_pass_hz", m.field("band_pass_hz") + ": " + e, "range");
+    s.band_pass = b;
+  }
+  const std::string q = m.choice_or("quantity", "displacement", {"acceleration", "velocity", "displacement"});
+  s.quantity = q == "acceleration" ? MotionQuantity::acceleration
+               : q == "velocity"   ? MotionQuantity::velocity
+                                   : MotionQuantity::displacement;
+  m.number_into("delay", s.delay, Bound::any);
+  if (m.has("dominance_time")) s.dominance_time = m.number("dominance_time", Bound::non_negative);
+  if (m.has("dominance")) {
+    const MapReader d = m.open("dominance", "dominance of " + m.what(), {"band_hz", "window"});
+    if (d.has("band_hz")) std::tie(s.dominance.low_hz, s.dominance.high_hz) = read_pair(d, "band_hz");
+    d.number_into("window", s.dominance.window, Bound::positive);
+    if (std::string e; !s.dominance.IsValid(&e)) ctx.fail(d.location(), "dominance: " + e, "range");
+  }
+  return s;
+}
+
+}  // namespace io_detail
+}  // namespace railquake
