@@ -38,12 +38,19 @@ std::string exact(double x) {
 }
 
 // The figure script, run with Debian's python (where python3-matplotlib lives).
+// One shell word: in single quotes, each ' written as '\''.
+std::string shell_word(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
 bool plot(const std::vector<std::string>& arguments) {
   const std::string script = std::string(RAILQUAKE_STUDIES_DIR) + "/plot_motion.py";
   const std::string python =
       std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  std::string cmd = python + " '" + script + "'";
-  for (const std::string& a : arguments) cmd += " '" + a + "'";
+  std::string cmd = python + " " + shell_word(script);
+  for (const std::string& a : arguments) cmd += " " + shell_word(a);
   if (std::system(cmd.c_str()) == 0) return true;
   std::cerr << "railquake: warning: the figure was not made (needs python3-matplotlib): " << cmd << "\n";
   return false;

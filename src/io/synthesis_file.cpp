@@ -80,17 +80,20 @@ SynthesisFile parse_synthesis_file(const std::string& text, const std::string& f
   if (top.has("matching")) {
     const MapReader m = top.open("matching", "the matching section",
                                  {"band", "tolerance", "match_tolerance", "control_points",
-                                  "control_range", "max_iterations", "peak_factor"});
+                                  "control_range", "fourier_iterations", "max_iterations",
+                                  "peak_factor"});
     section = m.location();
     if (m.has("band")) std::tie(o.band_min, o.band_max) = read_range(m, "band");
     if (m.has("control_range")) std::tie(o.control_min, o.control_max) = read_range(m, "control_range");
     m.number_into("tolerance", o.tolerance, Bound::positive);
     m.number_into("match_tolerance", o.match_tolerance, Bound::positive);
     m.integer_into("control_points", o.control_points, 10, 1000);
+    m.integer_into("fourier_iterations", o.fourier_iterations, 0, 1000);
     m.integer_into("max_iterations", o.max_iterations, 1, 1000);
     m.number_into("peak_factor", o.peak_factor, Bound::positive);
     io_detail::add_written_keys(m, {"band", "tolerance", "match_tolerance", "control_points",
-                                    "control_range", "max_iterations", "peak_factor"}, written);
+                                    "control_range", "fourier_iterations", "max_iterations",
+                                    "peak_factor"}, written);
   }
   if (top.has("baseline")) {
     const MapReader b = top.open("baseline", "the baseline section", {"degree", "remove_mean"});

@@ -10,7 +10,8 @@
 //   record: {duration: <s>, dt: <s>}
 //   envelope: {t0: <s>, tb: <s>, tc: <s>, decay: <1/s>}
 //   matching: {band: [min, max]?, tolerance?, match_tolerance?, control_points?,
-//              control_range: [min, max]?, max_iterations?, peak_factor?}?
+//              control_range: [min, max]?, fourier_iterations?,
+//              max_iterations?, peak_factor?}?
 //   baseline: {degree?: 3..10, remove_mean?: bool}?
 //   spectrum: {points_per_period?, free_vibration_periods?}?
 #pragma once

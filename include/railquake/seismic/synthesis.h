@@ -1,20 +1,30 @@
 // Spectrum-compatible accelerograms (model.md section 6): the standard's L2 waves cannot be
 // shipped, so railquake makes waves that match a target 5 % acceleration response spectrum.
 //
-// Method (the stationary-process approach of SIMQKE, Gasparini and Vanmarcke 1976, with
-// iterative correction of the Fourier amplitudes):
-//   1. a stationary signal s(t) = sum_k A_k cos(2 pi f_k t + phi_k) on the FFT frequencies
-//      f_k = k / (N dt), phases phi_k uniform in [0, 2 pi) from the seed (mt19937_64, 53 bits
-//      per phase: the same on every platform), initial amplitudes from the target through
-//      the white-noise relation of the oscillator's variance, G(w) = 4 zeta Sa(w)^2 / (pi w r^2);
-//   2. a(t) = E(t) s(t) with the Jennings-type envelope E;
-//   3. baseline correction (motion_processing.h), so that the velocity and displacement of
-//      the wave end at zero;
-//   4. the 5 % response spectrum of a at the control periods; each A_k multiplied by the
-//      ratio target / computed at its period (interpolated in log period); back to 1.
-// It stops when every control period inside the band is within the match tolerance of the
-// target, or after max_iterations. The returned wave is the last one made (corrected), and
-// the result says how far it is from the target over the band.
+// Method, in two stages:
+// Stage 1 (SIMQKE, Gasparini and Vanmarcke 1976): a stationary signal
+//   s(t) = sum_k A_k cos(2 pi f_k t + phi_k) on the FFT frequencies f_k = k / (N dt), with
+//   phases phi_k uniform in [0, 2 pi) from the seed (mt19937_64, the top 53 bits of one draw
+//   per frequency: the same on every platform) and initial amplitudes from the target by the
+//   white-noise relation of the oscillator's variance, G(w) = 4 zeta Sa(w)^2 / (pi w r^2);
+//   a(t) = E(t) s(t) with the Jennings-type envelope E; baseline correction; then each A_k
+//   is multiplied by target / computed at its period (interpolated in log period), for
+//   fourier_iterations rounds. On its own this stalls at 15-40 % on a short record
+//   (spectrum II: its strong motion is 10 s), so:
+// Stage 2 (time-domain wavelets: Lilhanand and Tseng 1988, Abrahamson 1992's RspMatch, the
+//   tapered cosine of Al Atik and Abrahamson 2010 times E): each round takes the control
+//   periods off by more than half the match tolerance, worst first and a factor >= 1.15
+//   apart, puts one wavelet at each so that its oscillator's response peaks where the
+//   current peak is, and fits their amplitudes to the wanted change at every control period
+//   in least squares (C b = du, C_ij = oscillator i's response at its peak time to wavelet j;
+//   periods already within the match tolerance weigh 0.3), then corrects the baseline.
+// It stops when every control period in the band is within match_tolerance, or after
+// max_iterations in all; it returns the best wave met (the smallest max deviation in the
+// band), baseline-corrected, with how far it is from the target.
+// Measured (benchmarks/results/motion.csv, tests/slow/synthesis_l2_test.cpp): spectrum II,
+// seeds 1-4: 0.047-0.086 at the 200 control periods, 0.04-0.08 at PEER's 69 periods in
+// 0.1-5 s; on a 400-point grid in the band up to 12 % (the spectrum of a 10 s strong motion
+// is rough between control periods 3 % apart).
 #pragma once
 
 #include <cstdint>
@@ -72,7 +82,7 @@ struct SynthesisOptions {
 struct SynthesisResult {
   GroundMotion motion;          // m/s^2, format "synthetic", processing says how it was made
   int iterations = 0;
-  bool converged = false;       // reached match_tolerance on the control periods in the band
+  bool converged = false;       // max_deviation <= tolerance
   double max_deviation = 0.0;   // max |Sa / target - 1| over the control periods in the band
   double worst_period = 0.0;    // where
   std::vector<SpectrumPoint> spectrum;  // of the result at the control periods
