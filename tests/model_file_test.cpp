@@ -383,7 +383,7 @@ TEST(ModelFileError, OtherRules) {
   EXPECT_EQ(error_of(std::string(kGood).insert(std::string(kGood).find("integrator:"),
                                                force_line + "{sine: 1}}\n")),
             "test.yaml:12:44: error: unknown key 'sine' in 'force' in external_force "
-            "(components[2]); allowed: harmonic, ramped_harmonic, table [unknown-key]");
+            "(components[2]); allowed: harmonic, ramped_harmonic, table, motion [unknown-key]");
 }
 
 TEST(ModelFileError, MissingFileIsAModelErrorToo) {

@@ -390,7 +390,7 @@ TEST(TrainModel, BadTrainInputsArePinned) {
             "with cycles 3 [range]");
   EXPECT_EQ(model_error(train_with(3, "  rails: {lateral: {}}")),
             "m.yaml:3:20: error: 'lateral' in the rails section must have exactly one of "
-            "harmonic, ramped_harmonic, table [time-function]");
+            "harmonic, ramped_harmonic, table, motion [time-function]");
   EXPECT_EQ(model_error(train_with(3, "  rails: {level: {sine: {amplitude: 0.001}}}")),
             "m.yaml:3:25: error: missing required key 'wavelength' in sine of 'level' in the "
             "rails section [required]");
