@@ -2,7 +2,7 @@
 // band-pass filter, and the spectrum-compatible synthesis of the two L2 targets.
 //
 // Protocol
-//   Inputs    chinohills_2008_rsn8883_360.AT2 (16396 samples at 0.005 s, shared/data) for the
+//   Inputs    chinohills_2008_rsn8883_360.AT2 (16396 samples at 0.005 s, tests/data, a copy of shared/data) for the
 //             spectrum, baseline and filter; models/motions/l2_spectrum_{I,II}_g2.yaml for
 //             the synthesis (seed 1; 16384 and 4096 samples at 0.01 s).
 //   Spectrum  111 log-spaced periods 0.01-10 s, 5 % damping: the exact default (40 points
@@ -38,7 +38,7 @@ void counters(benchmark::State& state, double periods, double samples, double it
 
 const GroundMotion& record() {
   static const GroundMotion g = read_record(std::string(RAILQUAKE_SOURCE_DIR) +
-                                            "/../shared/data/records/chinohills_2008_rsn8883_360.AT2");
+                                            "/tests/data/records/chinohills_2008_rsn8883_360.AT2");
   return g;
 }
 

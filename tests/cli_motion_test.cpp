@@ -17,7 +17,7 @@ using testing::CliResult;
 using testing::read_file;
 
 std::string record(const std::string& name) {
-  return std::string(RAILQUAKE_SOURCE_DIR) + "/../shared/data/records/" + name;
+  return std::string(RAILQUAKE_SOURCE_DIR) + "/tests/data/records/" + name;
 }
 
 class CliMotion : public CliFixture {

@@ -25,7 +25,7 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 std::string record_path(const std::string& file) {
-  return std::string(RAILQUAKE_SOURCE_DIR) + "/../shared/data/records/" + file;
+  return std::string(RAILQUAKE_SOURCE_DIR) + "/tests/data/records/" + file;
 }
 
 GroundMotion synthetic(double dt, std::size_t n, const std::function<double(double)>& a) {

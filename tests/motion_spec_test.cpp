@@ -21,7 +21,7 @@ namespace {
 
 // Parsed as if it lived in models/, so that relative paths resolve from there.
 std::string model_path() { return std::string(RAILQUAKE_SOURCE_DIR) + "/models/motion_test.yaml"; }
-const char* const kRecord = "../../shared/data/records/elcentro_1940_ns_chopra.AT2";
+const char* const kRecord = "../tests/data/records/elcentro_1940_ns_chopra.AT2";
 
 std::string oscillator_model(const std::string& motion, double period, double zeta, double t_end) {
   const double w = 2.0 * std::numbers::pi / period;

@@ -1,4 +1,4 @@
-// The record readers on every file of shared/data/records (npts, dt, units, the header's peak
+// The record readers on every file of tests/data/records (shared/data/records) (npts, dt, units, the header's peak
 // where it states one, literal first values) and on bad files (one ModelError each, with
 // line, column and rule).
 #include <gtest/gtest.h>
@@ -12,7 +12,7 @@ namespace railquake {
 namespace {
 
 std::string record(const std::string& name) {
-  return std::string(RAILQUAKE_SOURCE_DIR) + "/../shared/data/records/" + name;
+  return std::string(RAILQUAKE_SOURCE_DIR) + "/tests/data/records/" + name;
 }
 
 double peak(const GroundMotion& g) {

@@ -326,7 +326,7 @@ const PeerRecord kPeerRecords[] = {
 };
 
 std::string data_path(const std::string& relative) {
-  return std::string(RAILQUAKE_SOURCE_DIR) + "/../shared/data/" + relative;
+  return std::string(RAILQUAKE_SOURCE_DIR) + "/tests/data/" + relative;
 }
 
 // PEER's procedure, identified by comparing with its published values: the exact map on

@@ -38,7 +38,7 @@ SynthesisFile l2_file(const char* name) {
 // check grid that has nothing to do with the synthesis's own log-spaced control periods.
 std::vector<double> peer_periods(double lo, double hi) {
   const std::string path = std::string(RAILQUAKE_SOURCE_DIR) +
-                           "/../shared/data/reference/peer_psa5_kobe_jma_1995_ns_rsn1106.csv";
+                           "/tests/data/reference/peer_psa5_kobe_jma_1995_ns_rsn1106.csv";
   std::ifstream in(path);
   EXPECT_TRUE(in.good()) << path;
   std::vector<double> periods;
