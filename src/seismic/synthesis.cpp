@@ -352,8 +352,11 @@ SynthesisResult synthesise(const TargetSpectrum& target, const SynthesisOptions&
     // The worst periods first, each at least a factor kSpacing from those already taken, so
     // that their wavelets are distinct and C is well conditioned.
     std::iota(order.begin(), order.end(), std::size_t{0});
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t x, std::size_t y) { return std::abs(dev[x]) > std::abs(dev[y]); });
+    // A total order (ties by index): deterministic like a stable sort, without its buffer.
+    std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+      const double ax = std::abs(dev[x]), ay = std::abs(dev[y]);
+      return ax > ay || (ax == ay && x < y);
+    });
     chosen.clear();
     for (std::size_t i : order) {
       if (std::abs(dev[i]) < 0.5 * options.match_tolerance) break;
