@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <new>
 
@@ -12,6 +13,7 @@
 #include "railquake/elements/spring_damper.h"
 #include "railquake/track/beam_line.h"
 #include "railquake/track/moving_load.h"
+#include "railquake/structure/trilinear.h"
 #include "test_support.h"
 
 namespace {
@@ -87,6 +89,22 @@ TEST(Allocation, TheCounterWorks) {
     count = guard.count();
   }
   EXPECT_EQ(count, 2);
+}
+
+// The hysteresis law is evaluated inside every residual of a structure run.
+TEST(Allocation, TrilinearTrialAllocatesNothing) {
+  TrilinearHysteresis law(skeleton_from_block(500e3, 0.6, 0.7));
+  const double dy = law.skeleton().yield_displacement();
+  for (double d : {2 * dy, -1.5 * dy, 0.5 * dy, 1.8 * dy}) law.commit(d);
+  double sum = 0.0;
+  long count = 0;
+  {
+    CountAllocations guard;
+    for (int i = 0; i < 100; ++i) sum += law.trial((-3.0 + 0.06 * i) * dy).force;
+    count = guard.count();
+  }
+  EXPECT_EQ(count, 0);
+  EXPECT_TRUE(std::isfinite(sum));
 }
 
 }  // namespace

@@ -1,0 +1,100 @@
+// The track on the structure (model.md section 4): two rails, each a line of Euler-Bernoulli
+// beam elements in the lateral and in the vertical plane (four BeamLines), continuous across
+// block joints, held by discrete fasteners (spring and damper, lateral and vertical) to the
+// deck at the fastener spacing. Where the deck is (a linear combination of the structure's
+// DOFs, e.g. y_block + (x - x_cg) yaw_block, or the ground) is the caller's: a DeckMap.
+// Rail nodes sit at the fasteners (element length = fastener spacing), so every fastener
+// acts on one rail node.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "railquake/system/component.h"
+#include "railquake/system/system.h"
+#include "railquake/track/beam_line.h"
+
+namespace railquake {
+
+// The deck's displacement in one direction at one point: sum_j c_j q_j over structure DOFs
+// (empty: the fixed ground).
+struct DeckPoint {
+  std::vector<std::pair<DofId, double>> terms;
+};
+
+enum class TrackDirection { lateral = 0, vertical = 1 };
+
+// One fastener: spring k and damper c between a rail DOF and a deck point,
+//   F = k (q_rail - u_deck) + c (v_rail - v_deck), on the rail; -c_j F on each deck DOF.
+// Deck terms on the same DOF are summed and terms whose coefficient is (or sums to) zero
+// dropped. std::invalid_argument for: rail < 0, a deck DOF < 0 (the ground is an empty
+// DeckPoint), a deck term on the rail DOF itself, a non-finite coefficient, k or c < 0 or
+// not finite.
+class Fastener final : public Component {
+ public:
+  Fastener(DofId rail, DeckPoint deck, double stiffness, double damping);
+  std::string_view type_name() const override { return "fastener"; }
+  std::vector<std::pair<int, int>> jacobian_structure() const override;
+
+ private:
+  EvalStatus DoResidual(const LocalState& s, LocalVector r) const override;
+  EvalStatus DoJacobian(const LocalState& s, double cj, LocalMatrix J) const override;
+  std::vector<double> coefficients_;  // local: [1 (rail), -c_1, -c_2, ...]
+  double k_, c_;
+};
+
+struct RailTrackOptions {
+  double x_start = 0.0, x_end = 0.0;  // m; nodes every fastener_spacing from x_start
+  double fastener_spacing = 0.625;    // m (parameters.md [E])
+  double gauge = 1.5;                 // m between the rails' centre lines (1435 mm gauge + head)
+  // JIS 60 kg (parameters.md [S]): E 206 GPa, I lateral 512 cm4, I vertical 3090 cm4, 60.8 kg/m.
+  double young_modulus = 206e9;
+  double inertia_lateral = 512e-8, inertia_vertical = 3090e-8;
+  double mass_per_length = 60.8;
+  double stiffness_damping = 1e-5;  // s, Rayleigh beta of the rail (numerics.md: tames kHz modes)
+  // Per rail seat (parameters.md [E]): 30 MN/m lateral, 60 MN/m vertical; dampers [E].
+  double fastener_lateral_stiffness = 30e6, fastener_vertical_stiffness = 60e6;
+  double fastener_lateral_damping = 1e4, fastener_vertical_damping = 1e4;  // N s/m
+  // Ceres style: false with a message naming the option, its value and the rule. x_end -
+  // x_start must be a whole number n >= 1 of fastener_spacing within 1e-9 relative (of the
+  // length); EI terms, mass and gauge > 0; fastener stiffnesses > 0 (a zero one leaves the
+  // rail floating); dampings and stiffness_damping >= 0; everything finite.
+  bool IsValid(std::string* error) const;
+};
+
+// deck(x, rail (0 = left, y > 0; 1 = right), direction) -> where that fastener holds.
+using DeckMap = std::function<DeckPoint(double x, int rail, TrackDirection direction)>;
+
+class RailTrack {
+ public:
+  // Adds the four beam lines ("<name>.L.y", "<name>.L.z", "<name>.R.y", "<name>.R.z"; free
+  // ends) and one fastener per rail node per direction ("<line>.f<i>", calling
+  // deck(node_x(i), rail, direction) once each) to `system`. std::invalid_argument when the
+  // options are invalid (the IsValid message), when deck is empty, or from Fastener.
+  RailTrack(System& system, const std::string& name, const RailTrackOptions& options,
+            const DeckMap& deck);
+  const RailTrackOptions& options() const { return options_; }
+  // rail 0 (left) or 1 (right); std::out_of_range otherwise.
+  const BeamLine& line(int rail, TrackDirection direction) const;
+  int num_nodes() const;
+  // x_start + node * fastener_spacing; std::out_of_range off 0 .. num_nodes()-1.
+  double node_x(int node) const;
+  // The rail's displacement at x: the Hermite interpolation of the element holding x
+  // (BeamLine::element_at / local_coordinate, BeamElement::shape), the interface the
+  // wheel/rail contact reads (issue 6; slope and velocity follow the same way) — here for
+  // tests and output. q is indexed by DofId (the first num_dofs entries of the assembled y
+  // serve). At a node (local coordinate within 1e-12 of 0 or 1) it returns that node's DOF
+  // exactly. x within 1e-9 relative beyond an end is taken at the end; further off,
+  // std::out_of_range.
+  double displacement(const std::vector<double>& q, int rail, TrackDirection d, double x) const;
+
+ private:
+  RailTrackOptions options_;
+  int num_elements_ = 0;
+  std::vector<BeamLine> lines_;  // L.y, L.z, R.y, R.z
+};
+
+}  // namespace railquake

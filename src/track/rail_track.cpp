@@ -1,0 +1,199 @@
+#include "railquake/track/rail_track.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "railquake/track/beam_element.h"
+
+namespace railquake {
+
+namespace {
+
+// Local DOF list of a fastener: the rail first, then the deck DOFs (duplicates summed,
+// zero coefficients dropped), with the local coefficients [1, -c_1, -c_2, ...].
+struct FastenerLayout {
+  std::vector<DofId> dofs;
+  std::vector<double> coefficients;
+};
+
+FastenerLayout layout(DofId rail, const DeckPoint& deck) {
+  if (rail < 0) throw std::invalid_argument("fastener: rail DOF must be >= 0");
+  FastenerLayout l;
+  l.dofs.push_back(rail);
+  l.coefficients.push_back(1.0);
+  for (const auto& [dof, c] : deck.terms) {
+    if (dof < 0)
+      throw std::invalid_argument("fastener: deck DOF " + std::to_string(dof) +
+                                  " must be >= 0 (the fixed ground is an empty DeckPoint)");
+    if (dof == rail)
+      throw std::invalid_argument("fastener: deck term on the rail DOF " + std::to_string(rail) +
+                                  " itself");
+    if (!std::isfinite(c)) throw std::invalid_argument("fastener: deck coefficient must be finite");
+    const auto it = std::find(l.dofs.begin() + 1, l.dofs.end(), dof);
+    if (it == l.dofs.end()) {
+      l.dofs.push_back(dof);
+      l.coefficients.push_back(-c);
+    } else {
+      l.coefficients[static_cast<std::size_t>(it - l.dofs.begin())] -= c;
+    }
+  }
+  // Drop the terms that are (or sum to) zero: they carry no force and no Jacobian entry.
+  FastenerLayout out;
+  for (std::size_t i = 0; i < l.dofs.size(); ++i)
+    if (i == 0 || l.coefficients[i] != 0.0) {
+      out.dofs.push_back(l.dofs[i]);
+      out.coefficients.push_back(l.coefficients[i]);
+    }
+  return out;
+}
+
+}  // namespace
+
+Fastener::Fastener(DofId rail, DeckPoint deck, double stiffness, double damping)
+    : Component({}, 0), k_(stiffness), c_(damping) {
+  if (!(stiffness >= 0.0) || !std::isfinite(stiffness))
+    throw std::invalid_argument("fastener: stiffness must be >= 0");
+  if (!(damping >= 0.0) || !std::isfinite(damping))
+    throw std::invalid_argument("fastener: damping must be >= 0");
+  FastenerLayout l = layout(rail, deck);
+  coefficients_ = std::move(l.coefficients);
+  set_dofs(std::move(l.dofs));
+}
+
+std::vector<std::pair<int, int>> Fastener::jacobian_structure() const {
+  // Rows: every local DOF; columns: q where k != 0, v where c != 0 (the outer product of the
+  // coefficients is dense among the fastener's own DOFs).
+  const int nd = num_dofs();
+  std::vector<std::pair<int, int>> s;
+  s.reserve(static_cast<std::size_t>(2 * nd * nd));
+  for (int i = 0; i < nd; ++i)
+    for (int j = 0; j < nd; ++j) {
+      if (k_ != 0.0) s.emplace_back(i, j);
+      if (c_ != 0.0) s.emplace_back(i, nd + j);
+    }
+  return s;
+}
+
+EvalStatus Fastener::DoResidual(const LocalState& s, LocalVector r) const {
+  const int nd = num_dofs();
+  double d = 0.0, dv = 0.0;  // q_rail - u_deck, v_rail - v_deck
+  for (int i = 0; i < nd; ++i) {
+    d += coefficients_[i] * s.q[i];
+    dv += coefficients_[i] * s.v[i];
+  }
+  const double f = k_ * d + c_ * dv;  // on the rail row; -c_j f on deck row j
+  for (int i = 0; i < nd; ++i) r[i] = coefficients_[i] * f;
+  return EvalStatus::ok;
+}
+
+EvalStatus Fastener::DoJacobian(const LocalState&, double, LocalMatrix J) const {
+  const int nd = num_dofs();
+  for (int i = 0; i < nd; ++i)
+    for (int j = 0; j < nd; ++j) {
+      const double a = coefficients_[i] * coefficients_[j];
+      J(i, j) = k_ * a;
+      J(i, nd + j) = c_ * a;
+    }
+  return EvalStatus::ok;
+}
+
+bool RailTrackOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  auto str = [](double x) { return std::to_string(x); };
+  auto positive = [&](double x, const char* name) {
+    if (x > 0.0 && std::isfinite(x)) return true;
+    fail(std::string(name) + " (" + str(x) + ") must be > 0");
+    return false;
+  };
+  auto non_negative = [&](double x, const char* name) {
+    if (x >= 0.0 && std::isfinite(x)) return true;
+    fail(std::string(name) + " (" + str(x) + ") must be >= 0");
+    return false;
+  };
+  if (!std::isfinite(x_start) || !std::isfinite(x_end))
+    return fail("x_start (" + str(x_start) + ") and x_end (" + str(x_end) + ") must be finite");
+  if (!positive(fastener_spacing, "fastener_spacing")) return false;
+  if (!(x_end > x_start))
+    return fail("x_end (" + str(x_end) + ") must be > x_start (" + str(x_start) + ")");
+  const double length = x_end - x_start, n = std::round(length / fastener_spacing);
+  if (!(n >= 1.0) || n > 1e8 || std::abs(length - n * fastener_spacing) > 1e-9 * length)
+    return fail("x_end (" + str(x_end) + ") must be x_start (" + str(x_start) +
+                ") plus a whole number (1 .. 1e8) of fastener_spacing (" + str(fastener_spacing) +
+                "), within 1e-9 relative");
+  if (!positive(gauge, "gauge") || !positive(young_modulus, "young_modulus") ||
+      !positive(inertia_lateral, "inertia_lateral") ||
+      !positive(inertia_vertical, "inertia_vertical") ||
+      !positive(mass_per_length, "mass_per_length") ||
+      !non_negative(stiffness_damping, "stiffness_damping") ||
+      !positive(fastener_lateral_stiffness, "fastener_lateral_stiffness") ||
+      !positive(fastener_vertical_stiffness, "fastener_vertical_stiffness") ||
+      !non_negative(fastener_lateral_damping, "fastener_lateral_damping") ||
+      !non_negative(fastener_vertical_damping, "fastener_vertical_damping"))
+    return false;
+  return true;
+}
+
+RailTrack::RailTrack(System& system, const std::string& name, const RailTrackOptions& options,
+                     const DeckMap& deck)
+    : options_(options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("rail track '" + name + "': " + why);
+  if (!deck) throw std::invalid_argument("rail track '" + name + "': no deck map");
+  const RailTrackOptions& o = options_;
+  num_elements_ = static_cast<int>(std::round((o.x_end - o.x_start) / o.fastener_spacing));
+  lines_.reserve(4);
+  for (int rail = 0; rail < 2; ++rail)
+    for (TrackDirection dir : {TrackDirection::lateral, TrackDirection::vertical}) {
+      const bool lat = dir == TrackDirection::lateral;
+      const std::string line_name =
+          name + (rail == 0 ? ".L" : ".R") + (lat ? ".y" : ".z");
+      const BeamSection section{o.young_modulus * (lat ? o.inertia_lateral : o.inertia_vertical),
+                                o.mass_per_length, 0.0, o.stiffness_damping};
+      const BeamLine& beam = lines_.emplace_back(system, line_name, o.x_start,
+                                                 o.fastener_spacing, num_elements_, section,
+                                                 BeamSupports{});
+      const double k = lat ? o.fastener_lateral_stiffness : o.fastener_vertical_stiffness;
+      const double c = lat ? o.fastener_lateral_damping : o.fastener_vertical_damping;
+      for (int i = 0; i < beam.num_nodes(); ++i) {
+        auto& f = system.add<Fastener>(beam.deflection_dof(i), deck(node_x(i), rail, dir), k, c);
+        f.set_name(line_name + ".f" + std::to_string(i));
+      }
+    }
+}
+
+const BeamLine& RailTrack::line(int rail, TrackDirection direction) const {
+  if (rail != 0 && rail != 1) throw std::out_of_range("rail must be 0 (left) or 1 (right)");
+  return lines_.at(static_cast<std::size_t>(2 * rail + static_cast<int>(direction)));
+}
+
+int RailTrack::num_nodes() const { return num_elements_ + 1; }
+
+double RailTrack::node_x(int node) const {
+  if (node < 0 || node > num_elements_) throw std::out_of_range("rail node out of range");
+  return options_.x_start + node * options_.fastener_spacing;
+}
+
+double RailTrack::displacement(const std::vector<double>& q, int rail, TrackDirection d,
+                               double x) const {
+  const BeamLine& l = line(rail, d);
+  const double x0 = l.x_start(), x1 = l.x_end(), slack = 1e-9 * (x1 - x0);
+  if (!(x >= x0 - slack && x <= x1 + slack))
+    throw std::out_of_range("x = " + std::to_string(x) + " is off the rail");
+  x = std::clamp(x, x0, x1);
+  const int e = l.element_at(x);
+  double xi = std::clamp(l.local_coordinate(e, x), 0.0, 1.0);
+  if (xi < 1e-12) xi = 0.0;        // at a node: N = (1, 0, 0, 0) or (0, 0, 1, 0) exactly
+  if (xi > 1.0 - 1e-12) xi = 1.0;
+  const Eigen::Vector4d N = BeamElement::shape(xi, l.element_length());
+  const std::array<DofId, 4> dofs = l.element_dofs(e);
+  double w = 0.0;
+  for (int i = 0; i < 4; ++i)
+    if (dofs[i] >= 0 && N[i] != 0.0) w += N[i] * q.at(static_cast<std::size_t>(dofs[i]));
+  return w;
+}
+
+}  // namespace railquake

@@ -1,0 +1,527 @@
+// The track of model.md section 4 (src/track/rail_track.cpp): fastener Jacobians against
+// finite differences; the rail on discrete fasteners against the closed forms of a beam on a
+// continuous (Winkler) elastic foundation, under a point load and over a step of the deck
+// between two blocks; IDA with an oscillating deck well below the track's own resonance;
+// options refused by name.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <tuple>
+
+#include "options_support.h"
+#include "railquake/elements/external_force.h"
+#include "railquake/elements/point_mass.h"
+#include "railquake/elements/spring_damper.h"
+#include "railquake/integrators/ida.h"
+#include "railquake/integrators/static_equilibrium.h"
+#include "railquake/system/jacobian_check.h"
+#include "railquake/track/rail_track.h"
+#include "test_support.h"
+
+namespace railquake {
+namespace {
+
+using testing::random_vector;
+
+constexpr TrackDirection kLat = TrackDirection::lateral, kVert = TrackDirection::vertical;
+
+// ---------------------------------------------------------------------------------------
+// 1. Fastener
+
+TEST(Fastener, JacobianMatchesFiniteDifferences) {
+  // Several deck terms, negative coefficients, a repeated DOF (summed) and the rail DOF in
+  // the middle of the numbering. Central differences with relative step 1e-6 on a linear
+  // law: truncation error zero, round-off ~ eps |F| / h ~ 1e-10 relative; the checker's
+  // default 1e-6 on the row-scaled error leaves margin and catches a wrong entry at O(1).
+  const DeckPoint deck{{{0, 1.0}, {1, -2.5}, {3, 0.75}, {4, -0.3}, {1, 0.5}}};
+  const Fastener f(2, deck, 3.0e7, 1.0e4);
+  ASSERT_EQ(f.num_dofs(), 5);  // rail + 4 distinct deck DOFs
+  EXPECT_EQ(f.dofs().front(), 2);
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const auto r = check_component_jacobian(f, 0.1, random_vector(10, 1e-3, seed),
+                                            random_vector(10, 1e-2, seed + 10), 300.0);
+    EXPECT_TRUE(r.ok) << r.report();
+  }
+  // Spring only / damper only: the structure drops the zero columns, and the check (which
+  // zeroes entries outside the structure) still passes.
+  const Fastener spring(2, deck, 3.0e7, 0.0), damper(2, deck, 0.0, 1.0e4);
+  EXPECT_EQ(spring.jacobian_structure().size(), 25u);
+  EXPECT_EQ(damper.jacobian_structure().size(), 25u);
+  EXPECT_TRUE(check_component_jacobian(spring, 0.0, random_vector(10, 1e-3, 4),
+                                       random_vector(10, 1e-2, 5), 300.0).ok);
+  EXPECT_TRUE(check_component_jacobian(damper, 0.0, random_vector(10, 1e-3, 6),
+                                       random_vector(10, 1e-2, 7), 300.0).ok);
+  // To the fixed ground (empty DeckPoint): a one-DOF spring-damper.
+  const Fastener ground(0, DeckPoint{}, 3.0e7, 1.0e4);
+  EXPECT_EQ(ground.num_dofs(), 1);
+  EXPECT_TRUE(check_component_jacobian(ground, 0.0, random_vector(2, 1e-3, 8),
+                                       random_vector(2, 1e-2, 9), 300.0).ok);
+}
+
+TEST(Fastener, ResidualIsPlusFOnTheRailAndMinusCjFOnTheDeck) {
+  // rail DOF 0, deck u = 2 q1 - 0.5 q2.
+  const double k = 3.0e7, c = 1.0e4;
+  const Fastener f(0, DeckPoint{{{1, 2.0}, {2, -0.5}}}, k, c);
+  const std::vector<double> q{1e-3, 2e-4, -4e-4}, v{0.01, -0.02, 0.03}, zero(3, 0.0);
+  LocalState s;
+  s.q = q;
+  s.v = v;
+  s.qp = v;
+  s.vp = zero;
+  Eigen::VectorXd r(3);
+  ASSERT_EQ(f.residual(s, r), EvalStatus::ok);
+  const double F = k * (q[0] - (2.0 * q[1] - 0.5 * q[2])) + c * (v[0] - (2.0 * v[1] - 0.5 * v[2]));
+  // A few products of O(1e4 N) terms: round-off 1e-16 relative; bound 1e-12 relative.
+  EXPECT_NEAR(r[0], F, 1e-12 * std::abs(F));
+  EXPECT_NEAR(r[1], -2.0 * F, 1e-12 * std::abs(F));
+  EXPECT_NEAR(r[2], 0.5 * F, 1e-12 * std::abs(F));
+}
+
+TEST(Fastener, RefusesBadArguments) {
+  EXPECT_THROW(Fastener(1, DeckPoint{{{0, 1.0}, {1, 0.5}}}, 3e7, 1e4), std::invalid_argument);
+  EXPECT_THROW(Fastener(1, DeckPoint{{{-1, 1.0}}}, 3e7, 1e4), std::invalid_argument);
+  EXPECT_THROW(Fastener(-1, DeckPoint{}, 3e7, 1e4), std::invalid_argument);
+  EXPECT_THROW(Fastener(0, DeckPoint{}, -1.0, 1e4), std::invalid_argument);
+  EXPECT_THROW(Fastener(0, DeckPoint{}, 3e7, -1.0), std::invalid_argument);
+  EXPECT_THROW(Fastener(0, DeckPoint{{{1, NAN}}}, 3e7, 1e4), std::invalid_argument);
+  // Terms that cancel are dropped: only the rail and DOF 3 remain.
+  const Fastener f(0, DeckPoint{{{1, 1.0}, {3, 2.0}, {1, -1.0}}}, 3e7, 1e4);
+  EXPECT_EQ(f.dofs(), (std::vector<DofId>{0, 3}));
+}
+
+TEST(RailTrack, AssembledJacobianMatchesFiniteDifferences) {
+  // The whole assembled track on a two-DOF deck (y + (x - 0.6) psi laterally, z
+  // vertically): fasteners, beam elements and the CSC pattern built from the fasteners'
+  // structure. Linear: same reasoning and tolerance (1e-6) as above.
+  System s;
+  const DofId y = s.add_dof("deck.y"), psi = s.add_dof("deck.psi"), z = s.add_dof("deck.z");
+  RailTrackOptions o;
+  o.x_start = 0.0;
+  o.x_end = 1.25;
+  RailTrack track(s, "track", o, [&](double x, int, TrackDirection d) {
+    return d == kLat ? DeckPoint{{{y, 1.0}, {psi, x - 0.6}}} : DeckPoint{{{z, 1.0}}};
+  });
+  Assembler a(s);
+  const int n = static_cast<int>(a.size());
+  const auto r = check_system_jacobian(a, 0.0, random_vector(n, 1e-3, 21),
+                                       random_vector(n, 1e-2, 22), 400.0);
+  EXPECT_TRUE(r.ok) << r.report();
+}
+
+TEST(RailTrack, BuildsFourLinesAndOneFastenerPerNodeAndDirection) {
+  System s;
+  RailTrackOptions o;
+  o.x_start = 2.0;
+  o.x_end = 2.0 + 8 * 0.625;
+  std::vector<std::tuple<double, int, TrackDirection>> calls;
+  RailTrack track(s, "t", o, [&](double x, int rail, TrackDirection d) {
+    calls.emplace_back(x, rail, d);
+    return DeckPoint{};
+  });
+  EXPECT_EQ(track.num_nodes(), 9);
+  EXPECT_EQ(track.node_x(4), 2.0 + 4 * 0.625);
+  EXPECT_EQ(s.num_dofs(), 4 * 9 * 2);
+  ASSERT_EQ(calls.size(), 4u * 9u);
+  int fasteners = 0, beams = 0;
+  for (const auto& c : s.components()) {
+    fasteners += c->type_name() == "fastener";
+    beams += c->type_name() == "beam_element";
+  }
+  EXPECT_EQ(fasteners, 36);
+  EXPECT_EQ(beams, 32);
+  EXPECT_TRUE(s.find_dof("t.L.y.w0").has_value());
+  EXPECT_TRUE(s.find_dof("t.R.z.r8").has_value());
+  EXPECT_EQ(track.line(1, kVert).deflection_dof(3), *s.find_dof("t.R.z.w3"));
+  EXPECT_EQ(s.components().back()->name(), "t.R.z.f8");
+  for (int rail : {0, 1})
+    for (TrackDirection d : {kLat, kVert}) {
+      const int n = static_cast<int>(std::count_if(calls.begin(), calls.end(), [&](const auto& c) {
+        return std::get<1>(c) == rail && std::get<2>(c) == d;
+      }));
+      EXPECT_EQ(n, 9);
+    }
+  EXPECT_EQ(std::get<0>(calls[5]), track.node_x(5));
+  EXPECT_THROW(track.line(2, kLat), std::out_of_range);
+  EXPECT_THROW(track.node_x(9), std::out_of_range);
+  const std::vector<double> q(static_cast<std::size_t>(s.num_dofs()), 0.0);
+  EXPECT_THROW(track.displacement(q, 0, kLat, 1.0), std::out_of_range);
+  EXPECT_THROW(track.displacement(q, 0, kLat, 7.1), std::out_of_range);
+  EXPECT_EQ(track.displacement(q, 0, kLat, o.x_end + 1e-12), 0.0);  // at the end, within 1e-9
+}
+
+// ---------------------------------------------------------------------------------------
+// Beam on an elastic foundation: helpers
+
+struct Foundation {
+  double EI, k, beta;  // k = fastener stiffness / spacing (smeared)
+};
+
+Foundation foundation(const RailTrackOptions& o, TrackDirection d) {
+  const bool lat = d == kLat;
+  Foundation f;
+  f.EI = o.young_modulus * (lat ? o.inertia_lateral : o.inertia_vertical);
+  f.k = (lat ? o.fastener_lateral_stiffness : o.fastener_vertical_stiffness) / o.fastener_spacing;
+  f.beta = std::pow(f.k / (4.0 * f.EI), 0.25);
+  return f;
+}
+
+StaticOptions static_options() {
+  StaticOptions so;
+  // Internal forces up to ~1e5 N: round-off ~1e-11 N. 1e-6 N against fastener stiffnesses
+  // of 1e7 N/m is a displacement error < 1e-13 m, 1e-10 of the millimetre deflections.
+  so.function_tolerance = 1e-6;
+  return so;
+}
+
+// ---------------------------------------------------------------------------------------
+// 2. Point load on a long rail, fasteners to the fixed ground
+
+struct PointLoadErrors {
+  double at_load = 0.0, at_one_over_beta = 0.0;  // / peak closed-form deflection
+  double max_error = 0.0;  // the largest: at the load, the nodes, 1/beta and 2/beta
+  double other_rail_max = 0.0;  // m
+  double beta_spacing = 0.0;
+};
+
+// Load P on the left rail at x_load = 0 (a fastener) or x_load = spacing / 2 (midway);
+// the track spans +-50 m around it (beta * 50 m > 60: the free ends are invisible).
+PointLoadErrors point_load(TrackDirection d, double spacing, bool midway) {
+  RailTrackOptions o;
+  o.fastener_spacing = spacing;
+  o.fastener_lateral_stiffness *= spacing / 0.625;  // same smeared k at every spacing
+  o.fastener_vertical_stiffness *= spacing / 0.625;
+  const int half = static_cast<int>(std::lround(50.0 / spacing));
+  o.x_start = -half * spacing;
+  o.x_end = half * spacing;
+  System s;
+  RailTrack track(s, "track", o, [](double, int, TrackDirection) { return DeckPoint{}; });
+  const BeamLine& line = track.line(0, d);
+  const double P = 5.0e4;  // N
+  const double L = spacing, x_load = midway ? 0.5 * L : 0.0;
+  if (midway) {  // consistent nodal loads of a point load at xi = 1/2: P N(1/2)
+    const Eigen::Vector4d N = BeamElement::shape(0.5, L);
+    const auto dofs = line.element_dofs(half);
+    for (int i = 0; i < 4; ++i) s.add<ExternalForce>(dofs[i], make_constant(P * N[i]));
+  } else {
+    s.add<ExternalForce>(line.deflection_dof(half), make_constant(P));
+  }
+  Assembler a(s);
+  testing::State st(a);
+  const RunSummary sum = solve_static_equilibrium(a, static_options(), st.y, st.yp);
+  EXPECT_EQ(sum.reason, TerminationReason::completed) << sum.report();
+
+  const Foundation f = foundation(o, d);
+  const double w0 = P * f.beta / (2.0 * f.k);
+  auto closed = [&](double x) {
+    const double bx = f.beta * std::abs(x - x_load);
+    return w0 * std::exp(-bx) * (std::cos(bx) + std::sin(bx));
+  };
+  PointLoadErrors e;
+  e.beta_spacing = f.beta * spacing;
+  for (int i = 0; i < track.num_nodes(); ++i) {
+    const double x = track.node_x(i), w = st.y[a.q_index(line.deflection_dof(i))];
+    e.max_error = std::max(e.max_error, std::abs(w - closed(x)) / w0);
+    e.other_rail_max = std::max(e.other_rail_max,
+                                std::abs(st.y[a.q_index(track.line(1, d).deflection_dof(i))]));
+  }
+  // At the load. Midway the nodal values are exact (Hermite elements are exact for an
+  // Euler-Bernoulli beam under nodal and consistent loads) and inside the loaded element the
+  // exact deflection is the Hermite interpolant plus the clamped-clamped particular solution
+  // P L^3 / (192 EI) at midspan.
+  double w_load = track.displacement(st.y, 0, d, x_load);
+  if (midway) w_load += P * L * L * L / (192.0 * f.EI);
+  e.at_load = std::abs(w_load - w0) / w0;
+  // Off the loaded element the Hermite interpolant is exact too (the unloaded beam's
+  // deflection is cubic between fasteners).
+  const double x1 = x_load + 1.0 / f.beta, x2 = x_load - 2.0 / f.beta;
+  e.at_one_over_beta = std::abs(track.displacement(st.y, 0, d, x1) - closed(x1)) / w0;
+  e.max_error = std::max({e.max_error, e.at_load, e.at_one_over_beta,
+                          std::abs(track.displacement(st.y, 0, d, x2) - closed(x2)) / w0});
+  return e;
+}
+
+TEST(RailTrack, PointLoadMatchesBeamOnElasticFoundation) {
+  // Closed form (Hetenyi): w(x) = P beta / (2 k) e^{-beta|x|} (cos beta|x| + sin beta|x|),
+  // beta = (k / 4 EI)^(1/4), k = fastener stiffness / spacing. The FE solution is the exact
+  // one of the rail on discrete fasteners, so the difference is the discreteness alone. It
+  // scales as (beta s)^4 at the load: measured (errors / peak deflection), at a fastener and
+  // midway between two, at s = 0.625 m and 0.3125 m (fastener stiffness halved with it):
+  //   lateral,  beta s 1.148 / 0.574: at a fastener 1.89e-2 / 9.05e-4, midway 3.47e-2 / 1.70e-3
+  //   vertical, beta s 0.871 / 0.436: at a fastener 5.61e-3 / 2.80e-4, midway 1.02e-2 / 5.38e-4
+  // i.e. 0.008-0.011 (beta s)^4 at a fastener, 0.015-0.020 (beta s)^4 midway; the errors at
+  // the other nodes and at x = 1/beta, 2/beta are smaller (at 1/beta: 3.2e-3 lateral, 1.3e-3
+  // vertical at a fastener). Bounds: 0.015 and 0.03 (beta s)^4 on the largest error, and
+  // halving s must cut it by more than 10 (measured 19-21, against 16 for (beta s)^4).
+  for (TrackDirection d : {kLat, kVert})
+    for (bool midway : {false, true}) {
+      SCOPED_TRACE(std::string(d == kLat ? "lateral" : "vertical") +
+                   (midway ? ", load midway" : ", load at a fastener"));
+      const PointLoadErrors e = point_load(d, 0.625, midway);
+      const PointLoadErrors h = point_load(d, 0.3125, midway);
+      const double C = midway ? 0.03 : 0.015;
+      EXPECT_LT(e.max_error, C * std::pow(e.beta_spacing, 4));
+      EXPECT_LT(h.max_error, C * std::pow(h.beta_spacing, 4));
+      EXPECT_GT(e.max_error / h.max_error, 10.0);
+      EXPECT_LT(e.at_one_over_beta, 0.5 * e.max_error);
+      // The rails are coupled only through the deck, here the ground: the other rail stays
+      // at exactly zero.
+      EXPECT_EQ(e.other_rail_max, 0.0);
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// 3. A kink between two blocks
+
+struct KinkErrors {
+  double at_joint = 0.0, max_over_nodes = 0.0;  // / Delta
+  double beta_spacing = 0.0;
+};
+
+KinkErrors kink(TrackDirection d, double spacing) {
+  RailTrackOptions o;
+  o.fastener_spacing = spacing;
+  o.fastener_lateral_stiffness *= spacing / 0.625;
+  o.fastener_vertical_stiffness *= spacing / 0.625;
+  // The joint at x = 0 midway between two fasteners: the discrete problem is then exactly
+  // antisymmetric about (u0 + u1) / 2, like the continuous one.
+  const int n = static_cast<int>(std::lround(40.0 / spacing));
+  o.x_start = -(n + 0.5) * spacing;
+  o.x_end = (n + 0.5) * spacing;
+  const double Delta = 5e-3;  // m
+  System s;
+  // Two block DOFs, each on a stiff spring (1e12 N/m against a total fastener force of
+  // order k Delta / (4 beta) ~ 1e4 N) to the ground at 0 and at Delta. The comparison uses
+  // their computed displacements, so the springs' give (~3e-8 m) does not enter.
+  const DofId b0 = s.add_dof("block0"), b1 = s.add_dof("block1");
+  s.add<SpringDamper>(EndPoint::at(b0), EndPoint::fixed(), 1e12, 0.0);
+  s.add<SpringDamper>(EndPoint::at(b1), EndPoint::moving(make_constant(Delta)), 1e12, 0.0);
+  RailTrack track(s, "track", o, [&](double x, int, TrackDirection dir) {
+    if (dir != d) return DeckPoint{};
+    return DeckPoint{{{x < 0.0 ? b0 : b1, 1.0}}};
+  });
+  Assembler a(s);
+  testing::State st(a);
+  const RunSummary sum = solve_static_equilibrium(a, static_options(), st.y, st.yp);
+  EXPECT_EQ(sum.reason, TerminationReason::completed) << sum.report();
+  const double u0 = st.y[a.q_index(b0)], u1 = st.y[a.q_index(b1)], step = u1 - u0;
+  const Foundation f = foundation(o, d);
+  auto closed = [&](double x) {
+    const double bx = f.beta * x;
+    return x > 0.0 ? u0 + step - 0.5 * step * std::exp(-bx) * std::cos(bx)
+                   : u0 + 0.5 * step * std::exp(bx) * std::cos(bx);
+  };
+  KinkErrors e;
+  e.beta_spacing = f.beta * spacing;
+  for (int rail : {0, 1}) {
+    const BeamLine& line = track.line(rail, d);
+    for (int i = 0; i < track.num_nodes(); ++i) {
+      const double x = track.node_x(i), w = st.y[a.q_index(line.deflection_dof(i))];
+      e.max_over_nodes = std::max(e.max_over_nodes, std::abs(w - closed(x)) / Delta);
+    }
+    e.at_joint = std::max(e.at_joint, std::abs(track.displacement(st.y, rail, d, 0.0) - 0.5 * (u0 + u1)) / Delta);
+  }
+  return e;
+}
+
+TEST(RailTrack, KinkBetweenBlocksIsSmoothedOverOneOverBeta) {
+  // Deck (foundation base) stepping from u0 (x < 0) to u1 = u0 + D (x > 0). Closed form
+  // (derived here): w = u0 + D/2 + phi with phi odd, so phi(0) = phi''(0) = 0 (w to w''' are
+  // continuous across a step of the base: no point load there); for x > 0,
+  // EI phi'''' + k phi = k D/2 gives phi = D/2 + e^{-beta x} (A cos + B sin) beta x, and
+  // phi(0) = 0 -> A = -D/2, phi''(0) = -2 beta^2 B = 0 -> B = 0:
+  //   x > 0: w = u0 + D - (D/2) e^{-beta x} cos beta x,  x < 0: w = u0 + (D/2) e^{beta x} cos beta x.
+  // Measured largest error over the nodes of both rails (/ D), s = 0.625 / 0.3125 m:
+  //   lateral (beta s 1.148 / 0.574) 1.81e-2 / 4.49e-3; vertical (0.871 / 0.436) 9.80e-3 / 2.56e-3,
+  // i.e. 0.013-0.014 (beta s)^2 (the step falls between two fasteners, so the discrete base
+  // differs from the smeared one by O(s) over a length 1/beta). Bound 0.02 (beta s)^2, and
+  // halving s must cut it by more than 3 (measured 3.8-4.0). At the joint the rail sits at
+  // (u0 + u1) / 2 by antisymmetry of the discrete problem too: measured < 5e-16 D, bound
+  // 1e-10 D (round-off of a solve with the 1e12 N/m block springs, cond ~1e6-1e8).
+  for (TrackDirection d : {kLat, kVert}) {
+    SCOPED_TRACE(d == kLat ? "lateral" : "vertical");
+    const KinkErrors e = kink(d, 0.625), h = kink(d, 0.3125);
+    EXPECT_LT(e.max_over_nodes, 0.02 * e.beta_spacing * e.beta_spacing);
+    EXPECT_LT(h.max_over_nodes, 0.02 * h.beta_spacing * h.beta_spacing);
+    EXPECT_GT(e.max_over_nodes / h.max_over_nodes, 3.0);
+    EXPECT_LT(e.at_joint, 1e-10);
+    EXPECT_LT(h.at_joint, 1e-10);
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// 4. Dynamics: the rail follows a slowly oscillating deck
+
+TEST(RailTrack, RailFollowsSlowDeckMotionUnderIda) {
+  // A 10 m track on one deck block with sway y, yaw psi and heave z: the deck under
+  // fastener x is y + (x - 5) psi laterally (negative coefficients on the left half) and z
+  // vertically. Each block DOF is a mass on a spring-damper (about 20 Hz, 20 % damping) to a
+  // ground moving as a ramped harmonic of 2, 3 and 2.5 Hz; the rail's own lowest mode (the
+  // rail mass on its fasteners) is sqrt(k_f / (m s)) / 2 pi = 141 Hz laterally, 200 Hz
+  // vertically.
+  System s;
+  const DofId y = s.add_dof("deck.y"), psi = s.add_dof("deck.psi"), z = s.add_dof("deck.z");
+  auto block = [&](DofId d, double mass, double amplitude, double hz) {
+    const double w = 2.0 * std::numbers::pi * 20.0, k = mass * w * w;
+    s.add<PointMass>(d, mass);
+    s.add<SpringDamper>(EndPoint::at(d), EndPoint::moving(make_ramped_harmonic(amplitude, hz, 6.0, 1.5)),
+                        k, 2.0 * 0.2 * std::sqrt(k * mass));
+  };
+  block(y, 2e5, 10e-3, 2.0);     // kg, m
+  block(psi, 2e6, 1e-3, 3.0);    // kg m^2, rad: +-5 mm at the track ends
+  block(z, 2e5, 5e-3, 2.5);
+  RailTrackOptions o;
+  o.x_start = 0.0;
+  o.x_end = 10.0;
+  auto deck = [&](double x, int, TrackDirection d) {
+    return d == kLat ? DeckPoint{{{y, 1.0}, {psi, x - 5.0}}} : DeckPoint{{{z, 1.0}}};
+  };
+  RailTrack track(s, "track", o, deck);
+  Assembler a(s);
+  testing::State st(a);
+  IdaOptions io;
+  io.t_end = 1.25;
+  io.output_interval = 2e-3;
+  io.rtol = 1e-6;
+  io.atol = 1e-10;  // m, on motions of 5-10 mm
+  // Record every q: rail nodes and deck.
+  std::vector<Assembler::Index> idx;
+  for (DofId d = 0; d < s.num_dofs(); ++d) idx.push_back(a.q_index(d));
+  testing::Recorder rec(idx);
+  const RunSummary sum = IdaIntegrator(io).run(a, st.y, st.yp, &rec);
+  ASSERT_TRUE(sum.ok()) << sum.report();
+
+  // Rail minus deck, at the nodes and midway between them (a linear deck profile is
+  // interpolated exactly by the Hermite shapes), over the whole run.
+  double err[2] = {0.0, 0.0}, amp[2] = {0.0, 0.0};
+  for (const auto& row : rec.values) {
+    std::vector<double> q(row.begin(), row.end());
+    for (int rail : {0, 1})
+      for (TrackDirection d : {kLat, kVert})
+        for (int i = 0; i < track.num_nodes(); ++i)
+          for (double off : {0.0, 0.5}) {
+            const double x = track.node_x(i) + off * o.fastener_spacing;
+            if (x > o.x_end) continue;
+            double u = 0.0;
+            for (auto [dof, c] : deck(x, rail, d).terms) u += c * q[static_cast<std::size_t>(dof)];
+            const int k = static_cast<int>(d);
+            err[k] = std::max(err[k], std::abs(track.displacement(q, rail, d, x) - u));
+            amp[k] = std::max(amp[k], std::abs(u));
+          }
+  }
+  // Quasi-static estimate: a rail moving with its deck lags it by (f / f_n)^2 of each
+  // component's amplitude (base excitation through spring and damper: relative motion
+  // m w^2 u / (k - m w^2 + i c w) ~ (w / w_n)^2 u); laterally 10 mm (2 / 141.3)^2 + 5 mm
+  // (3 / 141.3)^2 = 4.3e-6 m, vertically 5 mm (2.5 / 200)^2 = 7.8e-7 m. Measured
+  // 3.85e-6 m and 8.33e-7 m (0.90 and 1.07 of the estimate; IDA's own error, from rtol 1e-6
+  // against 1e-7, 2e-9 m). Bounds: between 0.5 and 1.5 of the estimate: the rail follows
+  // the deck to 3e-4 of its motion, and lags it by its inertia as it should.
+  const double m = o.mass_per_length * o.fastener_spacing;
+  const double wn_lat = std::sqrt(o.fastener_lateral_stiffness / m);
+  const double wn_vert = std::sqrt(o.fastener_vertical_stiffness / m);
+  const double two_pi = 2.0 * std::numbers::pi;
+  const double est_lat = 10e-3 * std::pow(two_pi * 2.0 / wn_lat, 2) +
+                         5e-3 * std::pow(two_pi * 3.0 / wn_lat, 2);
+  const double est_vert = 5e-3 * std::pow(two_pi * 2.5 / wn_vert, 2);
+  EXPECT_GT(amp[0], 10e-3);  // the deck did move (sway + yaw at the ends)
+  EXPECT_GT(amp[1], 4e-3);
+  EXPECT_GT(err[0], 0.5 * est_lat);
+  EXPECT_LT(err[0], 1.5 * est_lat);
+  EXPECT_GT(err[1], 0.5 * est_vert);
+  EXPECT_LT(err[1], 1.5 * est_vert);
+
+  // displacement() at a node is that node's DOF, bit for bit.
+  const std::vector<double> q(st.y.begin(), st.y.begin() + s.num_dofs());
+  for (int rail : {0, 1})
+    for (TrackDirection d : {kLat, kVert})
+      for (int i = 0; i < track.num_nodes(); ++i)
+        EXPECT_EQ(track.displacement(q, rail, d, track.node_x(i)),
+                  q[static_cast<std::size_t>(track.line(rail, d).deflection_dof(i))]);
+}
+
+// ---------------------------------------------------------------------------------------
+// 5. Options
+
+RailTrackOptions valid_options() {
+  RailTrackOptions o;
+  o.x_start = 0.0;
+  o.x_end = 10.0;
+  return o;
+}
+
+TEST(RailTrackOptions, RefusesEachBadValueByName) {
+  EXPECT_EQ(problem(valid_options()), "");
+  auto bad = [](auto mutate) {
+    RailTrackOptions o = valid_options();
+    mutate(o);
+    return problem(o);
+  };
+  const std::string whole =
+      " must be x_start (0.000000) plus a whole number (1 .. 1e8) of fastener_spacing "
+      "(0.625000), within 1e-9 relative";
+  EXPECT_EQ(problem(RailTrackOptions{}), "x_end (0.000000) must be > x_start (0.000000)");
+  EXPECT_EQ(bad([](RailTrackOptions& o) { o.fastener_spacing = 0.0; }),
+            "fastener_spacing (0.000000) must be > 0");
+  EXPECT_EQ(bad([](RailTrackOptions& o) { o.fastener_spacing = -0.625; }),
+            "fastener_spacing (-0.625000) must be > 0");
+  EXPECT_EQ(bad([](RailTrackOptions& o) { o.x_end = 10.3; }), "x_end (10.300000)" + whole);
+  EXPECT_EQ(bad([](RailTrackOptions& o) { o.x_end = 0.3; }), "x_end (0.300000)" + whole);
+  EXPECT_NE(bad([](RailTrackOptions& o) { o.x_end = 10.0 + 1e-6; }), "");  // 1e-7 relative
+  EXPECT_EQ(bad([](RailTrackOptions& o) { o.x_end = 10.0 + 1e-12; }), "");  // round-off
+  EXPECT_EQ(bad([](RailTrackOptions& o) {
+              o.x_start = 0.1;
+              o.x_end = 0.1 + 16 * 0.625;
+            }),
+            "");
+  EXPECT_EQ(bad([](RailTrackOptions& o) { o.x_end = INFINITY; }),
+            "x_start (0.000000) and x_end (inf) must be finite");
+  EXPECT_EQ(bad([](RailTrackOptions& o) { o.fastener_lateral_stiffness = -30e6; }),
+            "fastener_lateral_stiffness (-30000000.000000) must be > 0");
+  EXPECT_EQ(bad([](RailTrackOptions& o) { o.fastener_vertical_stiffness = 0.0; }),
+            "fastener_vertical_stiffness (0.000000) must be > 0");
+  EXPECT_EQ(bad([](RailTrackOptions& o) { o.fastener_vertical_damping = -1.0; }),
+            "fastener_vertical_damping (-1.000000) must be >= 0");
+  EXPECT_EQ(bad([](RailTrackOptions& o) { o.fastener_lateral_damping = NAN; }),
+            "fastener_lateral_damping (nan) must be >= 0");
+  EXPECT_EQ(bad([](RailTrackOptions& o) { o.young_modulus = 0.0; }),
+            "young_modulus (0.000000) must be > 0");
+  EXPECT_EQ(bad([](RailTrackOptions& o) { o.inertia_lateral = -1.0; }),
+            "inertia_lateral (-1.000000) must be > 0");
+  EXPECT_EQ(bad([](RailTrackOptions& o) { o.inertia_vertical = 0.0; }),
+            "inertia_vertical (0.000000) must be > 0");
+  EXPECT_EQ(bad([](RailTrackOptions& o) { o.mass_per_length = 0.0; }),
+            "mass_per_length (0.000000) must be > 0");
+  EXPECT_EQ(bad([](RailTrackOptions& o) { o.stiffness_damping = -1e-5; }),
+            "stiffness_damping (-0.000010) must be >= 0");
+  EXPECT_EQ(bad([](RailTrackOptions& o) { o.gauge = 0.0; }), "gauge (0.000000) must be > 0");
+  // Zero damping is allowed.
+  EXPECT_EQ(bad([](RailTrackOptions& o) {
+              o.stiffness_damping = o.fastener_lateral_damping = o.fastener_vertical_damping = 0.0;
+            }),
+            "");
+}
+
+TEST(RailTrackOptions, TrackRefusesInvalidOptionsAndAnEmptyDeckMap) {
+  System s;
+  RailTrackOptions o = valid_options();
+  o.fastener_spacing = -1.0;
+  const DeckMap ground = [](double, int, TrackDirection) { return DeckPoint{}; };
+  try {
+    RailTrack track(s, "t", o, ground);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "rail track 't': fastener_spacing (-1.000000) must be > 0");
+  }
+  EXPECT_THROW(RailTrack(s, "t", valid_options(), DeckMap{}), std::invalid_argument);
+  // A deck map that names the rail DOF itself (the first DOF the track creates is
+  // "u.L.y.w0", DOF 0 of this empty system): Fastener's refusal surfaces.
+  System s2;
+  EXPECT_THROW(RailTrack(s2, "u", valid_options(),
+                         [](double, int, TrackDirection) { return DeckPoint{{{0, 1.0}}}; }),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace railquake
