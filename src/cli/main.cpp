@@ -3,6 +3,7 @@
 //   railquake run MODEL.yaml [--integrator ida|newmark] [--out DIR] [--t-end T]
 //   railquake shake-table STUDY.yaml [--out DIR] [--jobs N] [--no-plot]
 //   railquake motion info|spectrum FILE [...], railquake motion synth TARGET --seed N --out FILE
+//   railquake line generate --seed N --out FILE, railquake line-response STUDY [--out] [--jobs]
 // Exit status: 0 success; 1 the solver (or writing the results) failed; 2 bad input (model
 // file, command line, output directory), with "file:line:col: error: ..." on stderr.
 // A derailment is a result, not an error: a run that derails (and possibly stops there,
@@ -28,6 +29,7 @@
 #include <thread>
 
 #include "motion_command.h"
+#include "structure_command.h"
 #include "railquake/study/shake_table_file.h"
 
 #include "railquake/integrators/ida.h"
@@ -265,6 +267,8 @@ int run_cli(int argc, char** argv) {
 
   railquake::cli::MotionArguments motion;
   CLI::App* motion_cmd = railquake::cli::add_motion_command(app, motion);
+  railquake::cli::StructureArguments structure;
+  railquake::cli::add_structure_commands(app, structure);
 
   try {
     app.parse(argc, argv);
@@ -277,7 +281,8 @@ int run_cli(int argc, char** argv) {
   if (run->parsed()) return run_model(args);
   if (shake_cmd->parsed()) return run_shake_table_command(shake);
   if (motion_cmd->parsed()) return railquake::cli::run_motion_command(motion);
-  std::cerr << app.help() << "railquake: error: a command is required (run, shake-table, motion)\n";
+  if (!structure.command.empty()) return railquake::cli::run_structure_command(structure);
+  std::cerr << app.help() << "railquake: error: a command is required (run, shake-table, motion, line, line-response)\n";
   return kExitBadInput;
 }
 

@@ -1,0 +1,148 @@
+#include "structure_command.h"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "railquake/io/line_file.h"
+#include "railquake/study/line_response.h"
+#include "railquake/version.h"
+
+namespace railquake::cli {
+namespace {
+
+constexpr int kOk = 0, kFailure = 1, kBadInput = 2;
+
+std::string shell_word(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+bool write_text(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) {
+    std::cerr << "railquake: error: could not write " << path.string() << "\n";
+    return false;
+  }
+  return true;
+}
+
+int generate(const StructureArguments& a) {
+  LineGeneratorOptions o;
+  o.seed = a.seed;
+  o.length = a.length;
+  o.river_bridges = a.river_bridges;
+  o.over_bridges = a.over_bridges;
+  if (std::string e; !o.IsValid(&e)) {
+    std::cerr << "railquake: error: " << e << "\n";
+    return kBadInput;
+  }
+  const Line line = generate_line(o);
+  const std::filesystem::path out(a.out_file);
+  if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
+  // Exactly what models/line_6300.csv holds for seed 1 (its comments say how it was made).
+  const std::string text = generated_line_csv(o);
+  if (!write_text(out, text)) return kFailure;
+  std::cout << "line '" << line.name << "': " << line.blocks.size() << " blocks, " << line.x_start() << "-"
+            << line.x_end() << " m -> " << out.string() << "\n";
+  return kOk;
+}
+
+int line_response(const StructureArguments& a) {
+  LineResponseStudy study;
+  try {
+    study = load_line_response_study(a.study);
+  } catch (const ModelError& e) {
+    std::cerr << e.what() << "\n";
+    return kBadInput;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(a.out_dir, ec);
+  if (ec) {
+    std::cerr << "railquake: error: cannot create output directory '" << a.out_dir << "': " << ec.message() << "\n";
+    return kBadInput;
+  }
+  const int jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::cout << "railquake " << kVersion << ": line-response study '" << study.name << "' (" << study.file << "), line "
+            << study.line_file << " (" << study.line.blocks.size() << " blocks), " << study.motions.size()
+            << " motion(s) on " << jobs << " thread(s)\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto results = run_line_response(study, jobs, [&](int done, int total) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::fprintf(stderr, "  %d/%d motions done, %.0f s elapsed\n", done, total, s);
+  });
+  const std::filesystem::path out(a.out_dir);
+  const auto blocks = out / "line_response_blocks.csv", joints = out / "line_response_joints.csv",
+             json = out / "line_response.json";
+  if (!write_text(blocks, line_response_blocks_csv(results)) || !write_text(joints, line_response_joints_csv(results)) ||
+      !write_text(json, line_response_json(study, results)))
+    return kFailure;
+  int failures = 0;
+  std::cout << "motion  PGA_gal  PGV_m_s  max_disp_mm  max_ductility  max_joint_angle_mrad  steps  wall_s  status\n";
+  for (const auto& r : results) {
+    double d = 0, mu = 0, th = 0;
+    for (const auto& b : r.blocks) { d = std::max(d, b.max_displacement); mu = std::max(mu, b.ductility); }
+    for (const auto& j : r.joints) th = std::max(th, j.max_angle);
+    if (!r.summary.ok()) ++failures;
+    std::printf("%s  %.0f  %.3f  %.1f  %.2f  %.3f  %ld  %.1f  %s%s\n", r.motion.c_str(), 100 * r.pga, r.pgv, 1e3 * d, mu,
+                1e3 * th, static_cast<long>(r.summary.steps), r.summary.wall_seconds, to_string(r.summary.reason),
+                r.summary.ok() ? "" : (" (" + r.summary.message + ")").c_str());
+  }
+  std::cout << "results: " << blocks.string() << ", " << joints.string() << ", " << json.string() << "\n";
+  if (a.plot) {
+    const std::string script = std::string(RAILQUAKE_STUDIES_DIR) + "/plot_line_response.py";
+    const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd = python + " " + shell_word(script) + " " + shell_word(blocks.string()) + " " +
+                            shell_word(joints.string()) + " " + shell_word((out / "line_response").string());
+    if (std::system(cmd.c_str()) == 0)
+      std::cout << "figure: " << (out / "line_response").string() << ".png, .svg\n";
+    else
+      std::cerr << "railquake: warning: the figure was not made (needs python3-matplotlib): " << cmd << "\n";
+  }
+  return failures == 0 ? kOk : kFailure;
+}
+
+}  // namespace
+
+void add_structure_commands(CLI::App& app, StructureArguments& a) {
+  CLI::App* line = app.add_subcommand("line", "Line databases");
+  line->require_subcommand(1);
+  CLI::App* gen = line->add_subcommand("generate", "Generate a model line (models/line_6300.csv is seed 1)");
+  gen->add_option("--seed", a.seed, "Seed")->capture_default_str();
+  gen->add_option("--length", a.length, "Length between pre- and post-run, m")->capture_default_str();
+  gen->add_option("--river-bridges", a.river_bridges, "River bridges")->check(CLI::Range(0, 100))->capture_default_str();
+  gen->add_option("--over-bridges", a.over_bridges, "Over bridges")->check(CLI::Range(0, 100))->capture_default_str();
+  gen->add_option("--out", a.out_file, "CSV file to write")->required();
+  gen->callback([&] { a.command = "generate"; });
+
+  CLI::App* lr = app.add_subcommand("line-response", "Run a line-response study (structure alone)");
+  lr->add_option("STUDY", a.study, "Study file (YAML, e.g. studies/line_response.yaml)")->required();
+  lr->add_option("--out", a.out_dir, "Output directory (created)")->capture_default_str();
+  lr->add_option("--jobs", a.jobs, "Threads (default: all cores)")->check(CLI::Range(1, 1024));
+  lr->add_flag("!--no-plot", a.plot, "Do not make the figure");
+  lr->callback([&] { a.command = "line-response"; });
+}
+
+int run_structure_command(const StructureArguments& a) {
+  try {
+    if (a.command == "generate") return generate(a);
+    return line_response(a);
+  } catch (const ModelError& e) {
+    std::cerr << e.what() << "\n";
+    return kBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "railquake: error: " << e.what() << "\n";
+    return kBadInput;
+  }
+}
+
+}  // namespace railquake::cli

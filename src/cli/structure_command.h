@@ -1,0 +1,31 @@
+// railquake line generate | railquake line-response: the structure commands of the CLI.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace railquake::cli {
+
+struct StructureArguments {
+  std::string command;  // "generate", "line-response"
+  // line generate
+  std::uint64_t seed = 1;
+  double length = 6300.0;
+  int river_bridges = 4, over_bridges = 4;
+  std::string out_file;
+  // line-response
+  std::string study;
+  std::string out_dir = "results";
+  int jobs = 0;
+  bool plot = true;
+};
+
+void add_structure_commands(CLI::App& app, StructureArguments& args);
+// 0 ok, 1 failure (a solver failure, writing), 2 bad input.
+int run_structure_command(const StructureArguments& args);
+
+}  // namespace railquake::cli
