@@ -12,6 +12,7 @@
 
 #include "railquake/io/line_file.h"
 #include "railquake/study/line_response.h"
+#include "railquake/study/section_analysis.h"
 #include "railquake/version.h"
 
 namespace railquake::cli {
@@ -111,6 +112,26 @@ int line_response(const StructureArguments& a) {
   return failures == 0 ? kOk : kFailure;
 }
 
+int section(const StructureArguments& a) {
+  const Line line = load_line(a.line_file);
+  SectionAnalysisOptions o;
+  o.seismic_coefficient = a.seismic_coefficient;
+  o.track = a.track;
+  const SectionReport r = analyse_section(line, a.x_from, a.x_to, o);
+  std::printf("section [%.1f, %.1f] m of '%s': %zu rows (%.1f-%.1f m with pre- and post-run), %d DOFs%s\n", a.x_from,
+              a.x_to, line.name.c_str(), r.section.blocks.size(), r.section.x_start(), r.section.x_end(), r.dofs,
+              a.track ? " with the track" : "");
+  std::printf("statics (KINSOL) under c = %.3g: %s, %ld iterations\n", a.seismic_coefficient, to_string(r.statics.reason),
+              static_cast<long>(r.statics.nonlinear_iterations));
+  if (!r.modal_message.empty()) std::printf("modes: %s\n", r.modal_message.c_str());
+  std::printf("%-6s %-13s %9s %5s %6s %9s %11s %11s %11s\n", "id", "type", "x_m", "kh", "Teq_s", "T_init_s",
+              "static_mm", "skeleton_mm", "mass_t");
+  for (const auto& b : r.blocks)
+    std::printf("%-6s %-13s %9.1f %5.2f %6.3f %9.3f %11.2f %11.2f %11.1f\n", b.id.c_str(), to_string(b.type), b.x_centre,
+                b.kh, b.teq, b.period, 1e3 * b.static_displacement, 1e3 * b.skeleton_displacement, 1e-3 * b.mass);
+  return r.statics.ok() && r.modal_message.empty() ? kOk : kFailure;
+}
+
 }  // namespace
 
 void add_structure_commands(CLI::App& app, StructureArguments& a) {
@@ -124,6 +145,14 @@ void add_structure_commands(CLI::App& app, StructureArguments& a) {
   gen->add_option("--out", a.out_file, "CSV file to write")->required();
   gen->callback([&] { a.command = "generate"; });
 
+  CLI::App* sec = app.add_subcommand("section", "Extract a section; statics under a seismic coefficient; block periods");
+  sec->add_option("--line", a.line_file, "Line CSV (e.g. models/line_6300.csv)")->required();
+  sec->add_option("--from", a.x_from, "Section start x, m")->required();
+  sec->add_option("--to", a.x_to, "Section end x, m")->required();
+  sec->add_option("--seismic-coefficient", a.seismic_coefficient, "Static lateral load c m g")->capture_default_str();
+  sec->add_flag("--track", a.track, "Include the two rails on fasteners");
+  sec->callback([&] { a.command = "section"; });
+
   CLI::App* lr = app.add_subcommand("line-response", "Run a line-response study (structure alone)");
   lr->add_option("STUDY", a.study, "Study file (YAML, e.g. studies/line_response.yaml)")->required();
   lr->add_option("--out", a.out_dir, "Output directory (created)")->capture_default_str();
@@ -135,6 +164,7 @@ void add_structure_commands(CLI::App& app, StructureArguments& a) {
 int run_structure_command(const StructureArguments& a) {
   try {
     if (a.command == "generate") return generate(a);
+    if (a.command == "section") return section(a);
     return line_response(a);
   } catch (const ModelError& e) {
     std::cerr << e.what() << "\n";

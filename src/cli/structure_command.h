@@ -17,6 +17,10 @@ struct StructureArguments {
   double length = 6300.0;
   int river_bridges = 4, over_bridges = 4;
   std::string out_file;
+  // section
+  std::string line_file;
+  double x_from = 0.0, x_to = 0.0, seismic_coefficient = 0.3;
+  bool track = false;
   // line-response
   std::string study;
   std::string out_dir = "results";

@@ -150,8 +150,16 @@ Line extract_section(const Line& line, double x_a, double x_b, double run_length
     }
   }
   if (first < 0) throw std::invalid_argument("extract_section: no structure in [" + std::to_string(x_a) + ", " + std::to_string(x_b) + "]");
-  while (first > 0 && line.blocks[first].type == BlockType::adjustment_girder) --first;
-  while (last < n - 1 && line.blocks[last].type == BlockType::adjustment_girder) ++last;
+  // Never start or end on a girder: widen onto the neighbouring structure, or (next to the
+  // line's own pre- or post-run, which the extraction replaces) narrow past the girder.
+  auto is_run = [&](int i) {
+    return line.blocks[i].type == BlockType::pre_run || line.blocks[i].type == BlockType::post_run;
+  };
+  while (line.blocks[first].type == BlockType::adjustment_girder)
+    first = first > 0 && !is_run(first - 1) ? first - 1 : first + 1;
+  while (line.blocks[last].type == BlockType::adjustment_girder)
+    last = last < n - 1 && !is_run(last + 1) ? last + 1 : last - 1;
+  if (first > last) throw std::invalid_argument("extract_section: no block with DOFs in the section");
   auto average = [&](int from, int to, int step, BlockType type, double x_start) {
     // The rigid frames met walking from `from` by `step` within run_length of the section.
     StructureBlock avg;
