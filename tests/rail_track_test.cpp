@@ -6,7 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 #include <tuple>
@@ -442,7 +446,266 @@ TEST(RailTrack, RailFollowsSlowDeckMotionUnderIda) {
 }
 
 // ---------------------------------------------------------------------------------------
-// 5. Options
+// 5. The rail at a point: sample(), displacement(), slope(), velocity() (the wheel/rail
+//    contact's interface)
+
+// A track from x = 2 to 7 m (8 elements of 0.625 m) on the ground, and a q of that system.
+struct SampledTrack {
+  System s;
+  RailTrackOptions o;
+  std::unique_ptr<RailTrack> track;
+  SampledTrack() {
+    o.x_start = 2.0;
+    o.x_end = 2.0 + 8 * 0.625;
+    track = std::make_unique<RailTrack>(s, "t", o,
+                                        [](double, int, TrackDirection) { return DeckPoint{}; });
+  }
+  std::vector<double> random_q(double scale, unsigned seed) const {
+    const Eigen::VectorXd r = random_vector(s.num_dofs(), scale, seed);
+    return std::vector<double>(r.begin(), r.end());
+  }
+  // Points strictly inside the elements (local coordinate 0.013, 0.37, 0.987: never within
+  // 0.008 m of a node), and their element.
+  std::vector<std::pair<double, int>> interior_points() const {
+    std::vector<std::pair<double, int>> p;
+    for (int e = 0; e + 1 < track->num_nodes(); ++e)
+      for (double xi : {0.013, 0.37, 0.987})
+        p.emplace_back(track->node_x(e) + xi * o.fastener_spacing, e);
+    return p;
+  }
+};
+
+TEST(RailSample, ShapeFunctionsAtNodesAndTheirSums) {
+  const SampledTrack t;
+  const double L = t.o.fastener_spacing;
+  for (int rail : {0, 1})
+    for (TrackDirection d : {kLat, kVert}) {
+      const BeamLine& line = t.track->line(rail, d);
+      for (int i = 0; i < t.track->num_nodes(); ++i) {
+        SCOPED_TRACE("node " + std::to_string(i));
+        const RailTrack::RailSample s = t.track->sample(rail, d, t.track->node_x(i));
+        // At an interior node the element starting there; at x_end the last one.
+        const bool last = i == t.track->num_nodes() - 1;
+        const int e = last ? i - 1 : i;
+        ASSERT_EQ(s.element, e);
+        EXPECT_EQ(s.dofs, line.element_dofs(e));
+        EXPECT_EQ(s.dofs[last ? 2 : 0], line.deflection_dof(i));
+        EXPECT_EQ(s.dofs[last ? 3 : 1], line.rotation_dof(i));
+        const std::array<double, 4> n_node = last ? std::array<double, 4>{0, 0, 1, 0}
+                                                  : std::array<double, 4>{1, 0, 0, 0};
+        const std::array<double, 4> dn_node = last ? std::array<double, 4>{0, 0, 0, 1}
+                                                   : std::array<double, 4>{0, 1, 0, 0};
+        for (std::size_t k = 0; k < 4; ++k) {
+          EXPECT_NEAR(s.n[k], n_node[k], 1e-15) << k;
+          EXPECT_NEAR(s.dn[k], dn_node[k], 1e-15) << k;
+        }
+      }
+      // Everywhere (at and between the nodes, 101 points per element): a rigid translation
+      // (w = 1, theta = 0 at both nodes) is interpolated as 1 with zero slope, and a rigid
+      // rotation about the element's left node (w = 0, L; theta = 1, 1) as x - x_i with
+      // slope 1. Each sum is a few O(1) products: round-off of a few eps; bound 1e-15
+      // (measured below).
+      double worst = 0.0;
+      for (int e = 0; e + 1 < t.track->num_nodes(); ++e)
+        for (int j = 0; j <= 100; ++j) {
+          const double x = t.track->node_x(e) + j / 100.0 * L;
+          const RailTrack::RailSample s = t.track->sample(rail, d, x);
+          const double xl = x - t.track->node_x(s.element);  // from the sample's own element
+          const double err[4] = {s.n[0] + s.n[2] - 1.0, s.dn[0] + s.dn[2],
+                                 s.n[1] + s.n[3] + L * s.n[2] - xl,
+                                 s.dn[1] + s.dn[3] + L * s.dn[2] - 1.0};
+          for (double v : err) worst = std::max(worst, std::abs(v));
+        }
+      EXPECT_LT(worst, 1e-15);
+      std::printf("[ measured ] rail %d dir %d: shape-function sums, max error %.3g\n", rail,
+                  static_cast<int>(d), worst);
+    }
+}
+
+TEST(RailSample, SlopeAndDisplacementAgreeWithFiniteDifferencesOfDisplacement) {
+  // Random q (1e-3 m and rad). Inside an element u is a cubic, so the central difference
+  // (u(x+h) - u(x-h)) / 2h = u' + h^2/6 u''' exactly, with u''' = 12 (w_i - w_j) / L^3 +
+  // 6 (theta_i + theta_j) / L^2, constant over the element (at most ~0.13 m^-2 here:
+  // h^2/6 |u'''| <~ 2.2e-12 at h = 1e-5). Round-off: the sums' eps |u| / h ~ 1e-13 and x's
+  // rounding (eps |x| ~ 1.6e-15 m) times |u'| / h ~ 1e-12. Bound per point:
+  // h^2/6 |u'''_e| + 4 eps (|x| |u'|_max + |u|_max) / h, with the Hermite bounds
+  // |u| <= 3e-3, |u'| <= 8e-3 on this q (measured error / bound printed below).
+  // The points stay 0.008 m > h away from the nodes, where u'' jumps.
+  const SampledTrack t;
+  const double L = t.o.fastener_spacing, h = 1e-5, eps = std::numeric_limits<double>::epsilon();
+  for (unsigned seed : {31u, 32u}) {
+    const std::vector<double> q = t.random_q(1e-3, seed);
+    auto at = [&](DofId dof) { return q[static_cast<std::size_t>(dof)]; };
+    for (int rail : {0, 1})
+      for (TrackDirection d : {kLat, kVert}) {
+        const BeamLine& line = t.track->line(rail, d);
+        double worst_ratio = 0.0, worst_err = 0.0, worst_trunc = 0.0;
+        for (const auto& [x, e] : t.interior_points()) {
+          const RailTrack::RailSample s = t.track->sample(rail, d, x);
+          ASSERT_EQ(s.element, e);
+          // displacement() and slope() are the sample's sums (same order: bit for bit).
+          double u = 0.0, du = 0.0;
+          for (std::size_t k = 0; k < 4; ++k) {
+            u += s.n[k] * at(s.dofs[k]);
+            du += s.dn[k] * at(s.dofs[k]);
+          }
+          EXPECT_EQ(t.track->displacement(q, rail, d, x), u);
+          EXPECT_EQ(t.track->slope(q, rail, d, x), du);
+          const double u3 =
+              12.0 * (at(line.deflection_dof(e)) - at(line.deflection_dof(e + 1))) / (L * L * L) +
+              6.0 * (at(line.rotation_dof(e)) + at(line.rotation_dof(e + 1))) / (L * L);
+          const double fd = (t.track->displacement(q, rail, d, x + h) -
+                             t.track->displacement(q, rail, d, x - h)) / (2.0 * h);
+          const double err = std::abs(fd - du);
+          const double trunc = h * h / 6.0 * std::abs(u3);
+          const double bound = trunc + 4.0 * eps * (x * 8e-3 + 3e-3) / h;
+          EXPECT_LT(err, bound) << "x " << x;
+          worst_ratio = std::max(worst_ratio, err / bound);
+          worst_err = std::max(worst_err, err);
+          worst_trunc = std::max(worst_trunc, trunc);
+        }
+        std::printf("[ measured ] seed %u rail %d dir %d: FD slope error max %.3g "
+                    "(h^2/6 |u'''| max %.3g), error / bound max %.3g\n",
+                    seed, rail, static_cast<int>(d), worst_err, worst_trunc, worst_ratio);
+      }
+  }
+}
+
+TEST(RailSample, RigidRotationAndCubicsAreInterpolatedExactly) {
+  // w = a + b x at every node, theta = b: u(x) = a + b x and u' = b everywhere (Hermite
+  // cubics hold every linear field). Values ~ 2e-3 m: round-off ~ 1e-18; bound 1e-12.
+  // A global cubic p (w = p(x_i), theta = p'(x_i)) is held too, to round-off: u = p,
+  // u' = p' (bound 1e-15 on O(1e-3) values, a few eps of the terms' sizes).
+  const SampledTrack t;
+  const double a = 1.3e-3, b = -2.1e-4;
+  auto p = [](double x) {
+    const double s = x - 4.5;
+    return 1e-3 * (1.0 + 0.5 * s - 0.3 * s * s + 0.2 * s * s * s);
+  };
+  auto dp = [](double x) {
+    const double s = x - 4.5;
+    return 1e-3 * (0.5 - 0.6 * s + 0.6 * s * s);
+  };
+  for (int rail : {0, 1})
+    for (TrackDirection d : {kLat, kVert}) {
+      const BeamLine& line = t.track->line(rail, d);
+      std::vector<double> rot(static_cast<std::size_t>(t.s.num_dofs()), 0.0), cub = rot;
+      for (int i = 0; i < t.track->num_nodes(); ++i) {
+        const double x = t.track->node_x(i);
+        rot[static_cast<std::size_t>(line.deflection_dof(i))] = a + b * x;
+        rot[static_cast<std::size_t>(line.rotation_dof(i))] = b;
+        cub[static_cast<std::size_t>(line.deflection_dof(i))] = p(x);
+        cub[static_cast<std::size_t>(line.rotation_dof(i))] = dp(x);
+      }
+      double worst_rot = 0.0, worst_cub = 0.0;
+      for (int j = 0; j <= 800; ++j) {
+        const double x = t.o.x_start + j * (t.o.x_end - t.o.x_start) / 800.0;
+        const double eu = std::abs(t.track->displacement(rot, rail, d, x) - (a + b * x));
+        const double es = std::abs(t.track->slope(rot, rail, d, x) - b);
+        EXPECT_LT(eu, 1e-12) << x;
+        EXPECT_LT(es, 1e-12) << x;
+        const double cu = std::abs(t.track->displacement(cub, rail, d, x) - p(x));
+        const double cs = std::abs(t.track->slope(cub, rail, d, x) - dp(x));
+        EXPECT_LT(cu, 1e-15) << x;
+        EXPECT_LT(cs, 1e-15) << x;
+        worst_rot = std::max({worst_rot, eu, es});
+        worst_cub = std::max({worst_cub, cu, cs});
+      }
+      std::printf("[ measured ] rail %d dir %d: rigid rotation max error %.3g, cubic %.3g\n",
+                  rail, static_cast<int>(d), worst_rot, worst_cub);
+    }
+}
+
+TEST(RailSample, ContinuousAcrossNodesAndNodeValuesExact) {
+  // The Hermite rail is C1. At an interior node x_i (sampled in the element that starts
+  // there, xi = 0) and at x_i - delta (the previous element, xi = 1 - 1.6e-5), Taylor in the
+  // previous element's cubic gives
+  //   u(x_i - delta) = u(x_i) - delta u'(x_i) + delta^2/2 u''_- - delta^3/6 u''',
+  //   u'(x_i - delta) = u'(x_i) - delta u''_- + delta^2/2 u''',
+  // u''_- = 6 (w_{i-1} - w_i) / L^2 + (2 theta_{i-1} + 4 theta_i) / L its curvature at x_i.
+  // With u(x_i), u'(x_i) read from the next element, a jump of u or u' across the node
+  // (O(1e-4) for a wrong DOF) would show. Bounds: the remaining terms, delta^2/2 |u''_-| +
+  // delta^3/6 |u'''| (~1e-12) and delta^2/2 |u'''| (~5e-12), plus round-off 1e-16 and
+  // 1e-15 (measured below). At a node the values are that node's DOFs bit for bit.
+  const SampledTrack t;
+  const std::vector<double> q = t.random_q(1e-3, 41);
+  auto at = [&](DofId dof) { return q[static_cast<std::size_t>(dof)]; };
+  const double L = t.o.fastener_spacing;
+  double worst_u = 0.0, worst_du = 0.0;
+  for (int rail : {0, 1})
+    for (TrackDirection d : {kLat, kVert}) {
+      const BeamLine& line = t.track->line(rail, d);
+      for (int i = 0; i < t.track->num_nodes(); ++i) {
+        const double x = t.track->node_x(i);
+        EXPECT_EQ(t.track->displacement(q, rail, d, x), at(line.deflection_dof(i)));
+        EXPECT_EQ(t.track->slope(q, rail, d, x), at(line.rotation_dof(i)));
+        if (i == 0 || i + 1 == t.track->num_nodes()) continue;
+        const double xm = x - 1e-5, delta = x - xm;
+        ASSERT_EQ(t.track->sample(rail, d, xm).element, i - 1);
+        ASSERT_EQ(t.track->sample(rail, d, x).element, i);
+        const double wl = at(line.deflection_dof(i - 1)), wr = at(line.deflection_dof(i));
+        const double rl = at(line.rotation_dof(i - 1)), rr = at(line.rotation_dof(i));
+        const double u2 = 6.0 * (wl - wr) / (L * L) + (2.0 * rl + 4.0 * rr) / L;
+        const double u3 = 12.0 * (wl - wr) / (L * L * L) + 6.0 * (rl + rr) / (L * L);
+        const double u = t.track->displacement(q, rail, d, x), du = t.track->slope(q, rail, d, x);
+        const double eu = std::abs(t.track->displacement(q, rail, d, xm) -
+                                   (u - delta * du + 0.5 * delta * delta * u2));
+        const double edu = std::abs(t.track->slope(q, rail, d, xm) - (du - delta * u2));
+        EXPECT_LT(eu, 0.5 * delta * delta * std::abs(u2) +
+                          delta * delta * delta / 6.0 * std::abs(u3) + 1e-16);
+        EXPECT_LT(edu, 0.5 * delta * delta * std::abs(u3) + 1e-15);
+        worst_u = std::max(worst_u, eu);
+        worst_du = std::max(worst_du, edu);
+      }
+    }
+  std::printf("[ measured ] across the nodes: u residual max %.3g, u' residual max %.3g\n",
+              worst_u, worst_du);
+}
+
+TEST(RailSample, VelocityIsTheDisplacementOfTheVelocityVector) {
+  // The rate at fixed x: the same sums on v, bit for bit (and not those on q).
+  const SampledTrack t;
+  const std::vector<double> q = t.random_q(1e-3, 51), v = t.random_q(1e-2, 52);
+  for (int rail : {0, 1})
+    for (TrackDirection d : {kLat, kVert})
+      for (int j = 0; j <= 80; ++j) {
+        const double x = std::min(t.o.x_start + j * (t.o.x_end - t.o.x_start) / 80.0 + 0.0017,
+                                  t.o.x_end);
+        EXPECT_EQ(t.track->velocity(v, rail, d, x), t.track->displacement(v, rail, d, x));
+        EXPECT_NE(t.track->velocity(v, rail, d, x), t.track->displacement(q, rail, d, x));
+      }
+}
+
+TEST(RailSample, OffTheTrackThrows) {
+  const SampledTrack t;
+  const std::vector<double> q = t.random_q(1e-3, 61);
+  const double x0 = t.o.x_start, x1 = t.o.x_end, tol = 1e-9 * (x1 - x0);
+  for (double x : {x0 - 1e-6, x1 + 1e-6, x0 - 10.0, x1 + 3.0, std::nan("")}) {
+    SCOPED_TRACE("x " + std::to_string(x));
+    EXPECT_THROW(t.track->sample(0, kLat, x), std::out_of_range);
+    EXPECT_THROW(t.track->displacement(q, 1, kVert, x), std::out_of_range);
+    EXPECT_THROW(t.track->slope(q, 0, kVert, x), std::out_of_range);
+    EXPECT_THROW(t.track->velocity(q, 1, kLat, x), std::out_of_range);
+  }
+  EXPECT_THROW(t.track->sample(2, kLat, 3.0), std::out_of_range);
+  EXPECT_THROW(t.track->sample(-1, kVert, 3.0), std::out_of_range);
+  // Within 1e-9 relative beyond an end: taken at the end node.
+  const int last = t.track->num_nodes() - 1;
+  const RailTrack::RailSample a = t.track->sample(0, kLat, x0 - 0.5 * tol);
+  const RailTrack::RailSample b = t.track->sample(1, kVert, x1 + 0.5 * tol);
+  EXPECT_EQ(a.element, 0);
+  EXPECT_EQ(a.n, (std::array<double, 4>{1, 0, 0, 0}));
+  EXPECT_EQ(b.element, last - 1);
+  EXPECT_EQ(b.n, (std::array<double, 4>{0, 0, 1, 0}));
+  EXPECT_EQ(t.track->slope(q, 1, kVert, x1 + 0.5 * tol),
+            q[static_cast<std::size_t>(t.track->line(1, kVert).rotation_dof(last))]);
+  // A q too short for the track's DOFs.
+  EXPECT_THROW(t.track->displacement(std::vector<double>(3, 0.0), 1, kVert, 5.0),
+               std::out_of_range);
+}
+
+// ---------------------------------------------------------------------------------------
+// 6. Options
 
 RailTrackOptions valid_options() {
   RailTrackOptions o;

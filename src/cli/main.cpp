@@ -28,6 +28,7 @@
 #include <mutex>
 #include <thread>
 
+#include "cli_support.h"
 #include "motion_command.h"
 #include "structure_command.h"
 #include "railquake/study/shake_table_file.h"
@@ -229,15 +230,8 @@ int run_shake_table_command(const ShakeTableArguments& args) {
                 to_string(l.status), l.message.empty() ? "" : (" (" + l.message + ")").c_str());
   }
   std::cout << "results: " << csv << ", " << json << "\n";
-  if (args.plot) {
-    const std::string script = std::string(RAILQUAKE_STUDIES_DIR) + "/plot_shake_table.py";
-    const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string cmd = python + " '" + script + "' '" + csv + "' '" + (out / "shake_table").string() + "'";
-    if (std::system(cmd.c_str()) == 0)
-      std::cout << "figure: " << (out / "shake_table").string() << ".png, .svg\n";
-    else
-      std::cerr << "railquake: warning: the figure was not made (needs python3-matplotlib): " << cmd << "\n";
-  }
+  if (args.plot && railquake::cli::run_figure_script("plot_shake_table.py", {csv, (out / "shake_table").string()}))
+    std::cout << "figure: " << (out / "shake_table").string() << ".png, .svg\n";
   return failures == 0 ? kExitOk : kExitSolverFailure;
 }
 

@@ -1,5 +1,7 @@
 #include "motion_command.h"
 
+#include "cli_support.h"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -38,44 +40,8 @@ std::string exact(double x) {
 }
 
 // The figure script, run with Debian's python (where python3-matplotlib lives).
-// One shell word: in single quotes, each ' written as '\''.
-std::string shell_word(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 bool plot(const std::vector<std::string>& arguments) {
-  const std::string script = std::string(RAILQUAKE_STUDIES_DIR) + "/plot_motion.py";
-  const std::string python =
-      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  std::string cmd = python + " " + shell_word(script);
-  for (const std::string& a : arguments) cmd += " " + shell_word(a);
-  if (std::system(cmd.c_str()) == 0) return true;
-  std::cerr << "railquake: warning: the figure was not made (needs python3-matplotlib): " << cmd << "\n";
-  return false;
-}
-
-bool make_directory(const std::filesystem::path& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) {
-    std::cerr << "railquake: error: cannot create output directory '" << dir.string() << "'"
-              << (ec ? ": " + ec.message() : std::string()) << "\n";
-    return false;
-  }
-  return true;
-}
-
-bool write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) {
-    std::cerr << "railquake: error: could not write " << path.string() << "\n";
-    return false;
-  }
-  return true;
+  return run_figure_script("plot_motion.py", arguments);
 }
 
 GroundMotion read(const MotionArguments& a) {

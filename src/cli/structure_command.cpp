@@ -1,5 +1,7 @@
 #include "structure_command.h"
 
+#include "cli_support.h"
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -19,23 +21,6 @@ namespace railquake::cli {
 namespace {
 
 constexpr int kOk = 0, kFailure = 1, kBadInput = 2;
-
-std::string shell_word(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-bool write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) {
-    std::cerr << "railquake: error: could not write " << path.string() << "\n";
-    return false;
-  }
-  return true;
-}
 
 int generate(const StructureArguments& a) {
   LineGeneratorOptions o;
@@ -99,16 +84,8 @@ int line_response(const StructureArguments& a) {
                 r.summary.ok() ? "" : (" (" + r.summary.message + ")").c_str());
   }
   std::cout << "results: " << blocks.string() << ", " << joints.string() << ", " << json.string() << "\n";
-  if (a.plot) {
-    const std::string script = std::string(RAILQUAKE_STUDIES_DIR) + "/plot_line_response.py";
-    const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string cmd = python + " " + shell_word(script) + " " + shell_word(blocks.string()) + " " +
-                            shell_word(joints.string()) + " " + shell_word((out / "line_response").string());
-    if (std::system(cmd.c_str()) == 0)
-      std::cout << "figure: " << (out / "line_response").string() << ".png, .svg\n";
-    else
-      std::cerr << "railquake: warning: the figure was not made (needs python3-matplotlib): " << cmd << "\n";
-  }
+  if (a.plot && run_figure_script("plot_line_response.py", {blocks.string(), joints.string(), (out / "line_response").string()}))
+    std::cout << "figure: " << (out / "line_response").string() << ".png, .svg\n";
   return failures == 0 ? kOk : kFailure;
 }
 

@@ -8,29 +8,25 @@
 #include <vector>
 
 #include "railquake/seismic/motion_processing.h"
+#include "number_text.h"
 
 namespace railquake {
 namespace {
 
-std::string num(double x) {
-  std::ostringstream s;
-  s.precision(10);
-  s << x;
-  return s.str();
-}
+using seismic_detail::number_text;
 
 }  // namespace
 
 bool DominanceOptions::IsValid(std::string* error) const {
   const std::string problem = [&]() -> std::string {
     if (!std::isfinite(low_hz) || low_hz < 0.0)
-      return "dominance low_hz must be >= 0 (0 = no high-pass), got " + num(low_hz);
+      return "dominance low_hz must be >= 0 (0 = no high-pass), got " + number_text(low_hz);
     if (!std::isfinite(high_hz) || !(high_hz > low_hz))
-      return "dominance high_hz must be finite and above low_hz (" + num(low_hz) + "), got " +
-             num(high_hz);
+      return "dominance high_hz must be finite and above low_hz (" + number_text(low_hz) + "), got " +
+             number_text(high_hz);
     if (order < 1 || order > 8) return "dominance order must be in 1..8, got " + std::to_string(order);
     if (!std::isfinite(window) || !(window > 0.0))
-      return "dominance window must be > 0 s and finite, got " + num(window);
+      return "dominance window must be > 0 s and finite, got " + number_text(window);
     return "";
   }();
   if (error != nullptr) *error = problem;
@@ -43,12 +39,12 @@ DominanceResult dominance_time(const GroundMotion& motion, const DominanceOption
   const double T = motion.duration();
   // The window may equal the duration up to round-off in how the user wrote it.
   if (options.window > T * (1.0 + 1e-12))
-    throw std::invalid_argument("dominance window (" + num(options.window) +
-                                " s) must not exceed the record's duration (" + num(T) + " s)");
+    throw std::invalid_argument("dominance window (" + number_text(options.window) +
+                                " s) must not exceed the record's duration (" + number_text(T) + " s)");
   const double nyquist = 0.5 / motion.dt;
   if (!(options.high_hz < nyquist))
-    throw std::invalid_argument("dominance high_hz (" + num(options.high_hz) +
-                                ") must be below the Nyquist frequency " + num(nyquist) + " Hz");
+    throw std::invalid_argument("dominance high_hz (" + number_text(options.high_hz) +
+                                ") must be below the Nyquist frequency " + number_text(nyquist) + " Hz");
 
   BandPassOptions bp;
   bp.low_hz = options.low_hz;
@@ -67,7 +63,7 @@ DominanceResult dominance_time(const GroundMotion& motion, const DominanceOption
   const double total = cumulative.back();
   if (!(total > 0.0))
     throw std::invalid_argument("dominance: the record '" + motion.name + "' has no energy in " +
-                                num(options.low_hz) + "-" + num(options.high_hz) + " Hz");
+                                number_text(options.low_hz) + "-" + number_text(options.high_hz) + " Hz");
 
   // Window of m intervals (the nearest whole number of samples to `window`, at least 1).
   auto m = static_cast<std::size_t>(std::llround(options.window / dt));

@@ -10,17 +10,12 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include "number_text.h"
 
 namespace railquake {
 namespace {
 
-// Shortest round-trip-ish form of a number for messages and processing lines.
-std::string num(double x) {
-  std::ostringstream s;
-  s.precision(10);
-  s << x;
-  return s.str();
-}
+using seismic_detail::number_text;
 
 [[noreturn]] void invalid(const std::string& what) { throw std::invalid_argument(what); }
 
@@ -239,15 +234,15 @@ GroundMotion baseline_correct(const GroundMotion& motion, const BaselineOptions&
 bool BandPassOptions::IsValid(std::string* error) const {
   const std::string problem = [&]() -> std::string {
     if (!std::isfinite(low_hz) || low_hz < 0.0)
-      return "band-pass low_hz must be >= 0 (0 = no high-pass), got " + num(low_hz);
+      return "band-pass low_hz must be >= 0 (0 = no high-pass), got " + number_text(low_hz);
     if (!std::isfinite(high_hz) || high_hz < 0.0)
-      return "band-pass high_hz must be >= 0 (0 = no low-pass), got " + num(high_hz);
+      return "band-pass high_hz must be >= 0 (0 = no low-pass), got " + number_text(high_hz);
     if (low_hz == 0.0 && high_hz == 0.0)
       return "band-pass needs at least one corner: low_hz and high_hz are both 0";
     if (low_hz > 0.0 && high_hz > 0.0 && !(low_hz < high_hz))
-      return "band-pass low_hz (" + num(low_hz) + ") must be below high_hz (" + num(high_hz) + ")";
+      return "band-pass low_hz (" + number_text(low_hz) + ") must be below high_hz (" + number_text(high_hz) + ")";
     if (order < 1 || order > 8) return "band-pass order must be in 1..8, got " + std::to_string(order);
-    if (!std::isfinite(padding)) return "band-pass padding must be finite, got " + num(padding);
+    if (!std::isfinite(padding)) return "band-pass padding must be finite, got " + number_text(padding);
     return "";
   }();
   if (error != nullptr) *error = problem;
@@ -259,11 +254,11 @@ GroundMotion band_pass(const GroundMotion& motion, const BandPassOptions& option
   GroundMotion out = checked_copy(motion);
   const double nyquist = 0.5 / out.dt;
   if (options.high_hz > 0.0 && !(options.high_hz < nyquist))
-    invalid("band-pass high_hz (" + num(options.high_hz) + ") must be below the Nyquist frequency " +
-            num(nyquist) + " Hz");
+    invalid("band-pass high_hz (" + number_text(options.high_hz) + ") must be below the Nyquist frequency " +
+            number_text(nyquist) + " Hz");
   if (options.low_hz > 0.0 && !(options.low_hz < nyquist))
-    invalid("band-pass low_hz (" + num(options.low_hz) + ") must be below the Nyquist frequency " +
-            num(nyquist) + " Hz");
+    invalid("band-pass low_hz (" + number_text(options.low_hz) + ") must be below the Nyquist frequency " +
+            number_text(nyquist) + " Hz");
 
   std::vector<Section> sections;
   if (options.low_hz > 0.0) add_butterworth(sections, options.order, options.low_hz, out.dt, true);
@@ -292,9 +287,9 @@ GroundMotion band_pass(const GroundMotion& motion, const BandPassOptions& option
 
   std::string line = "band-pass: zero-phase Butterworth order " + std::to_string(options.order) +
                      " per edge (forward-backward)";
-  if (options.low_hz > 0.0) line += ", high-pass " + num(options.low_hz) + " Hz";
-  if (options.high_hz > 0.0) line += ", low-pass " + num(options.high_hz) + " Hz";
-  line += ", zero padding " + num(static_cast<double>(npad) * out.dt) + " s at each end";
+  if (options.low_hz > 0.0) line += ", high-pass " + number_text(options.low_hz) + " Hz";
+  if (options.high_hz > 0.0) line += ", low-pass " + number_text(options.high_hz) + " Hz";
+  line += ", zero padding " + number_text(static_cast<double>(npad) * out.dt) + " s at each end";
   out.processing.push_back(line);
   return out;
 }
@@ -305,32 +300,32 @@ GroundMotion band_pass(const GroundMotion& motion, const BandPassOptions& option
 
 GroundMotion scale_to_pga(const GroundMotion& motion, double pga) {
   if (!std::isfinite(pga) || !(pga > 0.0))
-    invalid("scale_to_pga: target pga must be > 0 and finite, got " + num(pga));
+    invalid("scale_to_pga: target pga must be > 0 and finite, got " + number_text(pga));
   GroundMotion out = checked_copy(motion);
   double peak = 0.0;
   for (double x : out.acceleration) peak = std::max(peak, std::abs(x));
   if (peak == 0.0) invalid("scale_to_pga: the record '" + out.name + "' is zero everywhere");
   const double factor = pga / peak;
   for (double& x : out.acceleration) x *= factor;
-  out.processing.push_back("scaled by " + num(factor) + " to PGA " + num(pga) + " m/s^2");
+  out.processing.push_back("scaled by " + number_text(factor) + " to PGA " + number_text(pga) + " m/s^2");
   return out;
 }
 
 GroundMotion scale(const GroundMotion& motion, double factor) {
-  if (!std::isfinite(factor)) invalid("scale: factor must be finite, got " + num(factor));
+  if (!std::isfinite(factor)) invalid("scale: factor must be finite, got " + number_text(factor));
   GroundMotion out = checked_copy(motion);
   for (double& x : out.acceleration) x *= factor;
-  out.processing.push_back("scaled by " + num(factor));
+  out.processing.push_back("scaled by " + number_text(factor));
   return out;
 }
 
 GroundMotion resample(const GroundMotion& motion, double dt_new) {
   motion.check();
   if (!std::isfinite(dt_new) || !(dt_new > 0.0))
-    invalid("resample: dt_new must be > 0 and finite, got " + num(dt_new));
+    invalid("resample: dt_new must be > 0 and finite, got " + number_text(dt_new));
   if (dt_new > motion.dt)
-    invalid("resample: dt_new (" + num(dt_new) + " s) must not exceed the record's dt (" +
-            num(motion.dt) + " s); only refining is supported");
+    invalid("resample: dt_new (" + number_text(dt_new) + " s) must not exceed the record's dt (" +
+            number_text(motion.dt) + " s); only refining is supported");
   GroundMotion out = motion;
   const std::vector<double>& a = motion.acceleration;
   const std::size_t n_old = a.size();
@@ -353,7 +348,7 @@ GroundMotion resample(const GroundMotion& motion, double dt_new) {
     out.acceleration[j] = r == 0.0 ? a[i] : a[i] + r * (a[i + 1] - a[i]);
   }
   out.dt = dt_new;
-  out.processing.push_back("resampled from dt " + num(motion.dt) + " s to " + num(dt_new) +
+  out.processing.push_back("resampled from dt " + number_text(motion.dt) + " s to " + number_text(dt_new) +
                            " s (piecewise-linear)");
   return out;
 }

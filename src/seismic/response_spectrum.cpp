@@ -8,15 +8,12 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "number_text.h"
+
 namespace railquake {
 namespace {
 
-// Shortest round-trip text of x ("1.2", not "1.200000"), for messages.
-std::string number_text(double x) {
-  std::array<char, 32> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
-  return std::string(buffer.data(), result.ptr);
-}
+using seismic_detail::number_text;
 
 // Below this w h the closed form loses digits to cancellation (its C, D terms are
 // O(1/(w h)) and cancel to O((w h)^2): relative error ~ eps / (w h)^3, 1e-13 here), so the

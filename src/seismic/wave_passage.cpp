@@ -9,16 +9,12 @@
 #include <utility>
 
 #include "railquake/seismic/time_function.h"
+#include "number_text.h"
 
 namespace railquake {
 namespace {
 
-std::string num(double x) {
-  std::ostringstream s;
-  s.precision(10);
-  s << x;
-  return s.str();
-}
+using seismic_detail::number_text;
 
 // f(t - delay). The same f is evaluated at the same shifted time, so value and rate equal
 // f's at t - delay bit for bit.
@@ -28,7 +24,7 @@ class Delayed final : public TimeFunction {
   double value(double t) const override { return f_->value(t - delay_); }
   double rate(double t) const override { return f_->rate(t - delay_); }
   std::string describe() const override {
-    return "delayed by " + num(delay_) + " s: " + f_->describe();
+    return "delayed by " + number_text(delay_) + " s: " + f_->describe();
   }
 
  private:
@@ -50,9 +46,9 @@ const char* to_string(WaveDirection d) {
 bool WavePassage::IsValid(std::string* error) const {
   const std::string problem = [&]() -> std::string {
     if (!std::isfinite(vs) || !(vs > 0.0))
-      return "wave passage vs must be > 0 m/s and finite, got " + num(vs);
+      return "wave passage vs must be > 0 m/s and finite, got " + number_text(vs);
     if (!std::isfinite(incidence_deg) || incidence_deg < 0.0 || incidence_deg > 90.0)
-      return "wave passage incidence_deg must be in [0, 90], got " + num(incidence_deg);
+      return "wave passage incidence_deg must be in [0, 90], got " + number_text(incidence_deg);
     if (direction != WaveDirection::none && direction != WaveDirection::with_train &&
         direction != WaveDirection::against_train)
       return "wave passage direction is not one of none, with_train, against_train (value " +
@@ -73,7 +69,7 @@ std::vector<double> arrival_delays(const std::vector<double>& block_x, const Wav
   for (std::size_t i = 0; i < block_x.size(); ++i)
     if (!std::isfinite(block_x[i]))
       throw std::invalid_argument("arrival_delays: block_x[" + std::to_string(i) +
-                                  "] is not finite (" + num(block_x[i]) + ")");
+                                  "] is not finite (" + number_text(block_x[i]) + ")");
   std::vector<double> delays(block_x.size(), 0.0);
   if (block_x.empty() || w.direction == WaveDirection::none) return delays;
   const auto [lo, hi] = std::minmax_element(block_x.begin(), block_x.end());
@@ -88,7 +84,7 @@ std::shared_ptr<const TimeFunction> make_delayed(std::shared_ptr<const TimeFunct
                                                  double delay) {
   if (!f) throw std::invalid_argument("make_delayed: the time function is null");
   if (!std::isfinite(delay))
-    throw std::invalid_argument("make_delayed: delay must be finite, got " + num(delay));
+    throw std::invalid_argument("make_delayed: delay must be finite, got " + number_text(delay));
   return std::make_shared<Delayed>(std::move(f), delay);
 }
 

@@ -177,23 +177,58 @@ double RailTrack::node_x(int node) const {
   return options_.x_start + node * options_.fastener_spacing;
 }
 
-double RailTrack::displacement(const std::vector<double>& q, int rail, TrackDirection d,
-                               double x) const {
+RailTrack::RailSample RailTrack::sample(int rail, TrackDirection d, double x) const {
   const BeamLine& l = line(rail, d);
   const double x0 = l.x_start(), x1 = l.x_end(), slack = 1e-9 * (x1 - x0);
   if (!(x >= x0 - slack && x <= x1 + slack))
-    throw std::out_of_range("x = " + std::to_string(x) + " is off the rail");
+    throw std::out_of_range("x = " + std::to_string(x) + " is off the rail (" +
+                            std::to_string(x0) + " .. " + std::to_string(x1) + ")");
   x = std::clamp(x, x0, x1);
-  const int e = l.element_at(x);
-  double xi = std::clamp(l.local_coordinate(e, x), 0.0, 1.0);
-  if (xi < 1e-12) xi = 0.0;        // at a node: N = (1, 0, 0, 0) or (0, 0, 1, 0) exactly
+  RailSample s;
+  s.element = l.element_at(x);
+  double xi = std::clamp(l.local_coordinate(s.element, x), 0.0, 1.0);
+  if (xi < 1e-12) xi = 0.0;  // at a node: n = (1, 0, 0, 0) or (0, 0, 1, 0) exactly
   if (xi > 1.0 - 1e-12) xi = 1.0;
-  const Eigen::Vector4d N = BeamElement::shape(xi, l.element_length());
-  const std::array<DofId, 4> dofs = l.element_dofs(e);
-  double w = 0.0;
-  for (int i = 0; i < 4; ++i)
-    if (dofs[i] >= 0 && N[i] != 0.0) w += N[i] * q.at(static_cast<std::size_t>(dofs[i]));
-  return w;
+  const double L = l.element_length();
+  const Eigen::Vector4d n = BeamElement::shape(xi, L), dn = BeamElement::shape_dx(xi, L);
+  s.dofs = l.element_dofs(s.element);
+  for (int k = 0; k < 4; ++k) {
+    s.n[static_cast<std::size_t>(k)] = n[k];
+    s.dn[static_cast<std::size_t>(k)] = dn[k];
+  }
+  return s;
+}
+
+namespace {
+
+// sum_k c_k y[dofs_k], skipping held DOFs (-1) and zero weights (so that at a node the
+// result is that node's DOF bit for bit, whatever the neighbours hold).
+double combine(const std::vector<double>& y, const std::array<DofId, 4>& dofs,
+               const std::array<double, 4>& c) {
+  double u = 0.0;
+  for (std::size_t k = 0; k < 4; ++k)
+    if (dofs[k] >= 0 && c[k] != 0.0) u += c[k] * y.at(static_cast<std::size_t>(dofs[k]));
+  return u;
+}
+
+}  // namespace
+
+double RailTrack::displacement(const std::vector<double>& q, int rail, TrackDirection d,
+                               double x) const {
+  const RailSample s = sample(rail, d, x);
+  return combine(q, s.dofs, s.n);
+}
+
+double RailTrack::slope(const std::vector<double>& q, int rail, TrackDirection d,
+                        double x) const {
+  const RailSample s = sample(rail, d, x);
+  return combine(q, s.dofs, s.dn);
+}
+
+double RailTrack::velocity(const std::vector<double>& v, int rail, TrackDirection d,
+                           double x) const {
+  const RailSample s = sample(rail, d, x);
+  return combine(v, s.dofs, s.n);
 }
 
 }  // namespace railquake

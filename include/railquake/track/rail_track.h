@@ -82,14 +82,58 @@ class RailTrack {
   int num_nodes() const;
   // x_start + node * fastener_spacing; std::out_of_range off 0 .. num_nodes()-1.
   double node_x(int node) const;
-  // The rail's displacement at x: the Hermite interpolation of the element holding x
-  // (BeamLine::element_at / local_coordinate, BeamElement::shape), the interface the
-  // wheel/rail contact reads (issue 6; slope and velocity follow the same way) — here for
-  // tests and output. q is indexed by DofId (the first num_dofs entries of the assembled y
-  // serve). At a node (local coordinate within 1e-12 of 0 or 1) it returns that node's DOF
-  // exactly. x within 1e-9 relative beyond an end is taken at the end; further off,
-  // std::out_of_range.
+  // ---- The rail at a point: the interface of the wheel/rail contact (issue 6) ----------
+  //
+  // One rail in one direction at x: the element holding x (BeamLine::element_at: at an
+  // interior node the element that starts there, at x_end the last one), its four DOFs and
+  // the Hermite shape functions there (BeamElement::shape / shape_dx at the local
+  // coordinate), so that the rail's displacement and slope at x are
+  //   u(x) = sum_k n_k q[dofs_k],   u'(x) = sum_k dn_k q[dofs_k]
+  // (terms whose DOF is -1 are skipped: that DOF is held at zero; the track's beam lines
+  // have free ends, so none is held here, but a caller should keep the convention).
+  // A local coordinate within 1e-12 of 0 or 1 is taken at the node: there n = (1, 0, 0, 0),
+  // dn = (0, 1, 0, 0) (or (0, 0, 1, 0), (0, 0, 0, 1)) exactly, so u and u' are that node's
+  // deflection and rotation DOFs bit for bit. x within 1e-9 relative (of the length) beyond
+  // an end is taken at the end; further off, std::out_of_range (also for rail not 0 or 1).
+  //
+  // How a moving contact (a Component, like MovingSpring in moving_load.h) uses it:
+  //  * Its local DOFs are the sample's element DOFs (those >= 0) plus its own (the wheel's).
+  //  * Kinematics: u = sum n_k q_k, u' = sum dn_k q_k, and the material rate of the rail
+  //    under a point moving at speed V is sum n_k v_k + V u' (velocity() below is the first
+  //    part only; the contact adds V * slope()).
+  //  * A force F on the rail at x (along +u) is the generalised force n_k F on DOF k. In
+  //    this code's residual (internal minus applied force: BeamElement's M a + C v + K q,
+  //    MovingForce's r_k -= P n_k) row k gets -n_k F.
+  //  * Jacobian: with F = F(u, u', u_dot, own DOFs),
+  //      d(n_k F)/dq_m = n_k (dF/du n_m + (dF/du' + V dF/du_dot) dn_m),
+  //      d(n_k F)/dv_m = n_k dF/du_dot n_m;
+  //    a force that depends on u alone gives d(n_k F)/dq_m = n_k n_m dF/du (the residual
+  //    rows, -n_k F, take minus these).
+  //  * When the point crosses a node into the next element its element, and so its DOF
+  //    list, changes. That is changed only in accept_step (never inside a residual), by
+  //    Component::set_dofs, which bumps coupling_version(); the assembler then rebuilds the
+  //    component's scatter maps and the CSC pattern (Assembler::update_coupling). Between
+  //    two accepted steps the integrator may evaluate the residual at a trial time where the
+  //    point is already past the node: MovingBeamLoad couples a window of elements (the one
+  //    under the point and at least one ahead) and returns EvalStatus::recoverable when the
+  //    point is outside it, so that the step is retried shorter.
+  struct RailSample {
+    int element = -1;
+    std::array<DofId, 4> dofs{-1, -1, -1, -1};  // [w_i, theta_i, w_j, theta_j]; -1: held
+    std::array<double, 4> n{};   // Hermite shape functions at x: u(x) = sum n_k q_k
+    std::array<double, 4> dn{};  // their x-derivatives [1/m]: u'(x) = sum dn_k q_k
+  };
+  RailSample sample(int rail, TrackDirection d, double x) const;
+
+  // The rail's displacement, slope (du/dx, the rotation DOF at a node) and velocity at the
+  // fixed point x, from sample(): q and v are indexed by DofId (the first num_dofs entries
+  // of the assembled y, or of y' for v, serve; std::out_of_range when too short). velocity
+  // is the displacement of the velocity vector (the rate at fixed x): a point moving along
+  // the rail at speed V sees the material rate velocity(v, ..) + V * slope(q, ..), and the
+  // contact adds that V term itself. Here for the contact, tests and output.
   double displacement(const std::vector<double>& q, int rail, TrackDirection d, double x) const;
+  double slope(const std::vector<double>& q, int rail, TrackDirection d, double x) const;
+  double velocity(const std::vector<double>& v, int rail, TrackDirection d, double x) const;
 
  private:
   RailTrackOptions options_;

@@ -1,0 +1,58 @@
+// Internal to the CLI: writing result files and running the figure scripts.
+#pragma once
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <system_error>
+#include <vector>
+
+namespace railquake::cli {
+
+// One shell word: in single quotes, each ' written as '\''.
+inline std::string shell_word(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// Creates `dir` (and parents); false with one message on stderr when it cannot.
+inline bool make_directory(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    std::cerr << "railquake: error: cannot create output directory '" << dir.string() << "'"
+              << (ec ? ": " + ec.message() : std::string()) << "\n";
+    return false;
+  }
+  return true;
+}
+
+// Writes `text` to `path`; false with one message on stderr when it cannot.
+inline bool write_text(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) {
+    std::cerr << "railquake: error: could not write " << path.string() << "\n";
+    return false;
+  }
+  return true;
+}
+
+// Runs studies/<script> with Debian's python (where python3-matplotlib lives); a failure is
+// a warning (the numbers are written already), never an error.
+inline bool run_figure_script(const std::string& script, const std::vector<std::string>& arguments) {
+  const std::string path = std::string(RAILQUAKE_STUDIES_DIR) + "/" + script;
+  const std::string python =
+      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  std::string cmd = python + " " + shell_word(path);
+  for (const std::string& a : arguments) cmd += " " + shell_word(a);
+  if (std::system(cmd.c_str()) == 0) return true;
+  std::cerr << "railquake: warning: the figure was not made (needs python3-matplotlib): " << cmd << "\n";
+  return false;
+}
+
+}  // namespace railquake::cli
