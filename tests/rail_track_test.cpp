@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <string>
 #include <numbers>
 #include <stdexcept>
 #include <tuple>
@@ -449,6 +450,12 @@ TEST(RailTrack, RailFollowsSlowDeckMotionUnderIda) {
 // 5. The rail at a point: sample(), displacement(), slope(), velocity() (the wheel/rail
 //    contact's interface)
 
+std::string show(double x) {  // for RecordProperty: the measured numbers in the XML report
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3e", x);
+  return b;
+}
+
 // A track from x = 2 to 7 m (8 elements of 0.625 m) on the ground, and a q of that system.
 struct SampledTrack {
   System s;
@@ -478,6 +485,7 @@ struct SampledTrack {
 TEST(RailSample, ShapeFunctionsAtNodesAndTheirSums) {
   const SampledTrack t;
   const double L = t.o.fastener_spacing;
+  double worst = 0.0;
   for (int rail : {0, 1})
     for (TrackDirection d : {kLat, kVert}) {
       const BeamLine& line = t.track->line(rail, d);
@@ -503,9 +511,8 @@ TEST(RailSample, ShapeFunctionsAtNodesAndTheirSums) {
       // Everywhere (at and between the nodes, 101 points per element): a rigid translation
       // (w = 1, theta = 0 at both nodes) is interpolated as 1 with zero slope, and a rigid
       // rotation about the element's left node (w = 0, L; theta = 1, 1) as x - x_i with
-      // slope 1. Each sum is a few O(1) products: round-off of a few eps; bound 1e-15
-      // (measured below).
-      double worst = 0.0;
+      // slope 1. Each sum is a few O(1) products: round-off of a few eps; measured
+      // 4.4e-16 (2 eps), bound 1e-15.
       for (int e = 0; e + 1 < t.track->num_nodes(); ++e)
         for (int j = 0; j <= 100; ++j) {
           const double x = t.track->node_x(e) + j / 100.0 * L;
@@ -516,30 +523,33 @@ TEST(RailSample, ShapeFunctionsAtNodesAndTheirSums) {
                                  s.dn[1] + s.dn[3] + L * s.dn[2] - 1.0};
           for (double v : err) worst = std::max(worst, std::abs(v));
         }
-      EXPECT_LT(worst, 1e-15);
-      std::printf("[ measured ] rail %d dir %d: shape-function sums, max error %.3g\n", rail,
-                  static_cast<int>(d), worst);
     }
+  EXPECT_LT(worst, 1e-15);
+  RecordProperty("shape_sums_max_error", show(worst));
 }
 
 TEST(RailSample, SlopeAndDisplacementAgreeWithFiniteDifferencesOfDisplacement) {
-  // Random q (1e-3 m and rad). Inside an element u is a cubic, so the central difference
-  // (u(x+h) - u(x-h)) / 2h = u' + h^2/6 u''' exactly, with u''' = 12 (w_i - w_j) / L^3 +
-  // 6 (theta_i + theta_j) / L^2, constant over the element (at most ~0.13 m^-2 here:
-  // h^2/6 |u'''| <~ 2.2e-12 at h = 1e-5). Round-off: the sums' eps |u| / h ~ 1e-13 and x's
-  // rounding (eps |x| ~ 1.6e-15 m) times |u'| / h ~ 1e-12. Bound per point:
-  // h^2/6 |u'''_e| + 4 eps (|x| |u'|_max + |u|_max) / h, with the Hermite bounds
-  // |u| <= 3e-3, |u'| <= 8e-3 on this q (measured error / bound printed below).
-  // The points stay 0.008 m > h away from the nodes, where u'' jumps.
+  // Random q (1e-3 m and rad), h = 1e-5 m. Inside an element u is a cubic, so the central
+  // difference is (u(x+h) - u(x-h)) / 2h = u' + h^2/6 u''' exactly, with
+  // u''' = 12 (w_i - w_j) / L^3 + 6 (theta_i + theta_j) / L^2 constant over the element
+  // (|u'''| <= 0.11 m^-2 here, h^2/6 |u'''| <= 1.7e-12). Round-off: the sums' eps |u| / h
+  // ~ 1e-13, and the rounding of x +- h and of the local coordinate (~2e-15 m) times
+  // |u'| / h ~ 1e-12. Bound per point: h^2/6 |u'''_e| + R, R = 4 eps (|x| 8e-3 + 3e-3) / h
+  // (2.5e-12 .. 5.2e-12; 8e-3 and 3e-3 the Hermite bounds of |u'| and |u| on this q), and
+  // the sharper |FD - u' - h^2/6 u'''_e| < R (the error is the truncation term, sign
+  // included). Measured over 2 seeds, 4 lines, 24 points each: FD error 0.9e-12 ..
+  // 1.9e-12 (h^2/6 |u'''| 0.8e-12 .. 1.7e-12), at most 0.43 of the bound; beyond the
+  // truncation term 6e-14 .. 1.7e-13, <= 0.07 R. The points stay 0.008 m > h away from
+  // the nodes, where u'' jumps.
   const SampledTrack t;
   const double L = t.o.fastener_spacing, h = 1e-5, eps = std::numeric_limits<double>::epsilon();
+  double worst_ratio = 0.0, worst_err = 0.0, worst_trunc = 0.0, worst_excess = 0.0;
   for (unsigned seed : {31u, 32u}) {
     const std::vector<double> q = t.random_q(1e-3, seed);
     auto at = [&](DofId dof) { return q[static_cast<std::size_t>(dof)]; };
     for (int rail : {0, 1})
       for (TrackDirection d : {kLat, kVert}) {
         const BeamLine& line = t.track->line(rail, d);
-        double worst_ratio = 0.0, worst_err = 0.0, worst_trunc = 0.0;
         for (const auto& [x, e] : t.interior_points()) {
           const RailTrack::RailSample s = t.track->sample(rail, d, x);
           ASSERT_EQ(s.element, e);
@@ -560,24 +570,31 @@ TEST(RailSample, SlopeAndDisplacementAgreeWithFiniteDifferencesOfDisplacement) {
           const double trunc = h * h / 6.0 * std::abs(u3);
           const double bound = trunc + 4.0 * eps * (x * 8e-3 + 3e-3) / h;
           EXPECT_LT(err, bound) << "x " << x;
+          // Sharper: the error is the truncation term itself, sign included.
+          const double excess = std::abs(fd - du - h * h / 6.0 * u3);
+          EXPECT_LT(excess, bound - trunc) << "x " << x;
+          worst_excess = std::max(worst_excess, excess / (bound - trunc));
           worst_ratio = std::max(worst_ratio, err / bound);
           worst_err = std::max(worst_err, err);
           worst_trunc = std::max(worst_trunc, trunc);
         }
-        std::printf("[ measured ] seed %u rail %d dir %d: FD slope error max %.3g "
-                    "(h^2/6 |u'''| max %.3g), error / bound max %.3g\n",
-                    seed, rail, static_cast<int>(d), worst_err, worst_trunc, worst_ratio);
       }
   }
+  RecordProperty("fd_slope_max_error", show(worst_err));
+  RecordProperty("fd_truncation_max", show(worst_trunc));
+  RecordProperty("fd_error_over_bound_max", show(worst_ratio));
+  RecordProperty("fd_beyond_truncation_over_roundoff_max", show(worst_excess));
 }
 
 TEST(RailSample, RigidRotationAndCubicsAreInterpolatedExactly) {
   // w = a + b x at every node, theta = b: u(x) = a + b x and u' = b everywhere (Hermite
-  // cubics hold every linear field). Values ~ 2e-3 m: round-off ~ 1e-18; bound 1e-12.
-  // A global cubic p (w = p(x_i), theta = p'(x_i)) is held too, to round-off: u = p,
-  // u' = p' (bound 1e-15 on O(1e-3) values, a few eps of the terms' sizes).
+  // cubics hold every linear field), at 801 points (nodes included). Values ~ 1e-3 m:
+  // round-off ~ eps |u| ~ 2e-19; measured 4.9e-19, bound 1e-12. A global cubic p
+  // (w = p(x_i), theta = p'(x_i)) is held too, to round-off: u = p, u' = p' (values up to
+  // ~ 7e-3: measured 3.5e-18, bound 1e-15).
   const SampledTrack t;
   const double a = 1.3e-3, b = -2.1e-4;
+  double worst_rot = 0.0, worst_cub = 0.0;
   auto p = [](double x) {
     const double s = x - 4.5;
     return 1e-3 * (1.0 + 0.5 * s - 0.3 * s * s + 0.2 * s * s * s);
@@ -597,7 +614,6 @@ TEST(RailSample, RigidRotationAndCubicsAreInterpolatedExactly) {
         cub[static_cast<std::size_t>(line.deflection_dof(i))] = p(x);
         cub[static_cast<std::size_t>(line.rotation_dof(i))] = dp(x);
       }
-      double worst_rot = 0.0, worst_cub = 0.0;
       for (int j = 0; j <= 800; ++j) {
         const double x = t.o.x_start + j * (t.o.x_end - t.o.x_start) / 800.0;
         const double eu = std::abs(t.track->displacement(rot, rail, d, x) - (a + b * x));
@@ -611,9 +627,9 @@ TEST(RailSample, RigidRotationAndCubicsAreInterpolatedExactly) {
         worst_rot = std::max({worst_rot, eu, es});
         worst_cub = std::max({worst_cub, cu, cs});
       }
-      std::printf("[ measured ] rail %d dir %d: rigid rotation max error %.3g, cubic %.3g\n",
-                  rail, static_cast<int>(d), worst_rot, worst_cub);
     }
+  RecordProperty("rigid_rotation_max_error", show(worst_rot));
+  RecordProperty("cubic_max_error", show(worst_cub));
 }
 
 TEST(RailSample, ContinuousAcrossNodesAndNodeValuesExact) {
@@ -625,8 +641,9 @@ TEST(RailSample, ContinuousAcrossNodesAndNodeValuesExact) {
   // u''_- = 6 (w_{i-1} - w_i) / L^2 + (2 theta_{i-1} + 4 theta_i) / L its curvature at x_i.
   // With u(x_i), u'(x_i) read from the next element, a jump of u or u' across the node
   // (O(1e-4) for a wrong DOF) would show. Bounds: the remaining terms, delta^2/2 |u''_-| +
-  // delta^3/6 |u'''| (~1e-12) and delta^2/2 |u'''| (~5e-12), plus round-off 1e-16 and
-  // 1e-15 (measured below). At a node the values are that node's DOFs bit for bit.
+  // delta^3/6 |u'''| (~1e-12) and delta^2/2 |u'''| (<= 5e-12), plus round-off 1e-16 and
+  // 1e-15. Measured 1.6e-17 and 4.85e-12 (the latter exceeds delta^2/2 |u'''| by < 1e-18).
+  // At a node the values are that node's DOFs bit for bit.
   const SampledTrack t;
   const std::vector<double> q = t.random_q(1e-3, 41);
   auto at = [&](DofId dof) { return q[static_cast<std::size_t>(dof)]; };
@@ -658,8 +675,8 @@ TEST(RailSample, ContinuousAcrossNodesAndNodeValuesExact) {
         worst_du = std::max(worst_du, edu);
       }
     }
-  std::printf("[ measured ] across the nodes: u residual max %.3g, u' residual max %.3g\n",
-              worst_u, worst_du);
+  RecordProperty("across_node_u_residual_max", show(worst_u));
+  RecordProperty("across_node_slope_residual_max", show(worst_du));
 }
 
 TEST(RailSample, VelocityIsTheDisplacementOfTheVelocityVector) {
