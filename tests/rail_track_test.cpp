@@ -2,7 +2,8 @@
 // finite differences; the rail on discrete fasteners against the closed forms of a beam on a
 // continuous (Winkler) elastic foundation, under a point load and over a step of the deck
 // between two blocks; IDA with an oscillating deck well below the track's own resonance;
-// options refused by name.
+// options refused by name; the Winkler option (WinklerFoundation per element): its Jacobian,
+// total support stiffness, and the point-load and kink closed forms with their FE errors.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -189,12 +190,17 @@ struct PointLoadErrors {
   double max_error = 0.0;  // the largest: at the load, the nodes, 1/beta and 2/beta
   double other_rail_max = 0.0;  // m
   double beta_spacing = 0.0;
+  double max_node_error = 0.0;  // over the loaded rail's nodes only
+  double w0 = 0.0;           // peak closed-form deflection
+  std::vector<double> w;     // the loaded rail's nodal deflections
 };
 
 // Load P on the left rail at x_load = 0 (a fastener) or x_load = spacing / 2 (midway);
 // the track spans +-50 m around it (beta * 50 m > 60: the free ends are invisible).
-PointLoadErrors point_load(TrackDirection d, double spacing, bool midway) {
+PointLoadErrors point_load(TrackDirection d, double spacing, bool midway,
+                           RailSupport support = RailSupport::discrete) {
   RailTrackOptions o;
+  o.support = support;
   o.fastener_spacing = spacing;
   o.fastener_lateral_stiffness *= spacing / 0.625;  // same smeared k at every spacing
   o.fastener_vertical_stiffness *= spacing / 0.625;
@@ -226,9 +232,12 @@ PointLoadErrors point_load(TrackDirection d, double spacing, bool midway) {
   };
   PointLoadErrors e;
   e.beta_spacing = f.beta * spacing;
+  e.w0 = w0;
   for (int i = 0; i < track.num_nodes(); ++i) {
     const double x = track.node_x(i), w = st.y[a.q_index(line.deflection_dof(i))];
+    e.w.push_back(w);
     e.max_error = std::max(e.max_error, std::abs(w - closed(x)) / w0);
+    e.max_node_error = e.max_error;
     e.other_rail_max = std::max(e.other_rail_max,
                                 std::abs(st.y[a.q_index(track.line(1, d).deflection_dof(i))]));
   }
@@ -283,10 +292,15 @@ TEST(RailTrack, PointLoadMatchesBeamOnElasticFoundation) {
 struct KinkErrors {
   double at_joint = 0.0, max_over_nodes = 0.0;  // / Delta
   double beta_spacing = 0.0;
+  // Against the closed form for the base ramping linearly over the element that holds the
+  // joint (what the Winkler option's deck is): the step's solution averaged over [x - s/2,
+  // x + s/2]. / Delta.
+  double max_vs_ramp = 0.0;
 };
 
-KinkErrors kink(TrackDirection d, double spacing) {
+KinkErrors kink(TrackDirection d, double spacing, RailSupport support = RailSupport::discrete) {
   RailTrackOptions o;
+  o.support = support;
   o.fastener_spacing = spacing;
   o.fastener_lateral_stiffness *= spacing / 0.625;
   o.fastener_vertical_stiffness *= spacing / 0.625;
@@ -318,6 +332,17 @@ KinkErrors kink(TrackDirection d, double spacing) {
     return x > 0.0 ? u0 + step - 0.5 * step * std::exp(-bx) * std::cos(bx)
                    : u0 + 0.5 * step * std::exp(bx) * std::cos(bx);
   };
+  // Antiderivative of closed() (continuous at 0, G(0) = D / (4 beta) from both sides):
+  //   x > 0: (u0 + D) x + D/(4 beta) e^{-bx} (cos bx - sin bx),
+  //   x < 0: u0 x + D/(4 beta) e^{bx} (cos bx + sin bx).
+  auto primitive = [&](double x) {
+    const double b = f.beta, bx = b * x;
+    return x > 0.0 ? (u0 + step) * x + step / (4.0 * b) * std::exp(-bx) * (std::cos(bx) - std::sin(bx))
+                   : u0 * x + step / (4.0 * b) * std::exp(bx) * (std::cos(bx) + std::sin(bx));
+  };
+  auto ramp = [&](double x) {
+    return (primitive(x + 0.5 * spacing) - primitive(x - 0.5 * spacing)) / spacing;
+  };
   KinkErrors e;
   e.beta_spacing = f.beta * spacing;
   for (int rail : {0, 1}) {
@@ -325,6 +350,7 @@ KinkErrors kink(TrackDirection d, double spacing) {
     for (int i = 0; i < track.num_nodes(); ++i) {
       const double x = track.node_x(i), w = st.y[a.q_index(line.deflection_dof(i))];
       e.max_over_nodes = std::max(e.max_over_nodes, std::abs(w - closed(x)) / Delta);
+      e.max_vs_ramp = std::max(e.max_vs_ramp, std::abs(w - ramp(x)) / Delta);
     }
     e.at_joint = std::max(e.at_joint, std::abs(track.displacement(st.y, rail, d, 0.0) - 0.5 * (u0 + u1)) / Delta);
   }
@@ -776,6 +802,10 @@ TEST(RailTrackOptions, RefusesEachBadValueByName) {
   EXPECT_EQ(bad([](RailTrackOptions& o) { o.stiffness_damping = -1e-5; }),
             "stiffness_damping (-0.000010) must be >= 0");
   EXPECT_EQ(bad([](RailTrackOptions& o) { o.gauge = 0.0; }), "gauge (0.000000) must be > 0");
+  EXPECT_EQ(bad([](RailTrackOptions& o) { o.support = static_cast<RailSupport>(2); }),
+            "support (2) must be discrete (0) or winkler (1)");
+  EXPECT_EQ(bad([](RailTrackOptions& o) { o.support = RailSupport::winkler; }), "");
+  EXPECT_EQ(RailTrackOptions{}.support, RailSupport::discrete);  // the default
   // Zero damping is allowed.
   EXPECT_EQ(bad([](RailTrackOptions& o) {
               o.stiffness_damping = o.fastener_lateral_damping = o.fastener_vertical_damping = 0.0;
@@ -801,6 +831,235 @@ TEST(RailTrackOptions, TrackRefusesInvalidOptionsAndAnEmptyDeckMap) {
   EXPECT_THROW(RailTrack(s2, "u", valid_options(),
                          [](double, int, TrackDirection) { return DeckPoint{{{0, 1.0}}}; }),
                std::invalid_argument);
+}
+
+
+// ---------------------------------------------------------------------------------------
+// 7. The Winkler option: the fasteners smeared into a continuous foundation
+
+TEST(WinklerFoundation, JacobianMatchesFiniteDifferences) {
+  // Rail element DOFs 2, 3, 5, 6; deck points with three terms at end i and two (one
+  // repeated, one shared with end i) at end j, negative coefficients. Linear law: as for the
+  // fastener, central differences leave round-off only; the checker's 1e-6 on the
+  // row-scaled error catches a wrong entry at O(1).
+  const DeckPoint di{{{0, 1.0}, {1, -2.5}, {4, 0.75}}};
+  const DeckPoint dj{{{0, 1.0}, {7, -0.3}, {7, 0.1}, {1, 0.4}}};
+  const double L = 0.625;
+  const WinklerFoundation w({2, 3, 5, 6}, L, di, dj, 4.8e7, 1.6e4);
+  ASSERT_EQ(w.num_dofs(), 8);  // 4 rail + deck 0, 1, 4, 7
+  EXPECT_EQ(w.dofs(), (std::vector<DofId>{2, 3, 5, 6, 0, 1, 4, 7}));
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const auto r = check_component_jacobian(w, 0.1, random_vector(16, 1e-3, seed),
+                                            random_vector(16, 1e-2, seed + 10), 300.0);
+    EXPECT_TRUE(r.ok) << r.report();
+  }
+  // A held rail DOF (-1) is skipped; spring-only and damper-only structures drop columns.
+  const WinklerFoundation held({-1, 3, 5, -1}, L, di, dj, 4.8e7, 0.0);
+  EXPECT_EQ(held.dofs(), (std::vector<DofId>{3, 5, 0, 1, 4, 7}));
+  EXPECT_EQ(held.jacobian_structure().size(), 36u);
+  EXPECT_TRUE(check_component_jacobian(held, 0.0, random_vector(12, 1e-3, 4),
+                                       random_vector(12, 1e-2, 5), 300.0).ok);
+  const WinklerFoundation damper({2, 3, 5, 6}, L, DeckPoint{}, dj, 0.0, 1.6e4);
+  EXPECT_EQ(damper.num_dofs(), 7);
+  EXPECT_TRUE(check_component_jacobian(damper, 0.0, random_vector(14, 1e-3, 6),
+                                       random_vector(14, 1e-2, 7), 300.0).ok);
+
+  // The rail block of G is the consistent "mass" pattern (L/420 [156 22L 54 -13L; ...]) and
+  // a deck DOF with coefficient 1 at both ends integrates to L against itself, -L/2 against
+  // each w: 4-point Gauss is exact for these degree <= 6 products; round-off a few eps.
+  const WinklerFoundation one({0, 1, 2, 3}, L, DeckPoint{{{4, 1.0}}}, DeckPoint{{{4, 1.0}}},
+                              1.0, 0.0);
+  const Eigen::Matrix4d M = BeamElement::mass_matrix(L, 1.0);
+  EXPECT_LT((one.gram().topLeftCorner(4, 4) - M).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_NEAR(one.gram()(4, 4), L, 1e-15);
+  EXPECT_NEAR(one.gram()(0, 4), -0.5 * L, 1e-15);
+  EXPECT_NEAR(one.gram()(2, 4), -0.5 * L, 1e-15);
+  EXPECT_NEAR(one.gram()(1, 4), -L * L / 12.0, 1e-15);
+  EXPECT_NEAR(one.gram()(3, 4), L * L / 12.0, 1e-15);
+  // Deck linear between the ends: int (1-s)^2 = L/3, int s(1-s) = L/6.
+  const WinklerFoundation two({0, 1, 2, 3}, L, DeckPoint{{{4, 1.0}}}, DeckPoint{{{5, 1.0}}},
+                              1.0, 0.0);
+  EXPECT_NEAR(two.gram()(4, 4), L / 3.0, 1e-15);
+  EXPECT_NEAR(two.gram()(4, 5), L / 6.0, 1e-15);
+  EXPECT_NEAR(two.gram()(5, 5), L / 3.0, 1e-15);
+}
+
+TEST(WinklerFoundation, RefusesBadArguments) {
+  const DeckPoint g{};
+  EXPECT_THROW(WinklerFoundation({0, 1, 2, 3}, 0.0, g, g, 1e7, 1e4), std::invalid_argument);
+  EXPECT_THROW(WinklerFoundation({0, 1, 2, 3}, NAN, g, g, 1e7, 1e4), std::invalid_argument);
+  EXPECT_THROW(WinklerFoundation({0, 1, 2, 3}, 0.6, g, g, -1.0, 1e4), std::invalid_argument);
+  EXPECT_THROW(WinklerFoundation({0, 1, 2, 3}, 0.6, g, g, 1e7, INFINITY), std::invalid_argument);
+  EXPECT_THROW(WinklerFoundation({-1, -1, -1, -1}, 0.6, g, g, 1e7, 1e4), std::invalid_argument);
+  EXPECT_THROW(WinklerFoundation({0, 1, 0, 3}, 0.6, g, g, 1e7, 1e4), std::invalid_argument);
+  EXPECT_THROW(WinklerFoundation({0, 1, 2, 3}, 0.6, DeckPoint{{{2, 1.0}}}, g, 1e7, 1e4),
+               std::invalid_argument);
+  EXPECT_THROW(WinklerFoundation({0, 1, 2, 3}, 0.6, g, DeckPoint{{{-2, 1.0}}}, 1e7, 1e4),
+               std::invalid_argument);
+  EXPECT_THROW(WinklerFoundation({0, 1, 2, 3}, 0.6, g, DeckPoint{{{5, NAN}}}, 1e7, 1e4),
+               std::invalid_argument);
+  // Terms that cancel at both ends are dropped.
+  const WinklerFoundation w({0, 1, 2, 3}, 0.6, DeckPoint{{{5, 1.0}, {5, -1.0}, {6, 1.0}}},
+                            DeckPoint{{{5, 0.0}}}, 1e7, 1e4);
+  EXPECT_EQ(w.dofs(), (std::vector<DofId>{0, 1, 2, 3, 6}));
+}
+
+TEST(RailTrack, WinklerOptionBuildsOneFoundationPerElementAndChecksItsJacobian) {
+  System s;
+  const DofId y = s.add_dof("deck.y"), psi = s.add_dof("deck.psi"), z = s.add_dof("deck.z");
+  RailTrackOptions o;
+  o.x_start = 0.0;
+  o.x_end = 8 * 0.625;
+  o.support = RailSupport::winkler;
+  int calls = 0;
+  RailTrack track(s, "t", o, [&](double x, int, TrackDirection d) {
+    ++calls;
+    return d == kLat ? DeckPoint{{{y, 1.0}, {psi, x - 2.5}}} : DeckPoint{{{z, 1.0}}};
+  });
+  EXPECT_EQ(calls, 4 * 9);
+  int fasteners = 0, foundations = 0;
+  for (const auto& c : s.components()) {
+    fasteners += c->type_name() == "fastener";
+    foundations += c->type_name() == "winkler_foundation";
+  }
+  EXPECT_EQ(fasteners, 0);
+  EXPECT_EQ(foundations, 4 * 8);
+  EXPECT_EQ(s.components().back()->name(), "t.R.z.wf7");
+  Assembler a(s);
+  const int n = static_cast<int>(a.size());
+  const auto r = check_system_jacobian(a, 0.0, random_vector(n, 1e-3, 23),
+                                       random_vector(n, 1e-2, 24), 400.0);
+  EXPECT_TRUE(r.ok) << r.report();
+}
+
+TEST(RailTrack, WinklerTotalSupportStiffnessIsKwTimesLength) {
+  // The 100 m rail (160 elements) translated rigidly by d (w = d, theta = 0 at every node)
+  // against a deck DOF held at 0: every element's N q = d exactly (N_1 + N_3 = 1), so the
+  // rail's deflection rows sum to k_w L_total d and the deck rows to minus that, in each
+  // direction.
+  // Sums of 160 x 4 terms of O(1e4 N): round-off ~1e-13 relative; bound 1e-12.
+  System s;
+  const DofId deck = s.add_dof("deck");
+  RailTrackOptions o;
+  o.x_start = -50.0;
+  o.x_end = 50.0;
+  o.support = RailSupport::winkler;
+  RailTrack track(s, "t", o, [&](double, int, TrackDirection) { return DeckPoint{{{deck, 1.0}}}; });
+  const double d = 1.3e-3;
+  std::vector<double> q(static_cast<std::size_t>(s.num_dofs()), 0.0);
+  for (int rail : {0, 1})
+    for (TrackDirection dir : {kLat, kVert})
+      for (int i = 0; i < track.num_nodes(); ++i)
+        q[static_cast<std::size_t>(track.line(rail, dir).deflection_dof(i))] = d;
+  double rail_sum[2] = {0.0, 0.0}, deck_sum = 0.0;
+  for (const auto& c : s.components()) {
+    if (c->type_name() != "winkler_foundation") continue;
+    const int nd = c->num_dofs();
+    std::vector<double> ql(static_cast<std::size_t>(nd)), zero(static_cast<std::size_t>(nd), 0.0);
+    for (int i = 0; i < nd; ++i) ql[static_cast<std::size_t>(i)] = q[static_cast<std::size_t>(c->dofs()[static_cast<std::size_t>(i)])];
+    LocalState st;
+    st.q = ql;
+    st.v = zero;
+    st.qp = zero;
+    st.vp = zero;
+    Eigen::VectorXd r(nd);
+    ASSERT_EQ(c->residual(st, r), EvalStatus::ok);
+    const int k = c->name().find(".y.") != std::string::npos ? 0 : 1;
+    // Local rows 0 and 2: the element's two deflection DOFs (all four rail DOFs are free,
+    // so the rail block is local 0..3); the rotation rows carry moments, not forces.
+    ASSERT_EQ(nd, 5);
+    rail_sum[k] += r[0] + r[2];
+    deck_sum += r[4];
+  }
+  const double kl = o.fastener_lateral_stiffness / o.fastener_spacing;
+  const double kv = o.fastener_vertical_stiffness / o.fastener_spacing;
+  const double Fl = kl * 100.0 * d * 2.0, Fv = kv * 100.0 * d * 2.0;  // two rails
+  EXPECT_NEAR(rail_sum[0], Fl, 1e-12 * Fl);
+  EXPECT_NEAR(rail_sum[1], Fv, 1e-12 * Fv);
+  EXPECT_NEAR(deck_sum, -(Fl + Fv), 1e-12 * (Fl + Fv));
+  // Measured: 0 (bit for bit) in all three.
+  RecordProperty("support_sum_lateral_rel_error", show(std::abs(rail_sum[0] - Fl) / Fl));
+  RecordProperty("support_sum_deck_rel_error", show(std::abs(deck_sum + Fl + Fv) / (Fl + Fv)));
+}
+
+TEST(RailTrack, WinklerPointLoadMatchesTheClosedFormToTheBeamDiscretisation) {
+  // With RailSupport::winkler the continuous problem is the closed form's, so the error is
+  // the Hermite-cubic FE discretisation of a beam on a continuous foundation alone. That is
+  // NOT nodally exact (the exact deflection is not cubic between nodes) and converges as
+  // (beta s)^4 at the nodes: measured (largest nodal error / peak), load at a node and
+  // midway (consistent nodal loads), s = 0.625 / 0.3125 / 0.15625 m (k_f scaled with s):
+  //   lateral  (beta s 1.148): node 6.96e-3 / 4.49e-4 / 2.82e-5, midway 7.64e-3 / 6.10e-4 / 4.12e-5
+  //   vertical (beta s 0.871): node 2.35e-3 / 1.49e-4 / 9.36e-6, midway 2.89e-3 / 2.11e-4 / 1.38e-5
+  // i.e. 0.0040-0.0050 (beta s)^4 at 0.625 m, halving ratios 12.5-15.8 (-> 16). An
+  // independent assembly (Hermite K + k_w L/420 [156 ...], dense solve, outside this code)
+  // gives the same 6.957e-3 and 2.354e-3 at the loaded node. So at the fastener spacing the
+  // FE error is 0.37-0.42 of the discrete-support error at a node (1.89e-2, 5.61e-3), not
+  // far below it; ~1e-4 needs s/4. Bounds: 0.0065 (beta s)^4 on the nodal error at each
+  // spacing, halving ratios > 11, and < 1e-4 at 0.15625 m.
+  // Winkler vs discrete at 0.625 m (largest nodal difference / peak): load at a node 1.19e-2
+  // lateral, 3.26e-3 vertical, i.e. 0.63 and 0.58 of the discrete error (its error minus
+  // the Winkler FE error, both the same sign: stiffer than the closed form); load midway
+  // 1.55e-3 and 7.37e-4 (the two nodal errors, 6.67e-3 / 7.64e-3 lateral, nearly cancel).
+  // Bounds for the load at a node: between 0.5 and 0.75 of the discrete error.
+  for (TrackDirection d : {kLat, kVert})
+    for (bool midway : {false, true}) {
+      SCOPED_TRACE(std::string(d == kLat ? "lateral" : "vertical") +
+                   (midway ? ", load midway" : ", load at a node"));
+      const PointLoadErrors e = point_load(d, 0.625, midway, RailSupport::winkler);
+      const PointLoadErrors h = point_load(d, 0.3125, midway, RailSupport::winkler);
+      const PointLoadErrors q4 = point_load(d, 0.15625, midway, RailSupport::winkler);
+      const PointLoadErrors disc = point_load(d, 0.625, midway);
+      ASSERT_EQ(e.w.size(), disc.w.size());
+      double diff = 0.0;
+      for (std::size_t i = 0; i < e.w.size(); ++i)
+        diff = std::max(diff, std::abs(e.w[i] - disc.w[i]) / e.w0);
+      for (const PointLoadErrors* x : {&e, &h, &q4})
+        EXPECT_LT(x->max_node_error, 0.0065 * std::pow(x->beta_spacing, 4));
+      EXPECT_GT(e.max_node_error / h.max_node_error, 11.0);
+      EXPECT_GT(h.max_node_error / q4.max_node_error, 11.0);
+      EXPECT_LT(q4.max_node_error, 1e-4);
+      if (!midway) {
+        EXPECT_GT(diff, 0.5 * disc.max_node_error);
+        EXPECT_LT(diff, 0.75 * disc.max_node_error);
+        EXPECT_LT(e.max_node_error, 0.5 * disc.max_node_error);
+      }
+      EXPECT_EQ(e.other_rail_max, 0.0);
+      const std::string tag = std::string(d == kLat ? "lat" : "vert") + (midway ? "_mid" : "_node");
+      RecordProperty("winkler_point_" + tag + "_0625", show(e.max_node_error));
+      RecordProperty("winkler_point_" + tag + "_03125", show(h.max_node_error));
+      RecordProperty("winkler_point_" + tag + "_015625", show(q4.max_node_error));
+      RecordProperty("winkler_vs_discrete_" + tag, show(diff));
+    }
+}
+
+TEST(RailTrack, WinklerKinkMatchesTheClosedFormOfItsRampedDeck) {
+  // The kink of section 3 under RailSupport::winkler. The deck under the element holding the
+  // joint ramps linearly from u0 to u1 (the deck is linear between the end deck points), so
+  // the continuous problem is the step's closed form averaged over [x - s/2, x + s/2]
+  // (KinkErrors::max_vs_ramp). Measured (/ D, nodes of both rails), s = 0.625 / 0.3125 m:
+  //   vs the ramp's closed form: lateral 2.84e-4 / 3.50e-5, vertical 1.46e-4 / 1.18e-5
+  //     (the FE error: 1.4e-4 .. 2.2e-4 (beta s)^3, halving ratios 8.1 and 12.4);
+  //   vs the step's closed form: lateral 1.56e-2 / 4.34e-3, vertical 8.17e-3 / 2.47e-3
+  //     (0.011-0.012 (beta s)^2: the ramp itself, as the discrete support's 1.81e-2 / 9.80e-3).
+  // Bounds: 3e-4 (beta s)^3 and halving ratio > 6 against the ramp; 0.02 (beta s)^2 and
+  // ratio > 2.8 against the step; the joint at (u0 + u1) / 2 by antisymmetry (measured
+  // 8.7e-17, bound 1e-10).
+  for (TrackDirection d : {kLat, kVert}) {
+    SCOPED_TRACE(d == kLat ? "lateral" : "vertical");
+    const KinkErrors e = kink(d, 0.625, RailSupport::winkler);
+    const KinkErrors h = kink(d, 0.3125, RailSupport::winkler);
+    for (const KinkErrors* x : {&e, &h}) {
+      EXPECT_LT(x->max_vs_ramp, 3e-4 * std::pow(x->beta_spacing, 3));
+      EXPECT_LT(x->max_over_nodes, 0.02 * x->beta_spacing * x->beta_spacing);
+      EXPECT_LT(x->at_joint, 1e-10);
+    }
+    EXPECT_GT(e.max_vs_ramp / h.max_vs_ramp, 6.0);
+    EXPECT_GT(e.max_over_nodes / h.max_over_nodes, 2.8);
+    const std::string tag = d == kLat ? "lat" : "vert";
+    RecordProperty("winkler_kink_vs_ramp_" + tag + "_0625", show(e.max_vs_ramp));
+    RecordProperty("winkler_kink_vs_ramp_" + tag + "_03125", show(h.max_vs_ramp));
+    RecordProperty("winkler_kink_vs_step_" + tag + "_0625", show(e.max_over_nodes));
+  }
 }
 
 }  // namespace

@@ -98,6 +98,107 @@ EvalStatus Fastener::DoJacobian(const LocalState&, double, LocalMatrix J) const 
   return EvalStatus::ok;
 }
 
+WinklerFoundation::WinklerFoundation(std::array<DofId, 4> rail, double length,
+                                     const DeckPoint& deck_i, const DeckPoint& deck_j,
+                                     double stiffness_per_length, double damping_per_length)
+    : Component({}, 0), k_(stiffness_per_length), c_(damping_per_length) {
+  if (!(length > 0.0) || !std::isfinite(length))
+    throw std::invalid_argument("winkler foundation: length must be > 0");
+  if (!(k_ >= 0.0) || !std::isfinite(k_))
+    throw std::invalid_argument("winkler foundation: stiffness per length must be >= 0");
+  if (!(c_ >= 0.0) || !std::isfinite(c_))
+    throw std::invalid_argument("winkler foundation: damping per length must be >= 0");
+  std::vector<DofId> dofs;
+  std::vector<int> shape;  // rail local DOF -> Hermite shape index (0..3)
+  for (int a = 0; a < 4; ++a)
+    if (rail[static_cast<std::size_t>(a)] >= 0) {
+      const DofId d = rail[static_cast<std::size_t>(a)];
+      if (std::find(dofs.begin(), dofs.end(), d) != dofs.end())
+        throw std::invalid_argument("winkler foundation: rail DOF " + std::to_string(d) +
+                                    " repeated");
+      dofs.push_back(d);
+      shape.push_back(a);
+    }
+  if (dofs.empty()) throw std::invalid_argument("winkler foundation: no free rail DOF");
+  const std::size_t nr = dofs.size();
+  // Deck DOFs with their coefficients at end i (a) and end j (b).
+  std::vector<DofId> deck;
+  std::vector<double> ca, cb;
+  auto add = [&](const DeckPoint& p, bool at_i) {
+    for (const auto& [dof, c] : p.terms) {
+      if (dof < 0)
+        throw std::invalid_argument("winkler foundation: deck DOF " + std::to_string(dof) +
+                                    " must be >= 0 (the fixed ground is an empty DeckPoint)");
+      if (std::find(dofs.begin(), dofs.end(), dof) != dofs.end())
+        throw std::invalid_argument("winkler foundation: deck term on the rail DOF " +
+                                    std::to_string(dof));
+      if (!std::isfinite(c))
+        throw std::invalid_argument("winkler foundation: deck coefficient must be finite");
+      auto it = std::find(deck.begin(), deck.end(), dof);
+      std::size_t m = static_cast<std::size_t>(it - deck.begin());
+      if (it == deck.end()) {
+        deck.push_back(dof);
+        ca.push_back(0.0);
+        cb.push_back(0.0);
+      }
+      (at_i ? ca : cb)[m] += c;
+    }
+  };
+  add(deck_i, true);
+  add(deck_j, false);
+  std::vector<double> ea, eb;
+  for (std::size_t m = 0; m < deck.size(); ++m)
+    if (ca[m] != 0.0 || cb[m] != 0.0) {
+      dofs.push_back(deck[m]);
+      ea.push_back(ca[m]);
+      eb.push_back(cb[m]);
+    }
+  const int n = static_cast<int>(dofs.size());
+  // G = int_0^L g g^T dx by 4-point Gauss-Legendre on [0, 1] (exact to degree 7).
+  const double r1 = std::sqrt(3.0 / 7.0 - 2.0 / 7.0 * std::sqrt(6.0 / 5.0));
+  const double r2 = std::sqrt(3.0 / 7.0 + 2.0 / 7.0 * std::sqrt(6.0 / 5.0));
+  const double w1 = (18.0 + std::sqrt(30.0)) / 36.0, w2 = (18.0 - std::sqrt(30.0)) / 36.0;
+  const std::array<double, 4> xg{-r2, -r1, r1, r2}, wg{w2, w1, w1, w2};
+  G_ = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd g(n);
+  for (std::size_t p = 0; p < 4; ++p) {
+    const double xi = 0.5 * (1.0 + xg[p]), w = 0.5 * wg[p] * length;
+    const Eigen::Vector4d N = BeamElement::shape(xi, length);
+    for (std::size_t l = 0; l < nr; ++l) g[static_cast<Eigen::Index>(l)] = N[shape[l]];
+    for (std::size_t m = 0; m < ea.size(); ++m)
+      g[static_cast<Eigen::Index>(nr + m)] = -((1.0 - xi) * ea[m] + xi * eb[m]);
+    G_.noalias() += w * g * g.transpose();
+  }
+  set_dofs(std::move(dofs));
+}
+
+std::vector<std::pair<int, int>> WinklerFoundation::jacobian_structure() const {
+  const int nd = num_dofs();
+  std::vector<std::pair<int, int>> s;
+  s.reserve(static_cast<std::size_t>(2 * nd * nd));
+  for (int i = 0; i < nd; ++i)
+    for (int j = 0; j < nd; ++j) {
+      if (G_(i, j) == 0.0) continue;
+      if (k_ != 0.0) s.emplace_back(i, j);
+      if (c_ != 0.0) s.emplace_back(i, nd + j);
+    }
+  return s;
+}
+
+EvalStatus WinklerFoundation::DoResidual(const LocalState& s, LocalVector r) const {
+  const int nd = num_dofs();
+  const Eigen::Map<const Eigen::VectorXd> q(s.q.data(), nd), v(s.v.data(), nd);
+  r.noalias() = G_ * (k_ * q + c_ * v);
+  return EvalStatus::ok;
+}
+
+EvalStatus WinklerFoundation::DoJacobian(const LocalState&, double, LocalMatrix J) const {
+  const int nd = num_dofs();
+  J.leftCols(nd) = k_ * G_;
+  J.middleCols(nd, nd) = c_ * G_;
+  return EvalStatus::ok;
+}
+
 bool RailTrackOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& m) {
     if (error) *error = m;
@@ -134,6 +235,9 @@ bool RailTrackOptions::IsValid(std::string* error) const {
       !non_negative(fastener_lateral_damping, "fastener_lateral_damping") ||
       !non_negative(fastener_vertical_damping, "fastener_vertical_damping"))
     return false;
+  if (support != RailSupport::discrete && support != RailSupport::winkler)
+    return fail("support (" + std::to_string(static_cast<int>(support)) +
+                ") must be discrete (0) or winkler (1)");
   return true;
 }
 
@@ -158,9 +262,23 @@ RailTrack::RailTrack(System& system, const std::string& name, const RailTrackOpt
                                                  BeamSupports{});
       const double k = lat ? o.fastener_lateral_stiffness : o.fastener_vertical_stiffness;
       const double c = lat ? o.fastener_lateral_damping : o.fastener_vertical_damping;
-      for (int i = 0; i < beam.num_nodes(); ++i) {
-        auto& f = system.add<Fastener>(beam.deflection_dof(i), deck(node_x(i), rail, dir), k, c);
-        f.set_name(line_name + ".f" + std::to_string(i));
+      if (o.support == RailSupport::discrete) {
+        for (int i = 0; i < beam.num_nodes(); ++i) {
+          auto& f =
+              system.add<Fastener>(beam.deflection_dof(i), deck(node_x(i), rail, dir), k, c);
+          f.set_name(line_name + ".f" + std::to_string(i));
+        }
+      } else {
+        std::vector<DeckPoint> points;
+        points.reserve(static_cast<std::size_t>(beam.num_nodes()));
+        for (int i = 0; i < beam.num_nodes(); ++i) points.push_back(deck(node_x(i), rail, dir));
+        const double s = o.fastener_spacing;
+        for (int e = 0; e < num_elements_; ++e) {
+          auto& w = system.add<WinklerFoundation>(
+              beam.element_dofs(e), s, points[static_cast<std::size_t>(e)],
+              points[static_cast<std::size_t>(e + 1)], k / s, c / s);
+          w.set_name(line_name + ".wf" + std::to_string(e));
+        }
       }
     }
 }

@@ -5,6 +5,20 @@
 // DOFs, e.g. y_block + (x - x_cg) yaw_block, or the ground) is the caller's: a DeckMap.
 // Rail nodes sit at the fasteners (element length = fastener spacing), so every fastener
 // acts on one rail node.
+//
+// Support (RailTrackOptions::support, model.md section 4): discrete fasteners are the
+// DEFAULT, because they are what the track is. The alternative, RailSupport::winkler,
+// smears each fastener over its spacing into a continuous (Winkler) elastic foundation,
+// k_w = fastener stiffness / spacing and c_w = fastener damping / spacing per metre of rail,
+// one WinklerFoundation per rail element. It is cheaper to integrate because it removes the
+// fastener-passing excitation (a wheel at speed V sees the support stiffness vary at
+// V / s: 120 Hz at 75 m/s on 0.625 m). Both differ from the continuous closed form by
+// (beta s)^4 amounts (beta = (k_w / 4 EI)^(1/4); tests/rail_track_test.cpp, point load,
+// largest nodal error / peak at s = 0.625 m): discrete, the discreteness, 1.9e-2 lateral /
+// 5.6e-3 vertical; Winkler, the Hermite-cubic FE error of a beam on a continuous
+// foundation with one element per spacing, 7.0e-3 / 2.4e-3 (0.004-0.005 (beta s)^4: not
+// nodally exact, ~1e-4 only at s/4). The Winkler and discrete solutions differ by 1.2e-2 /
+// 3.3e-3 (0.6 of the discrete error) under a load at a fastener.
 #pragma once
 
 #include <array>
@@ -46,6 +60,47 @@ class Fastener final : public Component {
   double k_, c_;
 };
 
+// One rail element on a continuous elastic foundation (the smeared fasteners): a distributed
+// spring k_w [N/m per m] and dashpot c_w [N s/m per m] between the rail's Hermite deflection
+// w(x) = N(x) q_e and the deck's displacement, linear over the element between the deck
+// points at its two ends: u_d(x) = (1 - s) D_i + s D_j, s = (x - x_i) / L. With the
+// relative displacement d(x) = N q_e - u_d, the consistent forces are
+//   rail DOFs:  f = int_0^L N^T (k_w d + c_w d_dot) dx,
+//   deck:       -int_0^L [(1 - s), s]^T (k_w d + c_w d_dot) dx, through D_i's and D_j's
+//               coefficients.
+// Written as d(x) = sum_l g_l(x) q_l over the local DOFs (g the Hermite N for the rail,
+// -(1-s) a_m - s b_m for a deck DOF with coefficients a_m in D_i and b_m in D_j), the
+// residual is G (k_w q + c_w v) with G_lm = int g_l g_m dx, computed once by 4-point
+// Gauss-Legendre, exact for these degree <= 6 products (the rail block is k_w times the
+// consistent-mass pattern L/420 [156 22L 54 -13L; ...]).
+// Local DOFs: the rail element's DOFs that are >= 0 (a -1 is held at zero and skipped), in
+// [w_i, theta_i, w_j, theta_j] order, then the deck DOFs in first-appearance order (D_i's
+// terms, then D_j's); terms on the same DOF are summed and a deck DOF whose coefficients
+// are (or sum to) zero at both ends is dropped. std::invalid_argument for: length <= 0 or
+// not finite, a deck DOF < 0 (the ground is an empty DeckPoint), a deck term on one of the
+// rail DOFs, a repeated rail DOF, a non-finite coefficient, k_w or c_w < 0 or not finite,
+// no rail DOF >= 0.
+class WinklerFoundation final : public Component {
+ public:
+  WinklerFoundation(std::array<DofId, 4> rail, double length, const DeckPoint& deck_i,
+                    const DeckPoint& deck_j, double stiffness_per_length,
+                    double damping_per_length);
+  std::string_view type_name() const override { return "winkler_foundation"; }
+  // (row, col) where G_lm != 0: q columns when k_w != 0, v columns when c_w != 0.
+  std::vector<std::pair<int, int>> jacobian_structure() const override;
+  // G (local order): the forces are G (k_w q + c_w v).
+  const Eigen::MatrixXd& gram() const { return G_; }
+
+ private:
+  EvalStatus DoResidual(const LocalState& s, LocalVector r) const override;
+  EvalStatus DoJacobian(const LocalState& s, double cj, LocalMatrix J) const override;
+  Eigen::MatrixXd G_;
+  double k_, c_;
+};
+
+// How the rails are held to the deck (see the file comment): discrete is the default.
+enum class RailSupport { discrete = 0, winkler = 1 };
+
 struct RailTrackOptions {
   double x_start = 0.0, x_end = 0.0;  // m; nodes every fastener_spacing from x_start
   double fastener_spacing = 0.625;    // m (parameters.md [E])
@@ -58,10 +113,14 @@ struct RailTrackOptions {
   // Per rail seat (parameters.md [E]): 30 MN/m lateral, 60 MN/m vertical; dampers [E].
   double fastener_lateral_stiffness = 30e6, fastener_vertical_stiffness = 60e6;
   double fastener_lateral_damping = 1e4, fastener_vertical_damping = 1e4;  // N s/m
+  // discrete (default): one Fastener per rail node; winkler: the fasteners smeared into a
+  // WinklerFoundation per rail element (k / spacing, c / spacing).
+  RailSupport support = RailSupport::discrete;
   // Ceres style: false with a message naming the option, its value and the rule. x_end -
   // x_start must be a whole number n >= 1 of fastener_spacing within 1e-9 relative (of the
   // length); EI terms, mass and gauge > 0; fastener stiffnesses > 0 (a zero one leaves the
-  // rail floating); dampings and stiffness_damping >= 0; everything finite.
+  // rail floating); dampings and stiffness_damping >= 0; everything finite; support one of
+  // the enumerators.
   bool IsValid(std::string* error) const;
 };
 
@@ -71,9 +130,12 @@ using DeckMap = std::function<DeckPoint(double x, int rail, TrackDirection direc
 class RailTrack {
  public:
   // Adds the four beam lines ("<name>.L.y", "<name>.L.z", "<name>.R.y", "<name>.R.z"; free
-  // ends) and one fastener per rail node per direction ("<line>.f<i>", calling
-  // deck(node_x(i), rail, direction) once each) to `system`. std::invalid_argument when the
-  // options are invalid (the IsValid message), when deck is empty, or from Fastener.
+  // ends) and, with RailSupport::discrete, one fastener per rail node per direction
+  // ("<line>.f<i>"), with RailSupport::winkler one WinklerFoundation per rail element per
+  // direction ("<line>.wf<e>", from the deck points of its two end nodes); either way
+  // deck(node_x(i), rail, direction) is called once per node and direction.
+  // std::invalid_argument when the options are invalid (the IsValid message), when deck is
+  // empty, or from Fastener / WinklerFoundation.
   RailTrack(System& system, const std::string& name, const RailTrackOptions& options,
             const DeckMap& deck);
   const RailTrackOptions& options() const { return options_; }
