@@ -39,6 +39,7 @@ message(STATUS "railquake: SUNDIALS ${SUNDIALS_VERSION} ${RAILQUAKE_SUNDIALS_BUI
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+find_package(Ceres 2.1 REQUIRED)  # fragility fits (analysis/fragility.h)
 find_package(CLI11 CONFIG QUIET)
 if(NOT CLI11_FOUND)
   find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
@@ -62,7 +63,7 @@ target_include_directories(railquake PUBLIC
 target_compile_options(railquake PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(railquake
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp
+  PRIVATE yaml-cpp Ceres::ceres
           SUNDIALS::ida_shared SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsolklu_shared SUNDIALS::sunlinsoldense_shared)

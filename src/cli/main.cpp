@@ -4,6 +4,7 @@
 //   railquake shake-table STUDY.yaml [--out DIR] [--jobs N] [--no-plot]
 //   railquake motion info|spectrum FILE [...], railquake motion synth TARGET --seed N --out FILE
 //   railquake line generate --seed N --out FILE, railquake line-response STUDY [--out] [--jobs]
+//   railquake section --line F --from A --to B [--track], railquake fit COUNTS.csv [--bootstrap N]
 // Exit status: 0 success; 1 the solver (or writing the results) failed; 2 bad input (model
 // file, command line, output directory), with "file:line:col: error: ..." on stderr.
 // A derailment is a result, not an error: a run that derails (and possibly stops there,
@@ -29,6 +30,7 @@
 #include <thread>
 
 #include "cli_support.h"
+#include "fit_command.h"
 #include "motion_command.h"
 #include "structure_command.h"
 #include "railquake/study/shake_table_file.h"
@@ -263,6 +265,8 @@ int run_cli(int argc, char** argv) {
   CLI::App* motion_cmd = railquake::cli::add_motion_command(app, motion);
   railquake::cli::StructureArguments structure;
   railquake::cli::add_structure_commands(app, structure);
+  railquake::cli::FitArguments fit;
+  railquake::cli::add_fit_command(app, fit);
 
   try {
     app.parse(argc, argv);
@@ -276,7 +280,8 @@ int run_cli(int argc, char** argv) {
   if (shake_cmd->parsed()) return run_shake_table_command(shake);
   if (motion_cmd->parsed()) return railquake::cli::run_motion_command(motion);
   if (!structure.command.empty()) return railquake::cli::run_structure_command(structure);
-  std::cerr << app.help() << "railquake: error: a command is required (run, shake-table, motion, line, line-response)\n";
+  if (fit.parsed) return railquake::cli::run_fit_command(fit);
+  std::cerr << app.help() << "railquake: error: a command is required (run, shake-table, motion, line, line-response, section, fit)\n";
   return kExitBadInput;
 }
 

@@ -1,0 +1,600 @@
+// Lognormal fragility fits (analysis/fragility.h) with Ceres Solver 2.1.
+//
+// Parameters are (u, v) = (ln theta, ln beta); t_j = (ln x_j - u) / beta, P_j = Phi(t_j).
+//   - maximum likelihood: ceres::GradientProblem (LBFGS) on -ln L with the analytic gradient;
+//     ln L = sum_j [ln C(n_j, z_j) + z_j ln P_j + (n_j - z_j) ln(1 - P_j)] (the coefficients,
+//     constant, are left out of the function minimised and added to the reported value). The covariance of (u, v) is the inverse of the exact
+//     (analytic) Hessian of -ln L at the optimum, the observed information.
+//   - least squares: ceres::Problem with residuals r_j = P_j - z_j / n_j (unweighted), its
+//     covariance from ceres::Covariance ((J^T J)^-1) scaled by s^2 = SSR / (m - 2).
+//   - 95 % intervals exp(u +- 1.96 sigma_u), exp(v +- 1.96 sigma_v).
+//   - parametric bootstrap: counts redrawn from the fitted curve (n_j Bernoulli trials on
+//     53-bit uniforms of std::mt19937_64(seed)), refitted by the same estimator; percentiles
+//     2.5 / 97.5 of the sorted refits with linear interpolation between order statistics
+//     (position p (B - 1), 0-based: R's type 7).
+#include "railquake/analysis/fragility.h"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string_view>
+
+#include <ceres/ceres.h>
+
+#include "../io/yaml_schema.h"  // read_file_bytes
+#include "railquake/io/model_file.h"
+
+namespace railquake {
+
+namespace {
+
+constexpr double kSqrt2 = 1.41421356237309504880;
+constexpr double kInvSqrt2Pi = 0.39894228040143267794;
+constexpr double kPMin = 1e-300;
+constexpr double kQMin = 1e-16;  // P <= 1 - 1e-16
+constexpr double kZ975 = 1.959963984540054;
+
+double Phi(double x) { return 0.5 * std::erfc(-x / kSqrt2); }
+double phi(double x) { return kInvSqrt2Pi * std::exp(-0.5 * x * x); }
+
+// ln L of one curve (u = ln theta, v = ln beta) and its derivatives in (u, v).
+struct Likelihood {
+  double value = 0.0;
+  std::array<double, 2> gradient{};                 // d lnL / d(u, v)
+  std::array<double, 3> hessian{};                  // uu, uv, vv
+};
+
+Likelihood log_likelihood(const FragilityCounts& c, double u, double v, bool with_hessian) {
+  Likelihood out;
+  const double beta = std::exp(v);
+  for (std::size_t j = 0; j < c.im.size(); ++j) {
+    const double n = c.cases[j], z = c.failures[j];
+    const double t = (std::log(c.im[j]) - u) / beta;
+    const double p_raw = Phi(t), q_raw = Phi(-t);  // 1 - P without cancellation
+    const bool p_clamped = p_raw < kPMin, q_clamped = q_raw < kQMin;
+    const double p = p_clamped ? kPMin : p_raw;
+    const double q = q_clamped ? kQMin : q_raw;
+    out.value += z * std::log(p) + (n - z) * std::log(q);
+    // d/dt of the clamped terms: zero where clamped (the clamped function is constant).
+    const double d = phi(t);
+    const double a = p_clamped ? 0.0 : d / p;   // d ln P / dt
+    const double b = q_clamped ? 0.0 : d / q;   // -d ln Q / dt
+    const double g = z * a - (n - z) * b;                        // d lnL_j / dt
+    out.gradient[0] += g * (-1.0 / beta);                        // dt/du = -1/beta
+    out.gradient[1] += g * (-t);                                 // dt/dv = -t
+    if (with_hessian) {
+      const double h = -z * a * (t + a) - (n - z) * b * (b - t);  // d2 lnL_j / dt2
+      // d2t/du2 = 0, d2t/dudv = 1/beta, d2t/dv2 = t.
+      out.hessian[0] += h / (beta * beta);
+      out.hessian[1] += h * t / beta + g / beta;
+      out.hessian[2] += h * t * t + g * t;
+    }
+  }
+  return out;
+}
+
+// sum_j ln C(n_j, z_j): the binomial coefficients, a constant of the parameters, left out of
+// the function minimised and added to the reported log-likelihood.
+double log_binomial_coefficients(const FragilityCounts& c) {
+  double s = 0.0;
+  for (std::size_t j = 0; j < c.im.size(); ++j) {
+    const double n = c.cases[j], z = c.failures[j];
+    s += std::lgamma(n + 1.0) - std::lgamma(z + 1.0) - std::lgamma(n - z + 1.0);
+  }
+  return s;
+}
+
+// The binomial log-likelihood at (u, v), coefficients included.
+double binomial_log_likelihood(const FragilityCounts& c, double u, double v) {
+  return log_likelihood(c, u, v, false).value + log_binomial_coefficients(c);
+}
+
+std::vector<double> fractions(const FragilityCounts& c) {
+  std::vector<double> f(c.im.size());
+  for (std::size_t j = 0; j < f.size(); ++j) f[j] = double(c.failures[j]) / c.cases[j];
+  return f;
+}
+
+// The IM where the fraction first reaches 0.5 (log-interpolated); the largest IM if never.
+std::array<double, 2> starting_point(const FragilityCounts& c) {
+  const std::vector<double> f = fractions(c);
+  double theta = c.im.back();
+  for (std::size_t j = 0; j < f.size(); ++j) {
+    if (f[j] >= 0.5) {
+      if (j == 0 || f[j] == f[j - 1]) {
+        theta = c.im[j];
+      } else {
+        const double s = (0.5 - f[j - 1]) / (f[j] - f[j - 1]);
+        theta = std::exp(std::log(c.im[j - 1]) + s * (std::log(c.im[j]) - std::log(c.im[j - 1])));
+      }
+      break;
+    }
+  }
+  return {std::log(theta), std::log(0.5)};
+}
+
+double r_squared(const FragilityCounts& c, double theta, double beta) {
+  const std::vector<double> f = fractions(c);
+  double mean = 0.0;
+  for (double x : f) mean += x;
+  mean /= static_cast<double>(f.size());
+  double ss_res = 0.0, ss_tot = 0.0;
+  for (std::size_t j = 0; j < f.size(); ++j) {
+    const double r = Phi(std::log(c.im[j] / theta) / beta) - f[j];
+    ss_res += r * r;
+    ss_tot += (f[j] - mean) * (f[j] - mean);
+  }
+  return ss_tot > 0.0 ? 1.0 - ss_res / ss_tot : 0.0;
+}
+
+void validate(const FragilityCounts& c, const FragilityFitOptions& o, const char* who) {
+  std::string error;
+  if (!c.IsValid(&error)) throw std::invalid_argument(std::string(who) + ": " + error);
+  if (!o.IsValid(&error)) throw std::invalid_argument(std::string(who) + ": " + error);
+  if (c.im.size() < 2) {
+    throw std::invalid_argument(std::string(who) + ": at least 2 intensity levels are needed for 2 parameters");
+  }
+  bool any_failure = false, any_survival = false;
+  for (std::size_t j = 0; j < c.im.size(); ++j) {
+    any_failure = any_failure || c.failures[j] > 0;
+    any_survival = any_survival || c.failures[j] < c.cases[j];
+  }
+  if (!any_failure || !any_survival) {
+    throw std::invalid_argument(std::string(who) +
+                                ": the counts have no failures or no survivals: no finite fit exists");
+  }
+}
+
+ceres::GradientProblemSolver::Options gradient_options() {
+  ceres::GradientProblemSolver::Options opt;
+  opt.line_search_direction_type = ceres::LBFGS;
+  opt.max_num_iterations = 2000;
+  opt.function_tolerance = 1e-15;
+  opt.gradient_tolerance = 1e-12;
+  opt.parameter_tolerance = 1e-14;
+  opt.logging_type = ceres::SILENT;
+  opt.minimizer_progress_to_stdout = false;
+  return opt;
+}
+
+class NegativeLogLikelihood final : public ceres::FirstOrderFunction {
+ public:
+  explicit NegativeLogLikelihood(const FragilityCounts& c) : c_(c) {}
+  bool Evaluate(const double* p, double* cost, double* gradient) const override {
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || std::abs(p[1]) > 700.0) return false;
+    const Likelihood l = log_likelihood(c_, p[0], p[1], false);
+    if (!std::isfinite(l.value)) return false;
+    *cost = -l.value;
+    if (gradient != nullptr) {
+      gradient[0] = -l.gradient[0];
+      gradient[1] = -l.gradient[1];
+    }
+    return true;
+  }
+  int NumParameters() const override { return 2; }
+
+ private:
+  const FragilityCounts& c_;
+};
+
+// 95 % intervals of theta, beta from a covariance of (u, v).
+void set_intervals(LognormalFit& fit, double var_u, double var_v) {
+  if (!(var_u > 0.0) || !(var_v > 0.0) || !std::isfinite(var_u) || !std::isfinite(var_v)) return;
+  const double su = std::sqrt(var_u), sv = std::sqrt(var_v);
+  fit.theta_low = fit.theta * std::exp(-kZ975 * su);
+  fit.theta_high = fit.theta * std::exp(kZ975 * su);
+  fit.beta_low = fit.beta * std::exp(-kZ975 * sv);
+  fit.beta_high = fit.beta * std::exp(kZ975 * sv);
+}
+
+LognormalFit mle_core(const FragilityCounts& c, bool with_covariance) {
+  std::array<double, 2> p = starting_point(c);
+  ceres::GradientProblem problem(new NegativeLogLikelihood(c));
+  ceres::GradientProblemSolver::Summary summary;
+  ceres::Solve(gradient_options(), problem, p.data(), &summary);
+  LognormalFit fit;
+  fit.theta = std::exp(p[0]);
+  fit.beta = std::exp(p[1]);
+  const Likelihood l = log_likelihood(c, p[0], p[1], with_covariance);
+  fit.log_likelihood = l.value + log_binomial_coefficients(c);
+  fit.r_squared = r_squared(c, fit.theta, fit.beta);
+  fit.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  fit.converged = summary.termination_type == ceres::CONVERGENCE;
+  fit.message = summary.BriefReport();
+  if (with_covariance) {
+    // Covariance of (u, v) = inverse of the Hessian of -lnL (observed information).
+    const double a = -l.hessian[0], b = -l.hessian[1], d = -l.hessian[2];
+    const double det = a * d - b * b;
+    if (a > 0.0 && det > 0.0) set_intervals(fit, d / det, a / det);
+  }
+  return fit;
+}
+
+// Residual P(x_j) - f_j with its analytic Jacobian in (u, v).
+class FractionResidual final : public ceres::SizedCostFunction<1, 2> {
+ public:
+  FractionResidual(double log_x, double fraction) : log_x_(log_x), fraction_(fraction) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const double u = parameters[0][0], v = parameters[0][1];
+    if (!std::isfinite(u) || !std::isfinite(v) || std::abs(v) > 700.0) return false;
+    const double beta = std::exp(v);
+    const double t = (log_x_ - u) / beta;
+    residuals[0] = Phi(t) - fraction_;
+    if (jacobians != nullptr && jacobians[0] != nullptr) {
+      const double d = phi(t);
+      jacobians[0][0] = -d / beta;
+      jacobians[0][1] = -d * t;
+    }
+    return true;
+  }
+
+ private:
+  double log_x_, fraction_;
+};
+
+LognormalFit lsq_core(const FragilityCounts& c, bool with_covariance) {
+  std::array<double, 2> p = starting_point(c);
+  const std::vector<double> f = fractions(c);
+  ceres::Problem problem;
+  for (std::size_t j = 0; j < f.size(); ++j) {
+    problem.AddResidualBlock(new FractionResidual(std::log(c.im[j]), f[j]), nullptr, p.data());
+  }
+  ceres::Solver::Options opt;
+  opt.linear_solver_type = ceres::DENSE_QR;
+  opt.max_num_iterations = 500;
+  opt.function_tolerance = 1e-15;
+  opt.gradient_tolerance = 1e-15;
+  opt.parameter_tolerance = 1e-14;
+  opt.logging_type = ceres::SILENT;
+  opt.minimizer_progress_to_stdout = false;
+  ceres::Solver::Summary summary;
+  ceres::Solve(opt, &problem, &summary);
+  LognormalFit fit;
+  fit.theta = std::exp(p[0]);
+  fit.beta = std::exp(p[1]);
+  fit.log_likelihood = binomial_log_likelihood(c, p[0], p[1]);
+  fit.r_squared = r_squared(c, fit.theta, fit.beta);
+  fit.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  fit.converged = summary.termination_type == ceres::CONVERGENCE;
+  fit.message = summary.BriefReport();
+  const int m = static_cast<int>(f.size());
+  if (with_covariance && m > 2) {
+    ceres::Covariance::Options copt;
+    ceres::Covariance covariance(copt);
+    std::vector<std::pair<const double*, const double*>> blocks = {{p.data(), p.data()}};
+    double cov[4] = {0, 0, 0, 0};
+    if (covariance.Compute(blocks, &problem) &&
+        covariance.GetCovarianceBlock(p.data(), p.data(), cov)) {
+      const double s2 = 2.0 * summary.final_cost / (m - 2);  // final_cost = SSR / 2
+      set_intervals(fit, s2 * cov[0], s2 * cov[3]);
+    }
+  }
+  return fit;
+}
+
+// Linear interpolation between order statistics, 0-based position p (B - 1).
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  const double h = p * static_cast<double>(v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(h));
+  if (lo + 1 >= v.size()) return v.back();
+  return v[lo] + (h - static_cast<double>(lo)) * (v[lo + 1] - v[lo]);
+}
+
+template <typename Refit>
+void bootstrap(const FragilityCounts& c, const FragilityFitOptions& o, LognormalFit& fit,
+               Refit refit) {
+  if (o.bootstrap_samples <= 0) return;
+  std::mt19937_64 rng(o.seed);
+  auto uniform = [&rng]() { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  std::vector<double> thetas, betas;
+  FragilityCounts draw = c;
+  for (int s = 0; s < o.bootstrap_samples; ++s) {
+    bool any_failure = false, any_survival = false;
+    for (std::size_t j = 0; j < c.im.size(); ++j) {
+      const double pj = fit.probability(c.im[j]);
+      int z = 0;
+      for (int k = 0; k < c.cases[j]; ++k) z += uniform() < pj ? 1 : 0;
+      draw.failures[j] = z;
+      any_failure = any_failure || z > 0;
+      any_survival = any_survival || z < c.cases[j];
+    }
+    // A draw with no failures (or no survivals) has no finite fit: it is left out.
+    if (!any_failure || !any_survival) continue;
+    const LognormalFit b = refit(draw);
+    if (!std::isfinite(b.theta) || !std::isfinite(b.beta) || b.theta <= 0.0 || b.beta <= 0.0) continue;
+    thetas.push_back(b.theta);
+    betas.push_back(b.beta);
+  }
+  if (thetas.size() < 2) return;
+  fit.theta_boot_low = percentile(thetas, 0.025);
+  fit.theta_boot_high = percentile(thetas, 0.975);
+  fit.beta_boot_low = percentile(betas, 0.025);
+  fit.beta_boot_high = percentile(betas, 0.975);
+}
+
+// ---- CSV --------------------------------------------------------------------------------
+
+bool is_blank(char ch) { return ch == ' ' || ch == '\t'; }
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
+  while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+struct Field {
+  std::string_view text;  // trimmed
+  int column = 0;         // 1-based, first non-blank character (or where the field starts)
+};
+
+std::vector<Field> split_fields(std::string_view line) {
+  std::vector<Field> fields;
+  std::size_t start = 0;
+  while (true) {
+    std::size_t end = line.find(',', start);
+    if (end == std::string_view::npos) end = line.size();
+    std::size_t first = start;
+    while (first < end && is_blank(line[first])) ++first;
+    if (first == end) first = start;
+    fields.push_back({trim(line.substr(start, end - start)), static_cast<int>(first) + 1});
+    if (end == line.size()) break;
+    start = end + 1;
+  }
+  return fields;
+}
+
+std::optional<double> to_double(std::string_view s) {
+  if (!s.empty() && s.front() == '+') {  // from_chars takes no '+'; "+-1" stays bad
+    s.remove_prefix(1);
+    if (!s.empty() && (s.front() == '+' || s.front() == '-')) return std::nullopt;
+  }
+  double x = 0.0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
+  if (ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(x)) return std::nullopt;
+  return x;
+}
+
+std::optional<int> to_int(std::string_view s) {
+  if (!s.empty() && s.front() == '+') {
+    s.remove_prefix(1);
+    if (!s.empty() && (s.front() == '+' || s.front() == '-')) return std::nullopt;
+  }
+  int x = 0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
+  if (ec != std::errc() || ptr != s.data() + s.size()) return std::nullopt;
+  return x;
+}
+
+std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+
+}  // namespace
+
+bool FragilityCounts::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error != nullptr) *error = m;
+    return false;
+  };
+  if (im.empty()) return fail("no intensity levels");
+  if (cases.size() != im.size() || failures.size() != im.size()) {
+    return fail("im, cases and failures must have the same size (" + std::to_string(im.size()) + ", " +
+                std::to_string(cases.size()) + ", " + std::to_string(failures.size()) + ")");
+  }
+  for (std::size_t j = 0; j < im.size(); ++j) {
+    const std::string at = " at level " + std::to_string(j);
+    if (!std::isfinite(im[j]) || im[j] <= 0.0) return fail("im must be finite and > 0" + at);
+    if (j > 0 && !(im[j] > im[j - 1])) return fail("im must be strictly increasing" + at);
+    if (cases[j] < 1) return fail("cases must be >= 1" + at);
+    if (failures[j] < 0 || failures[j] > cases[j]) return fail("failures must be in [0, cases]" + at);
+  }
+  return true;
+}
+
+bool FragilityFitOptions::IsValid(std::string* error) const {
+  if (bootstrap_samples < 0 || bootstrap_samples == 1) {
+    if (error != nullptr) *error = "bootstrap_samples must be 0 (none) or >= 2";
+    return false;
+  }
+  return true;
+}
+
+double LognormalFit::probability(double x) const {
+  if (!(x > 0.0)) return 0.0;
+  return Phi(std::log(x / theta) / beta);
+}
+
+LognormalFit fit_maximum_likelihood(const FragilityCounts& c, const FragilityFitOptions& o) {
+  validate(c, o, "fit_maximum_likelihood");
+  LognormalFit fit = mle_core(c, true);
+  bootstrap(c, o, fit, [](const FragilityCounts& d) { return mle_core(d, false); });
+  return fit;
+}
+
+LognormalFit fit_least_squares(const FragilityCounts& c, const FragilityFitOptions& o) {
+  validate(c, o, "fit_least_squares");
+  LognormalFit fit = lsq_core(c, true);
+  bootstrap(c, o, fit, [](const FragilityCounts& d) { return lsq_core(d, false); });
+  return fit;
+}
+
+namespace {
+
+// Joint -lnL over (u1, w = ln delta, v): u2 = u1 + ln(1 + delta).
+class JointNegativeLogLikelihood final : public ceres::FirstOrderFunction {
+ public:
+  JointNegativeLogLikelihood(const FragilityCounts& a, const FragilityCounts& b) : a_(a), b_(b) {}
+  bool Evaluate(const double* p, double* cost, double* gradient) const override {
+    for (int i = 0; i < 3; ++i) {
+      if (!std::isfinite(p[i])) return false;
+    }
+    if (std::abs(p[2]) > 700.0 || p[1] > 700.0) return false;
+    const double delta = std::exp(p[1]);
+    const double u2 = p[0] + std::log1p(delta);
+    const Likelihood la = log_likelihood(a_, p[0], p[2], false);
+    const Likelihood lb = log_likelihood(b_, u2, p[2], false);
+    if (!std::isfinite(la.value) || !std::isfinite(lb.value)) return false;
+    *cost = -(la.value + lb.value);
+    if (gradient != nullptr) {
+      gradient[0] = -(la.gradient[0] + lb.gradient[0]);
+      gradient[1] = -lb.gradient[0] * delta / (1.0 + delta);
+      gradient[2] = -(la.gradient[1] + lb.gradient[1]);
+    }
+    return true;
+  }
+  int NumParameters() const override { return 3; }
+
+ private:
+  const FragilityCounts& a_;
+  const FragilityCounts& b_;
+};
+
+}  // namespace
+
+JointFit fit_non_crossing(const FragilityCounts& lower, const FragilityCounts& upper) {
+  validate(lower, {}, "fit_non_crossing (lower)");
+  validate(upper, {}, "fit_non_crossing (upper)");
+  // Start from the separate fits (common beta: their mean; delta >= 0.05).
+  const LognormalFit sa = mle_core(lower, false), sb = mle_core(upper, false);
+  const double theta1 = std::min(sa.theta, sb.theta);
+  const double delta0 = std::max(sb.theta / theta1 - 1.0, 0.05);
+  std::array<double, 3> p = {std::log(theta1), std::log(delta0), std::log(0.5 * (sa.beta + sb.beta))};
+  JointNegativeLogLikelihood* f = new JointNegativeLogLikelihood(lower, upper);
+  ceres::GradientProblem problem(f);
+  ceres::GradientProblemSolver::Summary summary;
+  ceres::Solve(gradient_options(), problem, p.data(), &summary);
+
+  const double delta = std::exp(p[1]);
+  const double u2 = p[0] + std::log1p(delta);
+  JointFit out;
+  auto fill = [&](LognormalFit& fit, const FragilityCounts& c, double u) {
+    fit.theta = std::exp(u);
+    fit.beta = std::exp(p[2]);
+    fit.log_likelihood = binomial_log_likelihood(c, u, p[2]);
+    fit.r_squared = r_squared(c, fit.theta, fit.beta);
+    fit.iterations = static_cast<int>(summary.iterations.size()) - 1;
+    fit.converged = summary.termination_type == ceres::CONVERGENCE;
+    fit.message = summary.BriefReport();
+  };
+  fill(out.lower, lower, p[0]);
+  fill(out.upper, upper, u2);
+
+  // Covariance of (u1, w, v): inverse of the Hessian of -lnL, by central differences of the
+  // analytic gradient (step 1e-5 in each log parameter), symmetrised.
+  double H[3][3];
+  bool ok = true;
+  for (int i = 0; i < 3 && ok; ++i) {
+    const double h = 1e-5;
+    std::array<double, 3> pp = p, pm = p;
+    pp[i] += h;
+    pm[i] -= h;
+    double cp = 0, cm = 0, gp[3], gm[3];
+    ok = f->Evaluate(pp.data(), &cp, gp) && f->Evaluate(pm.data(), &cm, gm);
+    for (int k = 0; k < 3; ++k) H[k][i] = (gp[k] - gm[k]) / (2.0 * h);
+  }
+  if (ok) {
+    Eigen::Matrix3d m;
+    for (int i = 0; i < 3; ++i) {
+      for (int k = 0; k < 3; ++k) m(i, k) = 0.5 * (H[i][k] + H[k][i]);
+    }
+    Eigen::LDLT<Eigen::Matrix3d> ldlt(m);
+    if (ldlt.info() == Eigen::Success && ldlt.isPositive() && (ldlt.vectorD().array() > 0.0).all()) {
+      const Eigen::Matrix3d cov = ldlt.solve(Eigen::Matrix3d::Identity());
+      // u2 = u1 + ln(1 + e^w): gradient (1, delta / (1 + delta), 0).
+      const Eigen::Vector3d g2(1.0, delta / (1.0 + delta), 0.0);
+      set_intervals(out.lower, cov(0, 0), cov(2, 2));
+      set_intervals(out.upper, g2.dot(cov * g2), cov(2, 2));
+    }
+  }
+  return out;
+}
+
+FragilityCounts parse_fragility_counts(const std::string& text, const std::string& file) {
+  auto fail = [&](int line, int column, const std::string& message, const std::string& rule) {
+    throw ModelError(file, line, column, message, rule);
+  };
+  static constexpr std::array<std::string_view, 3> kNames = {"im", "n", "failures"};
+  FragilityCounts c;
+  bool header = false;
+  int number = 0;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    std::string_view line(text.data() + start, end - start);
+    start = end + 1;
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    const std::string_view content = trim(line);
+    if (content.empty() || content.front() == '#') continue;
+    const std::vector<Field> fields = split_fields(line);
+    if (!header) {
+      for (std::size_t k = 0; k < std::max(fields.size(), kNames.size()); ++k) {
+        if (k >= fields.size()) {
+          fail(number, static_cast<int>(line.size()) + 1,
+               "the header must be 'im,n,failures': missing column " + quoted(kNames[k]), "header");
+        }
+        if (k >= kNames.size()) {
+          fail(number, fields[k].column, "the header must be 'im,n,failures': extra column " +
+               quoted(fields[k].text), "header");
+        }
+        if (fields[k].text != kNames[k]) {
+          fail(number, fields[k].column, "the header must be 'im,n,failures': column " +
+               std::to_string(k + 1) + " is " + quoted(fields[k].text) + ", expected " + quoted(kNames[k]),
+               "header");
+        }
+      }
+      header = true;
+      continue;
+    }
+    if (fields.size() != 3) {
+      const int col = fields.size() > 3 ? fields[3].column : static_cast<int>(line.size()) + 1;
+      fail(number, col, "a row must have 3 fields (im,n,failures), got " + std::to_string(fields.size()),
+           "format");
+    }
+    const std::optional<double> im = to_double(fields[0].text);
+    if (!im) fail(number, fields[0].column, "im must be a finite number, got " + quoted(fields[0].text), "number");
+    const std::optional<int> n = to_int(fields[1].text);
+    if (!n) fail(number, fields[1].column, "n must be an integer, got " + quoted(fields[1].text), "number");
+    const std::optional<int> z = to_int(fields[2].text);
+    if (!z) fail(number, fields[2].column, "failures must be an integer, got " + quoted(fields[2].text), "number");
+    if (*im <= 0.0) fail(number, fields[0].column, "im must be > 0, got " + std::string(fields[0].text), "range");
+    if (!c.im.empty() && !(*im > c.im.back())) {
+      fail(number, fields[0].column, "im must be strictly increasing, got " + std::string(fields[0].text) +
+           " after the previous row's value", "range");
+    }
+    if (*n < 1) fail(number, fields[1].column, "n must be >= 1, got " + std::to_string(*n), "range");
+    if (*z < 0 || *z > *n) {
+      fail(number, fields[2].column, "failures must be in [0, n] = [0, " + std::to_string(*n) + "], got " +
+           std::to_string(*z), "range");
+    }
+    c.im.push_back(*im);
+    c.cases.push_back(*n);
+    c.failures.push_back(*z);
+  }
+  if (!header) fail(std::max(number, 1), 1, "no header line 'im,n,failures'", "header");
+  if (c.im.empty()) fail(std::max(number, 1), 1, "no data rows after the header", "format");
+  return c;
+}
+
+FragilityCounts load_fragility_counts(const std::string& path) {
+  return parse_fragility_counts(io_detail::read_file_bytes(path, "fragility counts file"), path);
+}
+
+double expected_damaged_cars(double probability, double expected_running_cars) {
+  if (!std::isfinite(probability) || probability < 0.0 || probability > 1.0) {
+    throw std::invalid_argument("expected_damaged_cars: probability must be in [0, 1]");
+  }
+  if (!std::isfinite(expected_running_cars) || expected_running_cars < 0.0) {
+    throw std::invalid_argument("expected_damaged_cars: expected_running_cars must be finite and >= 0");
+  }
+  return probability * expected_running_cars;
+}
+
+}  // namespace railquake

@@ -1,0 +1,86 @@
+#include "fit_command.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_support.h"
+#include "railquake/analysis/fragility.h"
+#include "railquake/integrators/run_summary.h"  // json_escape
+#include "railquake/io/model_file.h"
+#include "railquake/version.h"
+
+namespace railquake::cli {
+namespace {
+
+void print(const char* what, const LognormalFit& f, bool bootstrap) {
+  std::printf("%s: median %.6g, zeta %.6g, log-likelihood %.6g, R^2 %.4f, %s\n", what, f.theta, f.beta,
+              f.log_likelihood, f.r_squared, f.converged ? "converged" : "NOT converged");
+  if (f.theta_high > 0.0)
+    std::printf("  95%% (curvature): median %.6g-%.6g, zeta %.6g-%.6g\n", f.theta_low, f.theta_high, f.beta_low, f.beta_high);
+  if (bootstrap && f.theta_boot_high > 0.0)
+    std::printf("  95%% (bootstrap): median %.6g-%.6g, zeta %.6g-%.6g\n", f.theta_boot_low, f.theta_boot_high,
+                f.beta_boot_low, f.beta_boot_high);
+}
+
+std::string json(const LognormalFit& f) {
+  std::ostringstream s;
+  s.precision(10);
+  s << "{\"median\": " << f.theta << ", \"zeta\": " << f.beta << ", \"log_likelihood\": " << f.log_likelihood
+    << ", \"r_squared\": " << f.r_squared << ", \"converged\": " << (f.converged ? "true" : "false")
+    << ", \"median_95\": [" << f.theta_low << ", " << f.theta_high << "], \"zeta_95\": [" << f.beta_low << ", "
+    << f.beta_high << "], \"median_95_bootstrap\": [" << f.theta_boot_low << ", " << f.theta_boot_high
+    << "], \"zeta_95_bootstrap\": [" << f.beta_boot_low << ", " << f.beta_boot_high << "], \"iterations\": "
+    << f.iterations << ", \"message\": \"" << json_escape(f.message) << "\"}";
+  return s.str();
+}
+
+}  // namespace
+
+void add_fit_command(CLI::App& app, FitArguments& a) {
+  CLI::App* fit = app.add_subcommand("fit", "Lognormal fragility fit of counts (im,n,failures CSV)");
+  fit->add_option("COUNTS", a.counts, "CSV with the header im,n,failures")->required();
+  fit->add_option("--bootstrap", a.bootstrap, "Parametric bootstrap samples (0 = none)")->check(CLI::Range(0, 100000))->capture_default_str();
+  fit->add_option("--seed", a.seed, "Seed of the bootstrap")->capture_default_str();
+  fit->add_option("--out", a.out_dir, "Directory for fit.json (optional)");
+  fit->callback([&] { a.parsed = true; });
+}
+
+int run_fit_command(const FitArguments& a) {
+  try {
+    const FragilityCounts counts = load_fragility_counts(a.counts);
+    FragilityFitOptions o;
+    o.bootstrap_samples = a.bootstrap;
+    o.seed = a.seed;
+    const LognormalFit ml = fit_maximum_likelihood(counts, o);
+    const LognormalFit ls = fit_least_squares(counts, o);
+    std::printf("%s: %zu levels, %d cases\n", a.counts.c_str(), counts.im.size(), [&] {
+      int n = 0;
+      for (int c : counts.cases) n += c;
+      return n;
+    }());
+    print("maximum likelihood (binomial)", ml, a.bootstrap > 0);
+    print("least squares on the fractions", ls, a.bootstrap > 0);
+    if (!a.out_dir.empty()) {
+      if (!make_directory(a.out_dir)) return 2;
+      const auto path = std::filesystem::path(a.out_dir) / "fit.json";
+      std::ostringstream j;
+      j << "{\n  \"railquake\": \"" << kVersion << "\",\n  \"counts\": \"" << json_escape(a.counts)
+        << "\",\n  \"maximum_likelihood\": " << json(ml) << ",\n  \"least_squares\": " << json(ls) << "\n}\n";
+      if (!write_text(path, j.str())) return 1;
+      std::cout << "results: " << path.string() << "\n";
+    }
+    return ml.converged && ls.converged ? 0 : 1;
+  } catch (const ModelError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "railquake: error: " << e.what() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace railquake::cli
