@@ -27,6 +27,7 @@
 
 #include <ceres/ceres.h>
 
+#include "../io/text_fields.h"
 #include "../io/yaml_schema.h"  // read_file_bytes
 #include "railquake/io/model_file.h"
 
@@ -322,56 +323,11 @@ void bootstrap(const FragilityCounts& c, const FragilityFitOptions& o, Lognormal
 
 // ---- CSV --------------------------------------------------------------------------------
 
-bool is_blank(char ch) { return ch == ' ' || ch == '\t'; }
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-struct Field {
-  std::string_view text;  // trimmed
-  int column = 0;         // 1-based, first non-blank character (or where the field starts)
-};
-
-std::vector<Field> split_fields(std::string_view line) {
-  std::vector<Field> fields;
-  std::size_t start = 0;
-  while (true) {
-    std::size_t end = line.find(',', start);
-    if (end == std::string_view::npos) end = line.size();
-    std::size_t first = start;
-    while (first < end && is_blank(line[first])) ++first;
-    if (first == end) first = start;
-    fields.push_back({trim(line.substr(start, end - start)), static_cast<int>(first) + 1});
-    if (end == line.size()) break;
-    start = end + 1;
-  }
-  return fields;
-}
-
-std::optional<double> to_double(std::string_view s) {
-  if (!s.empty() && s.front() == '+') {  // from_chars takes no '+'; "+-1" stays bad
-    s.remove_prefix(1);
-    if (!s.empty() && (s.front() == '+' || s.front() == '-')) return std::nullopt;
-  }
-  double x = 0.0;
-  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
-  if (ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(x)) return std::nullopt;
-  return x;
-}
-
-std::optional<int> to_int(std::string_view s) {
-  if (!s.empty() && s.front() == '+') {
-    s.remove_prefix(1);
-    if (!s.empty() && (s.front() == '+' || s.front() == '-')) return std::nullopt;
-  }
-  int x = 0;
-  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
-  if (ec != std::errc() || ptr != s.data() + s.size()) return std::nullopt;
-  return x;
-}
+using io_detail::Field;
+using io_detail::split_fields;
+using io_detail::trim;
+using io_detail::parse_int;
+using io_detail::parse_number;
 
 std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
 
@@ -558,11 +514,11 @@ FragilityCounts parse_fragility_counts(const std::string& text, const std::strin
       fail(number, col, "a row must have 3 fields (im,n,failures), got " + std::to_string(fields.size()),
            "format");
     }
-    const std::optional<double> im = to_double(fields[0].text);
+    const std::optional<double> im = parse_number(fields[0].text);
     if (!im) fail(number, fields[0].column, "im must be a finite number, got " + quoted(fields[0].text), "number");
-    const std::optional<int> n = to_int(fields[1].text);
+    const std::optional<int> n = parse_int(fields[1].text);
     if (!n) fail(number, fields[1].column, "n must be an integer, got " + quoted(fields[1].text), "number");
-    const std::optional<int> z = to_int(fields[2].text);
+    const std::optional<int> z = parse_int(fields[2].text);
     if (!z) fail(number, fields[2].column, "failures must be an integer, got " + quoted(fields[2].text), "number");
     if (*im <= 0.0) fail(number, fields[0].column, "im must be > 0, got " + std::string(fields[0].text), "range");
     if (!c.im.empty() && !(*im > c.im.back())) {

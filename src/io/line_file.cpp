@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "text_fields.h"
 #include "yaml_schema.h"  // read_file_bytes
 
 namespace railquake {
@@ -25,65 +26,12 @@ constexpr std::array<const char*, c_count> kColumnNames = {
     "id", "type", "x_start", "length", "height", "mass", "kh", "teq",
     "crack_ratio", "yield_secant_ratio", "post_yield_ratio", "damping"};
 
-struct TextLine {
-  int number = 0;  // 1-based
-  std::string_view text;
-};
-
-std::vector<TextLine> split_lines(const std::string& text) {
-  std::vector<TextLine> lines;
-  std::size_t start = 0;
-  int number = 1;
-  while (start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    std::string_view line(text.data() + start, end - start);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    lines.push_back({number++, line});
-    start = end + 1;
-  }
-  return lines;
-}
-
-bool is_blank(char c) { return c == ' ' || c == '\t'; }
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-struct Field {
-  std::string_view text;  // trimmed
-  int column = 0;         // 1-based, of its first non-blank character (or where it starts)
-};
-
-std::vector<Field> split_fields(std::string_view line) {
-  std::vector<Field> fields;
-  std::size_t start = 0;
-  while (true) {
-    std::size_t end = line.find(',', start);
-    if (end == std::string_view::npos) end = line.size();
-    std::size_t first = start;
-    while (first < end && is_blank(line[first])) ++first;
-    if (first == end) first = start;
-    fields.push_back({trim(line.substr(start, end - start)), static_cast<int>(first) + 1});
-    if (end == line.size()) break;
-    start = end + 1;
-  }
-  return fields;
-}
-
-std::optional<double> to_number(std::string_view s) {
-  if (!s.empty() && s.front() == '+') {
-    s.remove_prefix(1);
-    if (!s.empty() && (s.front() == '-' || s.front() == '+')) return std::nullopt;
-  }
-  double x = 0.0;
-  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
-  if (ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(x)) return std::nullopt;
-  return x;
-}
+using io_detail::Field;
+using io_detail::parse_number;
+using io_detail::split_fields;
+using io_detail::split_lines;
+using io_detail::TextLine;
+using io_detail::trim;
 
 std::string number_text(double v) {
   char buf[40];
@@ -190,7 +138,7 @@ Line parse_line(const std::string& text, const std::string& file) {
         b.type = *type;
         continue;
       }
-      const auto value = to_number(field.text);
+      const auto value = parse_number(field.text);
       if (!value) {
         fail(tl.number, field.column,
              "'" + name + "' must be a finite number, got '" + std::string(field.text) + "'", "number");
