@@ -8,13 +8,16 @@
 namespace railquake {
 namespace {
 
-using Jet = ceres::Jet<double, 8>;  // derivatives over local [q(4), v(4)]
 
 double value_of(double x) { return x; }
-double value_of(const Jet& x) { return x.a; }
+template <int N>
+double value_of(const ceres::Jet<double, N>& x) { return x.a; }
 // f(x) given f and f' at value_of(x), carrying x's derivative part.
 double lift(double f, double, double) { return f; }
-Jet lift(double f, double df, const Jet& x) { return Jet(f, df * x.v); }
+template <int N>
+ceres::Jet<double, N> lift(double f, double df, const ceres::Jet<double, N>& x) {
+  return ceres::Jet<double, N>(f, df * x.v);
+}
 
 template <class T>
 T constant(double c) { return T(c); }
@@ -67,6 +70,58 @@ WheelRailContact::WheelRailContact(WheelsetDofs w, int side, WheelPath path,
   if (!p_.IsValid(&why)) throw std::invalid_argument("wheel/rail parameters: " + why);
 }
 
+WheelRailContact::WheelRailContact(WheelsetDofs w, int side, WheelPath path,
+                                   WheelRailParameters params,
+                                   std::shared_ptr<const RailInput> rails, const RailTrack* track)
+    : WheelRailContact(w, side, path, std::move(params), std::move(rails)) {
+  if (!track) throw std::invalid_argument("a wheel/rail contact on a track needs the track");
+  track_ = track;
+  // The same side mapping as rail(): the vehicle's left is the line's left running in +x.
+  track_rail_ = (side_ * path_.heading) > 0 ? 0 : 1;
+  update_elements(0.0);
+}
+
+WheelRailContact::RailElement WheelRailContact::find_element(TrackDirection d, double x) const {
+  const RailTrack::RailSample smp = track_->sample(track_rail_, d, x);
+  const BeamLine& line = track_->line(track_rail_, d);
+  RailElement e;
+  e.element = smp.element;
+  e.dofs = smp.dofs;
+  e.length = line.element_length();
+  e.x_left = line.x_start() + smp.element * e.length;
+  for (DofId k : e.dofs)
+    if (k < 0) throw std::invalid_argument("wheel/rail contact on a track: held rail DOFs are not supported");
+  return e;
+}
+
+bool WheelRailContact::update_elements(double t) {
+  if (!track_) return false;
+  const double x = x_at(t);
+  RailElement lat, vert;
+  try {
+    lat = find_element(TrackDirection::lateral, x);
+    vert = find_element(TrackDirection::vertical, x);
+  } catch (const std::out_of_range&) {
+    // Off the track's ends: at construction an error, later keep extrapolating the last
+    // element (the wheel has run off the modelled rail; the caller's model extent).
+    if (lat_.element < 0) throw;
+    return false;
+  }
+  if (lat.element == lat_.element && vert.element == vert_.element &&
+      lat.dofs == lat_.dofs && vert.dofs == vert_.dofs)
+    return false;
+  lat_ = lat;
+  vert_ = vert;
+  std::vector<DofId> d = {dofs()[0], dofs()[1], dofs()[2], dofs()[3]};
+  d.insert(d.end(), lat_.dofs.begin(), lat_.dofs.end());
+  d.insert(d.end(), vert_.dofs.begin(), vert_.dofs.end());
+  set_dofs(std::move(d));
+  return true;
+}
+
+void WheelRailContact::accept_step(const LocalState& s) { update_elements(s.t); }
+void WheelRailContact::reset_to_time(double t) { update_elements(t); }
+
 RailPointMotion WheelRailContact::rail(double t) const {
   const double x = path_.x0 + path_.heading * path_.speed * t;
   // The vehicle's left rail is the line's left when running in +x, its right otherwise.
@@ -78,8 +133,7 @@ RailPointMotion WheelRailContact::rail(double t) const {
 }
 
 template <class T>
-EvalStatus WheelRailContact::evaluate(double t, const std::array<T, 4>& q,
-                                      const std::array<T, 4>& v, std::array<T, 4>& Q,
+EvalStatus WheelRailContact::evaluate(double t, const T* q, const T* v, std::array<T, 4>& Q,
                                       WheelRailState* out) const {
   using std::cos;
   using std::pow;
@@ -88,7 +142,26 @@ EvalStatus WheelRailContact::evaluate(double t, const std::array<T, 4>& q,
   using std::tanh;
   const double s = side_, b = p_.contact_half_distance, r0 = p_.nominal_radius;
   const double V = path_.speed;
-  const RailPointMotion rm = rail(t);
+  const RailPointMotion rmp = rail(t);  // prescribed part (vehicle frame)
+  struct {
+    T y, z, vy, vz;
+  } rm{T(rmp.y), T(rmp.z), T(rmp.vy), T(rmp.vz)};
+  if (track_) {
+    // The rail beam under the wheel, with the current elements' shape functions (also a
+    // little outside them between two accepted steps: Hermite extrapolation).
+    const double x = x_at(t), dxdt = path_.heading * V;
+    auto add_beam = [&](const RailElement& e, int first, double sign, T& u, T& du) {
+      const double xi = (x - e.x_left) / e.length;
+      const Eigen::Vector4d n = BeamElement::shape(xi, e.length);
+      const Eigen::Vector4d dn = BeamElement::shape_dx(xi, e.length);
+      for (int k = 0; k < 4; ++k) {
+        u += sign * n[k] * q[first + k];
+        du += sign * (n[k] * v[first + k] + dxdt * dn[k] * q[first + k]);
+      }
+    };
+    add_beam(lat_, 4, path_.heading, rm.y, rm.vy);  // line y -> vehicle y: times heading
+    add_beam(vert_, 8, 1.0, rm.z, rm.vz);
+  }
   const T& y = q[0];
   const T& z = q[1];
   const T& roll = q[2];
@@ -160,7 +233,7 @@ EvalStatus WheelRailContact::evaluate(double t, const std::array<T, 4>& q,
   Q[3] = -s * b * Fx;
   if (out) {
     out->x = path_.x0 + path_.heading * V * t;
-    out->lateral_displacement = value_of(y) - rm.y;
+    out->lateral_displacement = value_of(y) - value_of(rm.y);
     out->eta = value_of(eta);
     out->rise = value_of(h);
     out->normal_force = value_of(N);
@@ -180,30 +253,71 @@ EvalStatus WheelRailContact::evaluate(double t, const std::array<T, 4>& q,
 }
 
 EvalStatus WheelRailContact::DoResidual(const LocalState& s, LocalVector r) const {
-  std::array<double, 4> q{s.q[0], s.q[1], s.q[2], s.q[3]}, v{s.v[0], s.v[1], s.v[2], s.v[3]}, Q{};
-  const EvalStatus st = evaluate(s.t, q, v, Q, nullptr);
+  const int n = num_dofs();
+  std::array<double, 12> q{}, v{};
+  std::array<double, 4> Q{};
+  for (int i = 0; i < n; ++i) {
+    q[i] = s.q[i];
+    v[i] = s.v[i];
+  }
+  const EvalStatus st = evaluate(s.t, q.data(), v.data(), Q, nullptr);
   if (st != EvalStatus::ok) return st;
   for (int i = 0; i < 4; ++i) r[i] = -Q[i];  // F_v = ... - f_ext
+  if (track_) {
+    // The wheel pushes the rail with -Q_y (vehicle frame) = -heading Q_y (line y) and -Q_z:
+    // rail row k gets -n_k times that.
+    const double x = x_at(s.t);
+    const Eigen::Vector4d nl = BeamElement::shape((x - lat_.x_left) / lat_.length, lat_.length);
+    const Eigen::Vector4d nv = BeamElement::shape((x - vert_.x_left) / vert_.length, vert_.length);
+    for (int k = 0; k < 4; ++k) {
+      r[4 + k] = path_.heading * nl[k] * Q[0];
+      r[8 + k] = nv[k] * Q[1];
+    }
+  }
+  return EvalStatus::ok;
+}
+
+template <int N>
+EvalStatus WheelRailContact::jacobian_n(const LocalState& s, LocalMatrix J) const {
+  using J_t = ceres::Jet<double, N>;
+  const int n = num_dofs();
+  std::array<J_t, 12> q, v;
+  std::array<J_t, 4> Q;
+  for (int i = 0; i < n; ++i) {
+    q[i] = J_t(s.q[i], i);
+    v[i] = J_t(s.v[i], n + i);
+  }
+  const EvalStatus st = evaluate(s.t, q.data(), v.data(), Q, nullptr);
+  if (st != EvalStatus::ok) return st;
+  for (int i = 0; i < 4; ++i)
+    for (int k = 0; k < 2 * n; ++k) J(i, k) = -Q[i].v[k];
+  if (track_) {
+    const double x = x_at(s.t);
+    const Eigen::Vector4d nl = BeamElement::shape((x - lat_.x_left) / lat_.length, lat_.length);
+    const Eigen::Vector4d nv = BeamElement::shape((x - vert_.x_left) / vert_.length, vert_.length);
+    for (int i = 0; i < 4; ++i)
+      for (int k = 0; k < 2 * n; ++k) {
+        J(4 + i, k) = path_.heading * nl[i] * Q[0].v[k];
+        J(8 + i, k) = nv[i] * Q[1].v[k];
+      }
+  }
   return EvalStatus::ok;
 }
 
 EvalStatus WheelRailContact::DoJacobian(const LocalState& s, double, LocalMatrix J) const {
-  std::array<Jet, 4> q, v, Q;
-  for (int i = 0; i < 4; ++i) {
-    q[i] = Jet(s.q[i], i);
-    v[i] = Jet(s.v[i], 4 + i);
-  }
-  const EvalStatus st = evaluate(s.t, q, v, Q, nullptr);
-  if (st != EvalStatus::ok) return st;
-  for (int i = 0; i < 4; ++i)
-    for (int k = 0; k < 8; ++k) J(i, k) = -Q[i].v[k];
-  return EvalStatus::ok;
+  return track_ ? jacobian_n<24>(s, J) : jacobian_n<8>(s, J);
 }
 
 WheelRailState WheelRailContact::state(const LocalState& s) const {
-  std::array<double, 4> q{s.q[0], s.q[1], s.q[2], s.q[3]}, v{s.v[0], s.v[1], s.v[2], s.v[3]}, Q{};
+  const int n = num_dofs();
+  std::array<double, 12> q{}, v{};
+  std::array<double, 4> Q{};
+  for (int i = 0; i < n; ++i) {
+    q[i] = s.q[i];
+    v[i] = s.v[i];
+  }
   WheelRailState out;
-  evaluate(s.t, q, v, Q, &out);
+  evaluate(s.t, q.data(), v.data(), Q, &out);
   return out;
 }
 

@@ -31,6 +31,22 @@
 // Root functions (signed): d cos a (lift-off / landing), dy (flange contact on / off),
 //   flange height - h (the flange tip passes the rail head).
 // The Jacobian is forward-mode automatic differentiation (ceres::Jet) of the same law.
+//
+// On a RailTrack (the second constructor): the rail point is the prescribed part (the rail
+// input: irregularity, rigid motion; a PrescribedRails with nothing for none) plus the rail
+// beam's deflection under the wheel, in line coordinates
+//   y_R = prescribed + sum n_k q_k (lateral element),  z_R = prescribed + sum n_k q_k (vertical),
+//   rates: prescribed + sum n_k v_k + (dx/dt) sum dn_k q_k (the material rate at the moving
+//   point), the lateral part times heading into the vehicle frame as for the prescribed rails.
+// The local DOFs are then [y, z, roll, yaw, the 4 DOFs of the lateral rail element at x, the
+// 4 of the vertical one]. The wheel exerts on the rail -Q_y (vehicle frame), i.e.
+// -heading Q_y along the line's y, and -Q_z vertically; a rail row k gets minus n_k times
+// that (residual = internal - applied): +heading n_k Q_y, +n_k Q_z, so that action =
+// -reaction (a rigid translation of wheel and rail does no work). The elements are chosen at
+// construction (x at t = 0) and changed only in accept_step / reset_to_time (set_dofs) when
+// x(t) has left them; between accepts the shape functions of the current element are used
+// even slightly outside it (Hermite extrapolation, a cubic: harmless for the fraction of an
+// element a step covers).
 #pragma once
 
 #include <array>
@@ -40,6 +56,7 @@
 #include "railquake/contact/contact_geometry.h"
 #include "railquake/system/component.h"
 #include "railquake/track/rail_input.h"
+#include "railquake/track/rail_track.h"
 
 namespace railquake {
 
@@ -104,6 +121,12 @@ class WheelRailContact final : public Component {
  public:
   WheelRailContact(WheelsetDofs wheelset, int side, WheelPath path, WheelRailParameters params,
                    std::shared_ptr<const RailInput> rails);
+  // On the rail of `track` under this wheel (the line's left rail, index 0, when side *
+  // heading > 0, else the right, 1), plus the prescribed `rails`. The track must outlive the
+  // contact. std::invalid_argument when track is null or a rail DOF is held (< 0);
+  // std::out_of_range when x(0) is off the track.
+  WheelRailContact(WheelsetDofs wheelset, int side, WheelPath path, WheelRailParameters params,
+                   std::shared_ptr<const RailInput> rails, const RailTrack* track);
   std::string_view type_name() const override { return "wheel_rail_contact"; }
   int side() const { return side_; }
   const WheelPath& path() const { return path_; }
@@ -113,21 +136,43 @@ class WheelRailContact final : public Component {
   void roots(const LocalState& s, std::span<double> g) const override;
 
   WheelRailState state(const LocalState& s) const;
+  const RailTrack* track() const { return track_; }
+  int track_rail() const { return track_rail_; }  // 0 left, 1 right (line); -1 without track
+  int lateral_element() const { return lat_.element; }
+  int vertical_element() const { return vert_.element; }
+
+  void accept_step(const LocalState& s) override;
+  void reset_to_time(double t) override;
 
  protected:
   EvalStatus DoResidual(const LocalState& s, LocalVector r) const override;
   EvalStatus DoJacobian(const LocalState& s, double cj, LocalMatrix J) const override;
 
  private:
+  // q, v: num_dofs() entries each (4, or 12 on a track).
   template <class T>
-  EvalStatus evaluate(double t, const std::array<T, 4>& q, const std::array<T, 4>& v,
-                      std::array<T, 4>& generalised, WheelRailState* out) const;
+  EvalStatus evaluate(double t, const T* q, const T* v, std::array<T, 4>& generalised,
+                      WheelRailState* out) const;
+  template <int N>
+  EvalStatus jacobian_n(const LocalState& s, LocalMatrix J) const;
   RailPointMotion rail(double t) const;
+  double x_at(double t) const { return path_.x0 + path_.heading * path_.speed * t; }
+  // The rail element (lateral or vertical) under the wheel: its DOFs, start and length.
+  struct RailElement {
+    int element = -1;
+    std::array<DofId, 4> dofs{-1, -1, -1, -1};
+    double x_left = 0.0, length = 0.0;
+  };
+  RailElement find_element(TrackDirection d, double x) const;
+  bool update_elements(double t);  // true if the DOFs changed (set_dofs called)
 
   int side_;
   WheelPath path_;
   WheelRailParameters p_;
   std::shared_ptr<const RailInput> rails_;
+  const RailTrack* track_ = nullptr;
+  int track_rail_ = -1;
+  RailElement lat_, vert_;
 };
 
 }  // namespace railquake
