@@ -20,6 +20,7 @@
 #include "railquake/structure/viaduct.h"
 #include "railquake/system/assembler.h"
 #include "railquake/system/jacobian_check.h"
+#include "structure_support.h"
 #include "test_support.h"
 
 namespace railquake {
@@ -157,34 +158,7 @@ TEST(BlockSupport, YieldingBlockUnderARecordIdaAndNewmarkAgree) {
   EXPECT_NEAR(ida.residual, nm.residual, 1e-3 * ida.peak);
 }
 
-Line uniform_line(int blocks, bool girders) {
-  Line l;
-  l.name = "uniform";
-  double x = 0.0;
-  for (int i = 0; i < blocks; ++i) {
-    if (girders && i > 0) {
-      StructureBlock gdr;
-      gdr.id = "AG" + std::to_string(i);
-      gdr.type = BlockType::adjustment_girder;
-      gdr.x_start = x;
-      gdr.length = 8.0;
-      gdr.mass = 120e3;
-      x += 8.0;
-      l.blocks.push_back(gdr);
-    }
-    StructureBlock b;
-    b.id = "RF" + std::to_string(i);
-    b.x_start = x;
-    b.length = 24.0;
-    b.height = 11.0;
-    b.mass = 500e3;
-    b.kh = 0.6;
-    b.teq = 0.7;
-    x += 24.0;
-    l.blocks.push_back(b);
-  }
-  return l;
-}
+using testing::uniform_line;
 
 struct LineRun {
   RunSummary summary;

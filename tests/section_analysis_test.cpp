@@ -8,41 +8,15 @@
 #include <cmath>
 
 #include "cli_support.h"
+#include "structure_support.h"
 #include "railquake/io/line_file.h"
 #include "railquake/study/section_analysis.h"
 
 namespace railquake {
 namespace {
 
-Line uniform(int n) {
-  Line l;
-  l.name = "uniform";
-  double x = 0.0;
-  for (int i = 0; i < n; ++i) {
-    if (i > 0) {
-      StructureBlock g;
-      g.id = "AG" + std::to_string(i);
-      g.type = BlockType::adjustment_girder;
-      g.x_start = x;
-      g.length = 8.0;
-      g.height = 11.0;
-      g.mass = 120e3;
-      l.blocks.push_back(g);
-      x += 8.0;
-    }
-    StructureBlock b;
-    b.id = "RF" + std::to_string(i);
-    b.x_start = x;
-    b.length = 24.0;
-    b.height = 11.0;
-    b.mass = 500e3;
-    b.kh = 0.7;
-    b.teq = 0.8;
-    l.blocks.push_back(b);
-    x += 24.0;
-  }
-  return l;
-}
+// kh 0.7, Teq 0.8 s, girders between the frames.
+Line uniform(int n) { return testing::uniform_line(n, true, 0.7, 0.8); }
 
 // KINSOL's residual tolerance (StaticOptions) on forces of ~4 MN: 1e-9 relative is loose.
 TEST(SectionAnalysis, AtItsYieldCoefficientEveryBlockStandsAtItsYieldDisplacement) {

@@ -4,10 +4,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <string>
 #include <system_error>
 #include <vector>
+
+#include "railquake/io/model_file.h"  // ModelError
 
 namespace railquake::cli {
 
@@ -53,6 +56,19 @@ inline bool run_figure_script(const std::string& script, const std::vector<std::
   if (std::system(cmd.c_str()) == 0) return true;
   std::cerr << "railquake: warning: the figure was not made (needs python3-matplotlib): " << cmd << "\n";
   return false;
+}
+
+// Runs a command; bad input it throws (a ModelError with its location, or an invalid
+// argument) is one message on stderr and exit status 2.
+inline int run_guarded(const std::function<int()>& command) {
+  try {
+    return command();
+  } catch (const ModelError& e) {
+    std::cerr << e.what() << "\n";
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "railquake: error: " << e.what() << "\n";
+  }
+  return 2;
 }
 
 }  // namespace railquake::cli

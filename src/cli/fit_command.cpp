@@ -50,7 +50,7 @@ void add_fit_command(CLI::App& app, FitArguments& a) {
 }
 
 int run_fit_command(const FitArguments& a) {
-  try {
+  return run_guarded([&] {
     const FragilityCounts counts = load_fragility_counts(a.counts);
     FragilityFitOptions o;
     o.bootstrap_samples = a.bootstrap;
@@ -74,13 +74,7 @@ int run_fit_command(const FitArguments& a) {
       std::cout << "results: " << path.string() << "\n";
     }
     return ml.converged && ls.converged ? 0 : 1;
-  } catch (const ModelError& e) {
-    std::cerr << e.what() << "\n";
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "railquake: error: " << e.what() << "\n";
-    return 2;
-  }
+  });
 }
 
 }  // namespace railquake::cli

@@ -255,7 +255,7 @@ CLI::App* add_motion_command(CLI::App& app, MotionArguments& a) {
 }
 
 int run_motion_command(const MotionArguments& a) {
-  try {
+  return run_guarded([&] {
     if (a.command == "spectrum" && !(a.t_max > a.t_min)) {
       std::cerr << "railquake: error: --t-max (" << a.t_max << ") must exceed --t-min (" << a.t_min << ")\n";
       return kBadInput;
@@ -263,13 +263,7 @@ int run_motion_command(const MotionArguments& a) {
     if (a.command == "info") return info(a);
     if (a.command == "spectrum") return spectrum(a);
     return synth(a);
-  } catch (const ModelError& e) {
-    std::cerr << e.what() << "\n";
-    return kBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "railquake: error: " << e.what() << "\n";
-    return kBadInput;
-  }
+  });
 }
 
 }  // namespace railquake::cli

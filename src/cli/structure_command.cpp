@@ -139,17 +139,11 @@ void add_structure_commands(CLI::App& app, StructureArguments& a) {
 }
 
 int run_structure_command(const StructureArguments& a) {
-  try {
+  return run_guarded([&] {
     if (a.command == "generate") return generate(a);
     if (a.command == "section") return section(a);
     return line_response(a);
-  } catch (const ModelError& e) {
-    std::cerr << e.what() << "\n";
-    return kBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "railquake: error: " << e.what() << "\n";
-    return kBadInput;
-  }
+  });
 }
 
 }  // namespace railquake::cli
