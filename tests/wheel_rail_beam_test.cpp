@@ -114,7 +114,7 @@ TEST(WheelRailBeam, DofsAreWheelsetThenLateralThenVerticalRailElement) {
         EXPECT_EQ(c.dofs()[8 + k], vert.dofs[k]);
       }
     }
-  EXPECT_THROW(WheelRailContact(f.w, 1, WheelPath{6.3, kV, 1}, kParams, irregular_rails(), nullptr),
+  EXPECT_THROW(WheelRailContact(f.w, 1, WheelPath{6.3, kV, 1}, kParams, irregular_rails(), static_cast<const RailTrack*>(nullptr)),
                std::invalid_argument);
   EXPECT_THROW(WheelRailContact(f.w, 1, WheelPath{20.0, kV, 1}, kParams, irregular_rails(),
                                 f.track.get()),

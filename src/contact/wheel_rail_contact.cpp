@@ -62,8 +62,9 @@ WheelRailContact::WheelRailContact(WheelsetDofs w, int side, WheelPath path,
   if (side != 1 && side != -1) throw std::invalid_argument("wheel side must be +1 (left) or -1 (right)");
   if (w.y < 0 || w.z < 0 || w.roll < 0 || w.yaw < 0)
     throw std::invalid_argument("a wheel/rail contact needs the wheelset's y, z, roll and yaw DOFs");
-  if (!(path.speed >= 0.0) || !std::isfinite(path.speed) || !std::isfinite(path.x0))
-    throw std::invalid_argument("wheel speed must be >= 0 and x0 finite");
+  if (!(path.speed >= 0.0) || !std::isfinite(path.speed) || !std::isfinite(path.x0) ||
+      !std::isfinite(path.t0))
+    throw std::invalid_argument("wheel speed must be >= 0, x0 and t0 finite");
   if (path.heading != 1 && path.heading != -1) throw std::invalid_argument("heading must be +1 or -1");
   if (!rails_) throw std::invalid_argument("a wheel/rail contact needs a rail input");
   std::string why;
@@ -78,7 +79,18 @@ WheelRailContact::WheelRailContact(WheelsetDofs w, int side, WheelPath path,
   track_ = track;
   // The same side mapping as rail(): the vehicle's left is the line's left running in +x.
   track_rail_ = (side_ * path_.heading) > 0 ? 0 : 1;
-  update_elements(0.0);
+  update_elements(path_.t0);
+}
+
+WheelRailContact::WheelRailContact(WheelsetDofs w, int side, WheelPath path,
+                                   WheelRailParameters params,
+                                   std::shared_ptr<const RailInput> rails, const DeckRails* deck)
+    : WheelRailContact(w, side, path, std::move(params), std::move(rails)) {
+  if (!deck) throw std::invalid_argument("a wheel/rail contact on deck rails needs the deck");
+  deck_ = DeckFollower(deck, x_at(path_.t0));
+  std::vector<DofId> d = {dofs()[0], dofs()[1], dofs()[2], dofs()[3]};
+  d.insert(d.end(), deck_.piece().dofs.begin(), deck_.piece().dofs.begin() + deck_.piece().count);
+  set_dofs(std::move(d));
 }
 
 WheelRailContact::RailElement WheelRailContact::find_element(TrackDirection d, double x) const {
@@ -119,11 +131,36 @@ bool WheelRailContact::update_elements(double t) {
   return true;
 }
 
-void WheelRailContact::accept_step(const LocalState& s) { update_elements(s.t); }
-void WheelRailContact::reset_to_time(double t) { update_elements(t); }
+void WheelRailContact::accept_step(const LocalState& s) {
+  if (switch_.enabled && !derailed_) {
+    const WheelRailState st = state(s);
+    const double tip_eta = p_.flange_clearance + p_.flange_height / std::tan(p_.flange_angle);
+    const bool over = st.rise >= p_.flange_height && st.eta >= tip_eta;
+    const bool inside = st.eta <= switch_.inward_eta;
+    if (over || inside) {
+      derailed_ = true;
+      derailed_at_ = s.t;
+      if (switch_.on_derail) switch_.on_derail(s.t);
+      request_restart();
+    }
+  }
+  update_elements(s.t);
+  update_deck(s.t);
+}
+void WheelRailContact::reset_to_time(double t) {
+  update_elements(t);
+  update_deck(t);
+}
+
+void WheelRailContact::update_deck(double t) {
+  if (!deck_.active() || !deck_.update(x_at(t))) return;
+  std::vector<DofId> d = {dofs()[0], dofs()[1], dofs()[2], dofs()[3]};
+  d.insert(d.end(), deck_.piece().dofs.begin(), deck_.piece().dofs.begin() + deck_.piece().count);
+  set_dofs(std::move(d));
+}
 
 RailPointMotion WheelRailContact::rail(double t) const {
-  const double x = path_.x0 + path_.heading * path_.speed * t;
+  const double x = x_at(t);
   // The vehicle's left rail is the line's left when running in +x, its right otherwise.
   const RailSide line_side = (side_ * path_.heading) > 0 ? RailSide::left : RailSide::right;
   RailPointMotion m = rails_->motion(line_side, x, t, path_.heading * path_.speed);
@@ -161,6 +198,16 @@ EvalStatus WheelRailContact::evaluate(double t, const T* q, const T* v, std::arr
     };
     add_beam(lat_, 4, path_.heading, rm.y, rm.vy);  // line y -> vehicle y: times heading
     add_beam(vert_, 8, 1.0, rm.z, rm.vz);
+  } else if (deck_.active()) {
+    // The deck under the wheel (rails following it laterally), times heading into the
+    // vehicle frame.
+    const double x = x_at(t), dxdt = path_.heading * V, hd = path_.heading;
+    std::array<double, DeckRails::kMaxTerms> n{}, dn{};
+    deck_.shape(x, n.data(), dn.data());
+    for (int k = 0; k < deck_.piece().count; ++k) {
+      rm.y += hd * n[k] * q[4 + k];
+      rm.vy += hd * (n[k] * v[4 + k] + dxdt * dn[k] * q[4 + k]);
+    }
   }
   const T& y = q[0];
   const T& z = q[1];
@@ -232,7 +279,7 @@ EvalStatus WheelRailContact::evaluate(double t, const T* q, const T* v, std::arr
   Q[2] = s * b * Fz + r0 * Fy_total;
   Q[3] = -s * b * Fx;
   if (out) {
-    out->x = path_.x0 + path_.heading * V * t;
+    out->x = x_at(t);
     out->lateral_displacement = value_of(y) - value_of(rm.y);
     out->eta = value_of(eta);
     out->rise = value_of(h);
@@ -260,6 +307,7 @@ EvalStatus WheelRailContact::DoResidual(const LocalState& s, LocalVector r) cons
     q[i] = s.q[i];
     v[i] = s.v[i];
   }
+  if (derailed_) return EvalStatus::ok;  // the post-derailment contact acts instead
   const EvalStatus st = evaluate(s.t, q.data(), v.data(), Q, nullptr);
   if (st != EvalStatus::ok) return st;
   for (int i = 0; i < 4; ++i) r[i] = -Q[i];  // F_v = ... - f_ext
@@ -273,6 +321,11 @@ EvalStatus WheelRailContact::DoResidual(const LocalState& s, LocalVector r) cons
       r[4 + k] = path_.heading * nl[k] * Q[0];
       r[8 + k] = nv[k] * Q[1];
     }
+  } else if (deck_.active()) {
+    const double x = x_at(s.t);
+    std::array<double, DeckRails::kMaxTerms> n{}, dn{};
+    deck_.shape(x, n.data(), dn.data());
+    for (int k = 0; k < deck_.piece().count; ++k) r[4 + k] = path_.heading * n[k] * Q[0];
   }
   return EvalStatus::ok;
 }
@@ -287,6 +340,7 @@ EvalStatus WheelRailContact::jacobian_n(const LocalState& s, LocalMatrix J) cons
     q[i] = J_t(s.q[i], i);
     v[i] = J_t(s.v[i], n + i);
   }
+  if (derailed_) return EvalStatus::ok;
   const EvalStatus st = evaluate(s.t, q.data(), v.data(), Q, nullptr);
   if (st != EvalStatus::ok) return st;
   for (int i = 0; i < 4; ++i)
@@ -300,12 +354,18 @@ EvalStatus WheelRailContact::jacobian_n(const LocalState& s, LocalMatrix J) cons
         J(4 + i, k) = path_.heading * nl[i] * Q[0].v[k];
         J(8 + i, k) = nv[i] * Q[1].v[k];
       }
+  } else if (deck_.active()) {
+    const double x = x_at(s.t);
+    std::array<double, DeckRails::kMaxTerms> nd{}, dnd{};
+    deck_.shape(x, nd.data(), dnd.data());
+    for (int i = 0; i < deck_.piece().count; ++i)
+      for (int k = 0; k < 2 * n; ++k) J(4 + i, k) = path_.heading * nd[i] * Q[0].v[k];
   }
   return EvalStatus::ok;
 }
 
 EvalStatus WheelRailContact::DoJacobian(const LocalState& s, double, LocalMatrix J) const {
-  return track_ ? jacobian_n<24>(s, J) : jacobian_n<8>(s, J);
+  return (track_ || deck_.active()) ? jacobian_n<24>(s, J) : jacobian_n<8>(s, J);
 }
 
 WheelRailState WheelRailContact::state(const LocalState& s) const {
@@ -323,6 +383,10 @@ WheelRailState WheelRailContact::state(const LocalState& s) const {
 
 void WheelRailContact::roots(const LocalState& s, std::span<double> g) const {
   // From the same evaluation as the forces, so the event functions cannot drift from the law.
+  if (derailed_) {  // switched off for good: inert event functions
+    g[0] = g[1] = g[2] = 1.0;
+    return;
+  }
   const WheelRailState st = state(s);
   g[0] = st.normal_compression;
   g[1] = st.flange_overlap;

@@ -175,14 +175,32 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
                     "IDACalcIC: " + detail::take_flag_name(IDAGetReturnFlagName(flag)) + " " + user.last_error);
     IDAGetConsistentIC(m, y.get(), yp.get());
   }
+  // q and differential z in the local error test: v counts as "algebraic" for the test.
+  std::vector<double> error_mask = id_values;
+  for (DofId d = 0; d < a.num_dofs(); ++d) error_mask[a.v_index(d)] = 0.0;
+  auto idq = detail::make_vector(error_mask, ctx);
   if (options_.error_test == ErrorTestScope::displacements_only) {
-    // q and differential z in the local error test: v counts as "algebraic" for the test.
-    std::vector<double> mask = id_values;
-    for (DofId d = 0; d < a.num_dofs(); ++d) mask[a.v_index(d)] = 0.0;
-    auto idq = detail::make_vector(mask, ctx);
     IDASetId(m, idq.get());
     IDASetSuppressAlg(m, SUNTRUE);
   }
+  // A component switched its law on an accepted step (Component::request_restart, e.g. a
+  // wheel to its post-derailment contact): restart BDF there with y' made consistent with
+  // the new residual (IDACalcIC, as at t_start).
+  auto restart_after_switch = [&](double t_now) -> int {
+    int f = IDAReInit(m, t_now, y.get(), yp.get());
+    if (f != IDA_SUCCESS || !options_.calc_initial_derivative) return f;
+    const double span = std::min(options_.output_interval, options_.t_end - t_now);
+    if (!(span > 1e-12 * std::max(1.0, std::abs(t_now)))) return IDA_SUCCESS;
+    IDASetId(m, id.get());
+    IDASetSuppressAlg(m, SUNFALSE);
+    f = IDACalcIC(m, IDA_YA_YDP_INIT, t_now + span);
+    if (f >= 0) IDAGetConsistentIC(m, y.get(), yp.get());
+    if (options_.error_test == ErrorTestScope::displacements_only) {
+      IDASetId(m, idq.get());
+      IDASetSuppressAlg(m, SUNTRUE);
+    }
+    return f < 0 ? f : IDA_SUCCESS;
+  };
 
   auto yout = detail::make_vector(std::vector<double>(n, 0.0), ctx);
   auto ypout = detail::make_vector(std::vector<double>(n, 0.0), ctx);
@@ -229,8 +247,22 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
     }
     t = tret;
     a.accept_step(tret, data(y.get()), data(yp.get()));
+    const bool switched = a.take_restart_request();
     if (stop) { reason = TerminationReason::stopped_by_observer; break; }
     if (flag == IDA_TSTOP_RETURN || tret >= options_.t_end - eps_t) break;
+    if (switched) {
+      ++sum.restarts;
+      add_counters(m, sum);
+      flag = restart_after_switch(tret);
+      if (flag != IDA_SUCCESS) {
+        reason = TerminationReason::solver_failure;
+        fail_flag = flag;
+        fail_msg = "restart after a switch of law at t = " + std::to_string(tret) + " failed: " +
+                   detail::take_flag_name(IDAGetReturnFlagName(flag)) + " " + user.last_error;
+        break;
+      }
+      continue;
+    }
     if (flag == IDA_ROOT_RETURN) {
       // Restart at the event so that BDF does not carry its history across the kink.
       ++sum.root_stops;

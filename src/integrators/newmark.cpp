@@ -300,6 +300,17 @@ RunSummary NewmarkIntegrator::run(Assembler& a, std::span<double> y_io, std::spa
     t = t1;
     if (a.accept_step(t, yn, ypn) || a.pattern_generation() != driver.reduced_generation())
       driver.pattern_changed();
+    if (a.take_restart_request()) {
+      // A law switched (Component::request_restart): the stored acceleration belongs to the
+      // old law; the predictor needs the new one, as at t_start.
+      ++sum.restarts;
+      const StepResult r = driver.initial_derivative(t, yn, ypn);
+      if (r != StepResult::converged) {
+        copy_out();
+        return finish(TerminationReason::solver_failure,
+                      "acceleration after a switch of law at t = " + std::to_string(t) + ": " + describe(r));
+      }
+    }
     if (stop) {
       copy_out();
       return finish(TerminationReason::stopped_by_observer, "");

@@ -213,7 +213,10 @@ void Assembler::roots(double t, std::span<const double> y, std::span<const doubl
 }
 
 bool Assembler::accept_step(double t, std::span<const double> y, std::span<const double> yp) {
-  for (Slot& s : slots_) s.component->accept_step(gather(s, t, y, yp));
+  for (Slot& s : slots_) {
+    s.component->accept_step(gather(s, t, y, yp));
+    if (s.component->take_restart_request()) restart_requested_ = true;
+  }
   return update_coupling();
 }
 

@@ -50,12 +50,14 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <string>
 
 #include "railquake/contact/contact_geometry.h"
 #include "railquake/system/component.h"
 #include "railquake/track/rail_input.h"
+#include "railquake/track/deck_rails.h"
 #include "railquake/track/rail_track.h"
 
 namespace railquake {
@@ -92,6 +94,8 @@ struct WheelPath {
   double x0 = 0.0;
   double speed = 0.0;  // >= 0 [m/s]
   int heading = 1;     // +1 or -1
+  double t0 = 0.0;     // x(t) = x0 + heading * speed * (t - t0): x0 is where the wheel is at t0
+  double x(double t) const { return x0 + heading * speed * (t - t0); }
 };
 
 // Everything the contact computes, for outputs and criteria.
@@ -127,6 +131,14 @@ class WheelRailContact final : public Component {
   // std::out_of_range when x(0) is off the track.
   WheelRailContact(WheelsetDofs wheelset, int side, WheelPath path, WheelRailParameters params,
                    std::shared_ptr<const RailInput> rails, const RailTrack* track);
+  // On rails that follow the structure's deck laterally (track/deck_rails.h: the cheaper
+  // rail model), plus the prescribed `rails`. The local DOFs are [y, z, roll, yaw, the
+  // current deck piece's structure DOFs]; the wheel's lateral force goes to them as
+  // +heading n_k Q_y (the same sign rule as the rail rows above); vertically the rails are
+  // rigid. The piece changes only in accept_step / reset_to_time. `deck` must outlive this;
+  // std::invalid_argument when null, std::out_of_range when x(0) is off the deck.
+  WheelRailContact(WheelsetDofs wheelset, int side, WheelPath path, WheelRailParameters params,
+                   std::shared_ptr<const RailInput> rails, const DeckRails* deck);
   std::string_view type_name() const override { return "wheel_rail_contact"; }
   int side() const { return side_; }
   const WheelPath& path() const { return path_; }
@@ -140,6 +152,29 @@ class WheelRailContact final : public Component {
   int track_rail() const { return track_rail_; }  // 0 left, 1 right (line); -1 without track
   int lateral_element() const { return lat_.element; }
   int vertical_element() const { return vert_.element; }
+
+  // ---- The switch to the post-derailment model (model.md section 3) ----------------------
+  // Off by default (the contact then never switches: the shake-table studies). When
+  // enabled, an accepted step switches the wheel for good (no re-railing is modelled) when
+  //   outwards: its rise h >= flange_height and eta >= flange_clearance + flange_height /
+  //             tan(flange angle) (the flange tip is over the rail's gauge corner: it has
+  //             passed over the rail head), or
+  //   inwards:  eta <= inward_eta (the rail head has left the tread on the gauge side: the
+  //             wheel falls inside the track),
+  // calls on_derail(t) (which activates the post-derailment contact) and requests an
+  // integrator restart. From then on this contact's residual and Jacobian are zero (the
+  // pattern is kept); state() still reports the kinematics (lateral displacement, rise).
+  struct DerailSwitch {
+    bool enabled = false;
+    // -(the tread's extent outside the nominal contact point + half the rail head):
+    // -(e_out + rail_half_width) = -(0.060 + 0.0325) m for the default outline of
+    // contact/post_derailment.h (wheel width 125 mm, back face 65 mm inside the contact point).
+    double inward_eta = -0.0925;
+    std::function<void(double t)> on_derail;
+  };
+  void set_derail_switch(DerailSwitch sw) { switch_ = std::move(sw); }
+  bool derailed() const { return derailed_; }
+  double derailed_at() const { return derailed_at_; }
 
   void accept_step(const LocalState& s) override;
   void reset_to_time(double t) override;
@@ -156,7 +191,7 @@ class WheelRailContact final : public Component {
   template <int N>
   EvalStatus jacobian_n(const LocalState& s, LocalMatrix J) const;
   RailPointMotion rail(double t) const;
-  double x_at(double t) const { return path_.x0 + path_.heading * path_.speed * t; }
+  double x_at(double t) const { return path_.x(t); }
   // The rail element (lateral or vertical) under the wheel: its DOFs, start and length.
   struct RailElement {
     int element = -1;
@@ -165,6 +200,7 @@ class WheelRailContact final : public Component {
   };
   RailElement find_element(TrackDirection d, double x) const;
   bool update_elements(double t);  // true if the DOFs changed (set_dofs called)
+  void update_deck(double t);
 
   int side_;
   WheelPath path_;
@@ -173,6 +209,10 @@ class WheelRailContact final : public Component {
   const RailTrack* track_ = nullptr;
   int track_rail_ = -1;
   RailElement lat_, vert_;
+  DeckFollower deck_;
+  DerailSwitch switch_;
+  bool derailed_ = false;
+  double derailed_at_ = -1.0;
 };
 
 }  // namespace railquake

@@ -64,6 +64,12 @@ class Assembler {
   bool accept_step(double t, std::span<const double> y, std::span<const double> yp);
   // Before a run (or on a time jump): components re-anchor at t; coupling is checked.
   bool reset_to_time(double t);
+  // True when some component requested a restart in the last accept_step (cleared here).
+  bool take_restart_request() {
+    const bool r = restart_requested_;
+    restart_requested_ = false;
+    return r;
+  }
   // Rebuilds the maps of components whose coupling changed; true when the pattern changed.
   bool update_coupling();
 
@@ -77,6 +83,7 @@ class Assembler {
   std::int64_t pattern_rebuilds() const { return pattern_rebuilds_; }
 
  private:
+  bool restart_requested_ = false;
   struct Slot {
     Component* component = nullptr;
     std::uint64_t version = 0;

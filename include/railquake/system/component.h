@@ -89,6 +89,12 @@ class Component {
   virtual void reset_to_time(double /*t*/) {}
 
   std::uint64_t coupling_version() const { return coupling_version_; }
+  // True once after the component called request_restart() (read and cleared by assembly).
+  bool take_restart_request() {
+    const bool r = restart_requested_;
+    restart_requested_ = false;
+    return r;
+  }
 
  protected:
   Component(std::vector<DofId> dofs, int num_internal)
@@ -100,10 +106,16 @@ class Component {
     ++coupling_version_;
   }
 
+  // From accept_step only: the component's law changed discontinuously (a switch of
+  // model), so a multistep integrator must restart there (IdaIntegrator re-initialises with
+  // consistent y'; a one-step method needs nothing).
+  void request_restart() { restart_requested_ = true; }
+
   virtual EvalStatus DoResidual(const LocalState& s, LocalVector r) const = 0;
   virtual EvalStatus DoJacobian(const LocalState& s, double cj, LocalMatrix J) const = 0;
 
  private:
+  bool restart_requested_ = false;
   std::vector<DofId> dofs_;
   int num_internal_ = 0;
   std::uint64_t coupling_version_ = 0;
