@@ -47,7 +47,8 @@ DerailmentMonitor::DerailmentMonitor(Assembler& assembler, std::vector<Monitored
                                      DerailmentMonitorOptions options)
     : a_(assembler), wheels_(std::move(wheels)), cars_(std::move(cars)), o_(options),
       maxima_(wheels_.size()), last_(wheels_.size()),
-      zeros_(static_cast<std::size_t>(assembler.size()), 0.0), history_(cars_.size()) {
+      zeros_(static_cast<std::size_t>(assembler.size()), 0.0), history_(cars_.size()),
+      car_events_(cars_.size()) {
   std::string why;
   if (!o_.IsValid(&why)) throw std::invalid_argument("derailment monitor: " + why);
   for (const auto& w : wheels_) {
@@ -81,22 +82,25 @@ bool DerailmentMonitor::check(double t, std::span<const double> y) {
     if (m.rise_exceeded_at < 0.0 && s.rise > o_.rise_limit) m.rise_exceeded_at = t;
     if (m.derailed_at < 0.0 && std::abs(s.lateral_displacement) > o_.lateral_limit) {
       m.derailed_at = t;
-      if (!event_.derailed) {
-        event_.derailed = true;
-        event_.time = t;
-        event_.wheel = static_cast<int>(i);
-        event_.car = wheels_[i].car;
+      const int car = wheels_[i].car;
+      DerailmentEvent& ce = car_events_[static_cast<std::size_t>(car)];
+      if (!ce.derailed) {
+        ce.derailed = true;
+        ce.time = t;
+        ce.wheel = static_cast<int>(i);
+        ce.car = car;
         // Phase of body lateral displacement and roll over the window (trapezoid weights
         // are not needed for a sign: samples are the accepted steps).
         double syr = 0.0, syy = 0.0, srr = 0.0;
-        for (const auto& p : history_[event_.car]) {
+        for (const auto& p : history_[static_cast<std::size_t>(car)]) {
           syr += p.y * p.roll;
           syy += p.y * p.y;
           srr += p.roll * p.roll;
         }
-        event_.correlation = (syy > 0.0 && srr > 0.0) ? syr / std::sqrt(syy * srr) : 0.0;
-        event_.mode = syr < 0.0 ? DerailmentMode::lower_centre_rolling
-                                : DerailmentMode::upper_centre_rolling;
+        ce.correlation = (syy > 0.0 && srr > 0.0) ? syr / std::sqrt(syy * srr) : 0.0;
+        ce.mode = syr < 0.0 ? DerailmentMode::lower_centre_rolling
+                            : DerailmentMode::upper_centre_rolling;
+        if (!event_.derailed) event_ = ce;
       }
     }
   }

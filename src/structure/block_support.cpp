@@ -117,6 +117,16 @@ void BlockSupport::accept_step(const LocalState& s) {
   }
 }
 
+void BlockSupport::copy_history(const BlockSupport& from) {
+  if (from.has_yaw_ != has_yaw_ || from.p_.initial_stiffness() != p_.initial_stiffness() ||
+      from.p_.yaw_radius != p_.yaw_radius)
+    throw std::invalid_argument("block support: copy_history from a support with other parameters");
+  lateral_ = from.lateral_;
+  yaw_ = from.yaw_;
+  max_rel_ = from.max_rel_;
+  max_yaw_ = from.max_yaw_;
+}
+
 void BlockSupport::reset_history() {
   lateral_.reset();
   yaw_.reset();

@@ -83,6 +83,17 @@ bool TrainSpec::IsValid(std::string* error) const {
 
 TrainHandles build_train(System& s, const VehicleParameters& p, const TrainSpec& train,
                          std::shared_ptr<const RailInput> rails) {
+  TrainRails r;
+  r.prescribed = std::move(rails);
+  return build_train(s, p, train, r);
+}
+
+TrainHandles build_train(System& s, const VehicleParameters& p, const TrainSpec& train,
+                         const TrainRails& rails) {
+  if (!rails.prescribed) throw std::invalid_argument("train: the rails' prescribed part is missing");
+  if (rails.track && rails.deck) throw std::invalid_argument("train: rail beams and deck rails are exclusive");
+  if (rails.track && rails.post_derailment)
+    throw std::invalid_argument("train: the post-derailment model follows deck rails, not rail beams");
   std::string why;
   if (!p.IsValid(&why)) throw std::invalid_argument("vehicle: " + why);
   if (!train.IsValid(&why)) throw std::invalid_argument("train: " + why);
@@ -163,10 +174,31 @@ TrainHandles build_train(System& s, const VehicleParameters& p, const TrainSpec&
         const WheelsetDofs wd{ws.dof[body_y], ws.dof[body_z], ws.dof[body_roll], ws.dof[body_yaw]};
         const double x_wheel = x_car + train.heading * (xt + xw);
         for (int side : {1, -1}) {
-          auto& c = s.add<WheelRailContact>(wd, side, WheelPath{x_wheel, train.speed, train.heading},
-                                            p.contact, rails);
-          c.set_name(wn + (side > 0 ? ".left" : ".right"));
-          car.wheels[2 * i + (side > 0 ? 0 : 1)] = &c;
+          const WheelPath path{x_wheel, train.speed, train.heading, train.t0};
+          WheelRailContact* c = nullptr;
+          if (rails.track) {
+            c = &s.add<WheelRailContact>(wd, side, path, p.contact, rails.prescribed, rails.track);
+          } else if (rails.deck) {
+            c = &s.add<WheelRailContact>(wd, side, path, p.contact, rails.prescribed, rails.deck);
+          } else {
+            c = &s.add<WheelRailContact>(wd, side, path, p.contact, rails.prescribed);
+          }
+          const std::string cn = wn + (side > 0 ? ".left" : ".right");
+          c->set_name(cn);
+          const int slot = 2 * i + (side > 0 ? 0 : 1);
+          car.wheels[slot] = c;
+          if (rails.post_derailment) {
+            auto& pd = s.add<PostDerailmentContact>(wd, side, path, *rails.post_derailment,
+                                                    rails.prescribed, rails.deck);
+            pd.set_name(cn + ".post");
+            pd.set_active(false);  // until this wheel derails
+            car.post[slot] = &pd;
+            WheelRailContact::DerailSwitch sw;
+            sw.enabled = true;
+            PostDerailmentContact* target = &pd;
+            sw.on_derail = [target](double) { target->set_active(true); };
+            c->set_derail_switch(std::move(sw));
+          }
         }
       }
     }

@@ -81,6 +81,8 @@ class DerailmentMonitor final : public Observer {
   const std::vector<WheelMaxima>& wheel_maxima() const { return maxima_; }
   const std::vector<MonitoredWheel>& wheels() const { return wheels_; }
   const DerailmentEvent& first_derailment() const { return event_; }
+  // Each car's first derailment (derailed false for a car that did not), with its mode.
+  const std::vector<DerailmentEvent>& car_derailments() const { return car_events_; }
   // Latest state of each wheel (from the last accepted step).
   const std::vector<WheelRailState>& last_states() const { return last_; }
   std::string report() const;
@@ -98,6 +100,7 @@ class DerailmentMonitor final : public Observer {
   std::vector<double> zeros_;
   struct Sample { double t, y, roll; };
   std::vector<std::deque<Sample>> history_;  // per car, over the mode window
+  std::vector<DerailmentEvent> car_events_;
 };
 
 }  // namespace railquake

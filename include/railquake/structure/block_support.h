@@ -51,6 +51,10 @@ class BlockSupport final : public Component {
   std::vector<std::pair<int, int>> jacobian_structure() const override;
   void accept_step(const LocalState& s) override;
   void reset_history();
+  // Takes over another support's committed history (tri-linear states, extremes): a run that
+  // continues where a run of the same block stopped. std::invalid_argument when the two
+  // differ in parameters (initial stiffness, yield, yaw).
+  void copy_history(const BlockSupport& from);
 
   const BlockSupportParameters& parameters() const { return p_; }
   double lateral_damping() const { return c_; }

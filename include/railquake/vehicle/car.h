@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "railquake/contact/post_derailment.h"
 #include "railquake/contact/wheel_rail_contact.h"
 #include "railquake/integrators/static_equilibrium.h"
 #include "railquake/system/assembler.h"
@@ -79,7 +80,8 @@ struct TrainSpec {
   int cars = 1;               // 1..16
   double speed = 0.0;         // [m/s], >= 0
   int heading = 1;            // +1: runs in +x; -1: reverse
-  double x_front = 0.0;       // line position of the first car's centre at t = 0
+  double x_front = 0.0;       // line position of the first car's centre at t = t0
+  double t0 = 0.0;            // [s]
   bool IsValid(std::string* error) const;
 };
 
@@ -89,6 +91,7 @@ struct CarHandles {
   std::array<BodyDofs, 2> trucks;
   std::array<BodyDofs, 4> wheelsets;               // front to rear
   std::array<const WheelRailContact*, 8> wheels{};  // ws0 left, ws0 right, ws1 left, ...
+  std::array<const PostDerailmentContact*, 8> post{};  // the same order; null without
   std::string name;
 };
 
@@ -100,6 +103,20 @@ struct TrainHandles {
 // std::invalid_argument on invalid parameters.
 TrainHandles build_train(System& system, const VehicleParameters& vehicle, const TrainSpec& train,
                          std::shared_ptr<const RailInput> rails);
+
+// What the wheels run on: the prescribed part (irregularity, shaking; required) plus either
+// the rail beams of a RailTrack or rails that follow the deck (DeckRails), or neither; and
+// optionally the post-derailment model: each wheel then gets a PostDerailmentContact
+// (inactive) and its WheelRailContact's switch (WheelRailContact::DerailSwitch) activates it.
+struct TrainRails {
+  std::shared_ptr<const RailInput> prescribed;
+  const RailTrack* track = nullptr;
+  const DeckRails* deck = nullptr;
+  const PostDerailmentParameters* post_derailment = nullptr;
+};
+// std::invalid_argument also when both track and deck are given or prescribed is null.
+TrainHandles build_train(System& system, const VehicleParameters& vehicle, const TrainSpec& train,
+                         const TrainRails& rails);
 
 // A starting guess for the static solve (KINSOL from zero fails: the Hertz springs have
 // no stiffness at zero compression): each wheel at its static Hertz compression, the

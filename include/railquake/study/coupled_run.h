@@ -1,0 +1,133 @@
+// One coupled run of the method (studies.md "a run", paper Fig. 5): an N-car train running
+// over a section of the viaduct line during an earthquake, everything in one assembled
+// residual (structure blocks on their supports, the rails, the train, its wheel/rail
+// contacts and, after a wheel derails, its post-derailment contacts), integrated by IDA+KLU
+// or by Newmark on the same residual.
+//
+// Time line. The train is placed so that at the motion's dominance time t_d its cars cover
+// the evaluation units of the sub case: the first car's centre is at x_front_at_dominance
+// then, the others follow at the car length. The coupled run covers
+// [t_d - lead_time, t_d + tail_time]; the structure alone (the same extracted section, the
+// same delayed ground motions) is integrated first from t = 0 to t_d - lead_time, and the
+// coupled run continues from that state (DOFs and the supports' tri-linear histories). The
+// train starts in its static equilibrium, moved rigidly with the deck under each body
+// (lateral displacement and velocity, yaw = the deck's slope). That start is a transient;
+// tests/coupled_run_test.cpp shows how little the verdicts change when lead_time grows.
+//
+// The section: the line rows that the train passes over during the run, plus
+// section_margin each side, then a pre-run and a post-run (extract_section). Rails:
+// RailModel::deck (default: rails follow the deck, track/deck_rails.h) or RailModel::beam
+// (rail beams on fasteners over the whole section, track/rail_track.h; costly).
+//
+// Verdicts per car (model.md section 7): derailment when a wheel's lateral displacement
+// relative to its rail first exceeds the limit (70 mm), with the mode; deviation when one of
+// its wheels passes the guide device (post-derailment model); maxima of lateral displacement
+// and rise; the largest post-derailment contact forces (the wheel-sleeper impact that is
+// compared with the sleeper's 900 kN flexural limit). A car's verdict belongs to the
+// evaluation unit it covers at t_d.
+//
+// Early stop: with stop_when_settled, the run stops as soon as every car in `watch` has
+// derailed and (when deviation is watched) deviated: nothing later can change them.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "railquake/analysis/derailment_monitor.h"
+#include "railquake/contact/post_derailment.h"
+#include "railquake/integrators/ida.h"
+#include "railquake/integrators/newmark.h"
+#include "railquake/integrators/run_summary.h"
+#include "railquake/seismic/ground_motion.h"
+#include "railquake/structure/line.h"
+#include "railquake/structure/viaduct.h"
+#include "railquake/track/deck_rails.h"
+#include "railquake/track/rail_track.h"
+#include "railquake/vehicle/car.h"
+
+namespace railquake {
+
+enum class RailModel { deck = 0, beam = 1 };
+enum class CoupledIntegrator { ida = 0, newmark = 1 };
+const char* to_string(RailModel m);
+const char* to_string(CoupledIntegrator m);
+
+struct CoupledRunOptions {
+  VehicleParameters vehicle;
+  int cars = 8;
+  double speed = 75.0;  // m/s (270 km/h, parameters.md operation)
+  int heading = 1;      // +1 runs in +x
+  RailModel rails = RailModel::deck;
+  DeckRailOptions deck;
+  RailTrackOptions track;  // x_start/x_end are set from the section
+  ViaductOptions viaduct;
+  bool post_derailment = true;
+  PostDerailmentParameters post;
+  CoupledIntegrator integrator = CoupledIntegrator::ida;
+  IdaOptions ida;          // t_start/t_end set per run
+  NewmarkOptions newmark;  // t_start/t_end set per run
+  IdaOptions precursor;    // the structure-only run before the coupled one
+  DerailmentMonitorOptions monitor;
+  double lead_time = 3.0;  // s before t_d
+  double tail_time = 3.0;  // s after t_d
+  double section_margin = 30.0;  // m of line beyond the train's extent during the run
+  double run_length = 200.0;     // pre-run and post-run [m]
+  CoupledRunOptions();
+  // false with a message naming the option: cars 1..16, speed >= 0, heading +-1, lead and
+  // tail >= 0 with lead + tail > 0, margins >= 0, and the nested options' own IsValid.
+  bool IsValid(std::string* error) const;
+};
+
+struct CoupledCase {
+  const Line* line = nullptr;            // the whole line
+  const GroundMotion* ground = nullptr;  // processed (baseline-corrected) and scaled
+  double dominance_time = 0.0;           // t_d [s]
+  double x_front_at_dominance = 0.0;     // first car's centre at t_d
+  std::vector<bool> watch;               // per car: verdict still needed (empty = all)
+  bool watch_deviation = true;
+  bool stop_when_settled = false;
+  // Optional time series (studies.md "time series", paper Fig. 8): every output step, the
+  // car `series_car`'s body y and roll, and per wheelset of it the deck and wheel lateral
+  // displacement, the wheel rise; -1 = none.
+  int series_car = -1;
+  double series_interval = 0.005;
+};
+
+struct CarVerdict {
+  double x_at_dominance = 0.0;  // the car's centre at t_d
+  double max_lateral_displacement = 0.0;  // max over its wheels of |y - y_R| [m]
+  double max_rise = 0.0;                  // [m]
+  bool derailed = false;
+  double derailed_at = -1.0;
+  DerailmentMode mode = DerailmentMode::none;
+  bool switched = false;   // a wheel switched to the post-derailment model
+  bool deviated = false;
+  double deviated_at = -1.0;
+  double max_surface_force = 0.0, max_guide_force = 0.0, max_rail_force = 0.0;  // [N]
+};
+
+struct SeriesSample {
+  double t = 0.0;
+  double body_y = 0.0, body_roll = 0.0, deck_under_body = 0.0;
+  std::vector<double> wheel_lateral;  // per wheel of the car, relative to its rail [m]
+  std::vector<double> wheel_rise;     // per wheel [m]
+};
+
+struct CoupledRunResult {
+  std::vector<CarVerdict> cars;
+  RunSummary summary;    // the coupled run
+  RunSummary precursor;  // the structure alone up to t_d - lead_time
+  int dofs = 0;          // of the coupled system
+  double t_start = 0.0, t_end = 0.0;
+  double x_section_start = 0.0, x_section_end = 0.0;
+  bool stopped_early = false;
+  double wall_seconds = 0.0;
+  std::vector<SeriesSample> series;
+};
+
+// std::invalid_argument for invalid options or case (null line or ground, watch of the wrong
+// size, a train that leaves the line during the run). Solver failures are reported in the
+// result's summary (never thrown).
+CoupledRunResult run_coupled(const CoupledCase& c, const CoupledRunOptions& options);
+
+}  // namespace railquake

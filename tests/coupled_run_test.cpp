@@ -1,0 +1,164 @@
+// Coupled train-structure runs (study/coupled_run.h): a train at speed over a still viaduct stays in
+// equilibrium (deck rails exactly, rail beams on discrete fasteners within a stated bound),
+// and the verdicts do not depend on how early the coupled run starts. IDA against Newmark on
+// one car on one block: tests/slow/coupled_integrators_test.cpp.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "railquake/seismic/motion_processing.h"
+#include "railquake/study/coupled_run.h"
+#include "structure_support.h"
+
+namespace railquake {
+namespace {
+
+// A tapered sine burst (cycles at f, Hann window), baseline-corrected: the ground.
+GroundMotion burst(double amplitude, double f, double cycles, double t0 = 1.0, double duration = 12.0) {
+  GroundMotion g;
+  g.name = "burst";
+  g.format = "synthetic";
+  g.dt = 0.005;
+  const double T = cycles / f;
+  for (double t = 0.0; t <= duration + 1e-9; t += g.dt) {
+    const double s = t - t0;
+    const double w = (s > 0.0 && s < T) ? 0.5 * (1.0 - std::cos(2.0 * M_PI * s / T)) : 0.0;
+    g.acceleration.push_back(amplitude * w * std::sin(2.0 * M_PI * f * s));
+  }
+  return baseline_correct(g);
+}
+
+CoupledRunOptions small_options(int cars) {
+  CoupledRunOptions o;
+  o.cars = cars;
+  o.section_margin = 10.0;
+  o.run_length = 50.0;
+  o.lead_time = 1.0;
+  o.tail_time = 3.0;
+  return o;
+}
+
+TEST(CoupledRun, TrainAtSpeedOnAStillViaductStaysInEquilibrium) {
+  // No earthquake, no irregularity: a 2-car train at 75 m/s over blocks and girders (every
+  // 32 m a joint, each crossing a change of the contacts' structure DOFs). On deck rails
+  // nothing may move laterally (1e-9 m: round-off) and the wheels stay at their static
+  // compression (rise = -d0 within 0.1 %, the static solve's accuracy). The same on rail
+  // beams (discrete fasteners, element boundaries every 0.625 m):
+  // tests/slow/coupled_rails_test.cpp.
+  const Line line = testing::uniform_line(10, true);
+  const GroundMotion still = burst(0.0, 1.0, 1.0);
+  const double d0 = WheelRailParameters{}.hertz_G * std::pow(VehicleParameters{}.static_wheel_load(), 2.0 / 3.0);
+  CoupledCase c;
+  c.line = &line;
+  c.ground = &still;
+  c.dominance_time = 1.0;
+  c.x_front_at_dominance = 150.0;
+  CoupledRunOptions o = small_options(2);
+  o.lead_time = 0.5;
+  o.tail_time = 0.5;
+  const CoupledRunResult r = run_coupled(c, o);
+  ASSERT_TRUE(r.summary.ok()) << r.summary.report();
+  EXPECT_GE(r.summary.pattern_rebuilds, 2);  // the wheels did cross joints
+  for (const CarVerdict& v : r.cars) {
+    EXPECT_LT(v.max_lateral_displacement, 1e-9);
+    EXPECT_FALSE(v.derailed);
+    EXPECT_NEAR(v.max_rise, -d0, 1e-3 * d0);
+  }
+}
+
+TEST(CoupledRun, ADerailedWheelSwitchesAndTheGuideDecidesDeviation) {
+  // A strong 2 Hz burst on a stiff viaduct derails a standing car (the shake-table limit at
+  // 2 Hz is near 580 gal; here 800 gal, 6 cycles). Its wheels switch to the post-derailment
+  // model (an accepted-step switch with an integrator restart); with the external guide
+  // (235 mm) no wheel passes it, without a guide one does (deviation). Measured (Debug, this
+  // machine): derailment at 2.236 s; with the guide 229 mm at most, wheel-surface impact
+  // 762 kN, wheel-guide 1427 kN; without it deviation at 2.346 s. (At 1200 gal the car
+  // is thrown over the guide: the guide holds only up to some severity, as in the paper.)
+  const Line line = testing::uniform_line(3, false, 1.5, 0.3);
+  const GroundMotion g = burst(8.0, 2.0, 6.0, 0.5, 8.0);
+  CoupledRunResult r[2];
+  for (int k = 0; k < 2; ++k) {
+    CoupledCase c;
+    c.line = &line;
+    c.ground = &g;
+    c.dominance_time = 2.0;
+    c.x_front_at_dominance = line.blocks[1].x_centre();
+    CoupledRunOptions o = small_options(1);
+    o.speed = 0.0;
+    o.lead_time = 1.5;
+    o.tail_time = 3.0;
+    o.post.guide = k == 0 ? GuideDevice::external : GuideDevice::none;
+    r[k] = run_coupled(c, o);
+    ASSERT_TRUE(r[k].summary.ok()) << r[k].summary.report();
+    const CarVerdict& v = r[k].cars[0];
+    std::printf("guide %s: derailed %d at %.3f s, switched %d, deviated %d at %.3f s, max lateral %.0f mm, "
+                "surface %.0f kN, guide %.0f kN, rail %.0f kN, restarts %ld\n",
+                k == 0 ? "external" : "none", v.derailed, v.derailed_at, v.switched, v.deviated, v.deviated_at,
+                1e3 * v.max_lateral_displacement, 1e-3 * v.max_surface_force, 1e-3 * v.max_guide_force,
+                1e-3 * v.max_rail_force, static_cast<long>(r[k].summary.restarts));
+    EXPECT_TRUE(v.derailed);
+    EXPECT_TRUE(v.switched);
+    EXPECT_GT(r[k].summary.restarts, 0);
+  }
+  EXPECT_FALSE(r[0].cars[0].deviated);
+  EXPECT_GT(r[0].cars[0].max_guide_force, 0.0);
+  EXPECT_TRUE(r[1].cars[0].deviated);
+}
+
+TEST(CoupledRun, StartingEarlierDoesNotChangeTheVerdicts) {
+  // The coupled run starts from the structure's state at t_d - lead with the train in its
+  // static equilibrium moved with the deck: a transient. Starting 2 s and 4 s before the
+  // dominance time (the burst's strongest second), a 2-car train at 75 m/s: the maxima of
+  // wheel lateral displacement differ by less than 1.5 mm (2 % of the 70 mm criterion:
+  // the tolerance a PGA_L at 50 gal steps can bear) and the verdicts are equal.
+  const Line line = testing::uniform_line(24, true);
+  const GroundMotion g = burst(3.0, 1.5, 8.0, 2.0, 14.0);
+  CoupledRunResult r[2];
+  for (int k = 0; k < 2; ++k) {
+    CoupledCase c;
+    c.line = &line;
+    c.ground = &g;
+    c.dominance_time = 4.7;
+    c.x_front_at_dominance = 400.0;
+    CoupledRunOptions o = small_options(2);
+    o.lead_time = k == 0 ? 2.0 : 4.0;
+    o.tail_time = 1.5;
+    r[k] = run_coupled(c, o);
+    ASSERT_TRUE(r[k].summary.ok()) << r[k].summary.report();
+  }
+  for (std::size_t car = 0; car < 2; ++car) {
+    const CarVerdict &a = r[0].cars[car], &b = r[1].cars[car];
+    std::printf("car %zu: lead 2 s %.2f mm, lead 4 s %.2f mm\n", car + 1, 1e3 * a.max_lateral_displacement,
+                1e3 * b.max_lateral_displacement);
+    EXPECT_NEAR(a.max_lateral_displacement, b.max_lateral_displacement, 1.5e-3);
+    EXPECT_EQ(a.derailed, b.derailed);
+  }
+}
+
+TEST(CoupledRun, RejectsBadOptionsAndCases) {
+  CoupledRunOptions o;
+  std::string why;
+  o.cars = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("cars"), std::string::npos);
+  o = CoupledRunOptions{};
+  o.rails = RailModel::beam;
+  o.post_derailment = true;
+  EXPECT_FALSE(o.IsValid(&why));
+  const Line line = testing::uniform_line(3, false);
+  const GroundMotion g = burst(1.0, 1.0, 2.0);
+  CoupledCase c;
+  c.line = &line;
+  c.ground = &g;
+  c.dominance_time = 2.0;
+  c.x_front_at_dominance = 36.0;
+  o = small_options(1);
+  o.speed = 75.0;  // runs off the 72 m line within the run
+  EXPECT_THROW(run_coupled(c, o), std::invalid_argument);
+  c.watch = {true, true};
+  o.speed = 0.0;
+  EXPECT_THROW(run_coupled(c, o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace railquake
