@@ -32,6 +32,7 @@
 #include "cli_support.h"
 #include "fit_command.h"
 #include "motion_command.h"
+#include "fragility_command.h"
 #include "structure_command.h"
 #include "railquake/study/shake_table_file.h"
 
@@ -267,6 +268,8 @@ int run_cli(int argc, char** argv) {
   railquake::cli::add_structure_commands(app, structure);
   railquake::cli::FitArguments fit;
   railquake::cli::add_fit_command(app, fit);
+  railquake::cli::FragilityArguments fragility;
+  railquake::cli::add_fragility_commands(app, fragility);
 
   try {
     app.parse(argc, argv);
@@ -281,7 +284,8 @@ int run_cli(int argc, char** argv) {
   if (motion_cmd->parsed()) return railquake::cli::run_motion_command(motion);
   if (!structure.command.empty()) return railquake::cli::run_structure_command(structure);
   if (fit.parsed) return railquake::cli::run_fit_command(fit);
-  std::cerr << app.help() << "railquake: error: a command is required (run, shake-table, motion, line, line-response, section, fit)\n";
+  if (!fragility.command.empty()) return railquake::cli::run_fragility_command(fragility);
+  std::cerr << app.help() << "railquake: error: a command is required (run, shake-table, motion, line, line-response, section, fit, fragility, coupled)\n";
   return kExitBadInput;
 }
 

@@ -1,6 +1,8 @@
 // The rail beams in the coupled run: a train at speed over a still viaduct on discrete
-// fasteners (no spurious excitation at element boundaries), and how far the cheaper rails
-// that follow the deck (the study default) are from the beams under an earthquake.
+// fasteners (no spurious excitation at element boundaries). How far the cheaper rails that
+// follow the deck (the study default) are from the beams under an earthquake is measured in
+// benchmarks/bench_coupled.cpp (Coupled/deck/ida_short against Coupled/beam/ida_short): a
+// Debug run of that comparison takes too long for a CI test.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -62,35 +64,6 @@ TEST(CoupledRails, TrainAtSpeedOnRailBeamsStaysInEquilibrium) {
                 v.max_lateral_displacement, 1e3 * v.max_rise, 1e3 * d0, static_cast<long>(r.summary.steps), r.dofs);
     EXPECT_LT(v.max_lateral_displacement, 1e-4);
     EXPECT_LT(v.max_rise, -0.7 * d0);
-  }
-}
-
-TEST(CoupledRails, DeckRailsAgainstRailBeamsUnderAnEarthquake) {
-  // The same 2-car train at 75 m/s through a 1.5 Hz burst (400 gal) on blocks with girders,
-  // once on rails that follow the deck (smoothed over 3.4 m at joints) and once on the rail
-  // beams. The maxima of wheel lateral displacement agree within 20 % + 1 mm; the measured
-  // difference is printed (model.md asks for it).
-  const Line line = testing::uniform_line(24, true);
-  const GroundMotion g = burst(4.0, 1.5, 8.0, 0.5, 8.0);
-  CoupledRunResult r[2];
-  for (int k = 0; k < 2; ++k) {
-    CoupledCase c;
-    c.line = &line;
-    c.ground = &g;
-    c.dominance_time = 3.0;
-    c.x_front_at_dominance = 400.0;
-    CoupledRunOptions o = options(k == 0 ? RailModel::deck : RailModel::beam);
-    o.lead_time = 1.0;
-    o.tail_time = 0.5;
-    r[k] = run_coupled(c, o);
-    ASSERT_TRUE(r[k].summary.ok()) << r[k].summary.report();
-  }
-  for (std::size_t car = 0; car < 2; ++car) {
-    const double a = r[0].cars[car].max_lateral_displacement, b = r[1].cars[car].max_lateral_displacement;
-    std::printf("car %zu: deck rails %.2f mm (%d DOFs, %ld steps, %.1f s), rail beams %.2f mm (%d DOFs, %ld steps, %.1f s)\n",
-                car + 1, 1e3 * a, r[0].dofs, static_cast<long>(r[0].summary.steps), r[0].summary.wall_seconds, 1e3 * b,
-                r[1].dofs, static_cast<long>(r[1].summary.steps), r[1].summary.wall_seconds);
-    EXPECT_NEAR(a, b, 0.2 * b + 1e-3);
   }
 }
 

@@ -1,0 +1,114 @@
+// The fragility study (studies.md "Fragility", paper Fig. 11 and 12): for each motion, every
+// sub case of the line searched for the PGA_L of its evaluation units (study/pga_limit.h),
+// the units composed along the line, and the damage probability at each PGA level (the
+// share of units whose PGA_L is at or below it) fitted with lognormal curves (Ceres:
+// maximum likelihood and least squares, analysis/fragility.h) for derailment and for
+// deviation, with a joint non-crossing fit, confidence intervals from the curvature and from
+// a bootstrap over evaluation units (units redrawn with replacement, counts recomposed,
+// refitted by maximum likelihood; 2.5/97.5 percentiles), the PGV axis (PGV of the scaled
+// motion: the same scaling) and the expected number of damaged cars (probability x expected
+// running cars, parameters.md "Operation").
+//
+// Counting: at level x_j, n_j = the units with a result (failed units are left out and
+// reported), z_j = those with PGA_L <= x_j. Units that do not fail up to pga_max count as
+// survivors at every level.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "railquake/analysis/fragility.h"
+#include "railquake/io/motion_spec.h"
+#include "railquake/study/pga_limit.h"
+
+namespace railquake {
+
+struct FragilityMotion {
+  std::string name;
+  MotionSpec spec;
+};
+
+struct FragilityStudy {
+  std::string name = "fragility";
+  std::string file;
+  std::uint64_t source_hash = 0;
+  std::string line_file;
+  Line line;
+  std::vector<FragilityMotion> motions;
+  CoupledRunOptions run;
+  PgaSearchOptions search;
+  std::vector<int> sub_cases;  // empty: all
+  int bootstrap_samples = 200;
+  std::uint64_t seed = 1;
+  double expected_running_cars = 3.674;  // parameters.md "Operation" [P]
+  bool IsValid(std::string* error) const;
+};
+
+struct FragilityCurve {
+  std::string state;  // "derailment" or "deviation"
+  FragilityCounts counts;
+  std::vector<double> pgv;  // m/s at each level
+  bool fitted = false;      // false when the counts have no failures or no survivors
+  std::string message;      // why not fitted
+  LognormalFit mle, lsq;    // PGA axis (m/s^2); mle's *_boot_* from the unit bootstrap
+  LognormalFit joint;       // the non-crossing joint fit (common beta)
+  double median_pgv = 0.0;  // mle.theta in PGV (m/s)
+};
+
+struct FragilityMotionResult {
+  std::string name;
+  double pga = 0.0, pgv = 0.0;    // of the base motion (m/s^2, m/s)
+  double dominance_time = 0.0;    // s
+  std::vector<SubCaseResult> sub_cases;
+  std::vector<UnitLimit> units;   // along the line
+  FragilityCurve derailment, deviation;
+  int failed_units = 0;
+  double wall_seconds = 0.0;      // sum over its sub cases (CPU-ish when run in parallel)
+};
+
+struct FragilityProgress {
+  int done = 0, total = 0, failures = 0;
+  double elapsed = 0.0;
+};
+
+// Runs every (motion, sub case) on `jobs` threads; results do not depend on `jobs`.
+std::vector<FragilityMotionResult> run_fragility_study(
+    const FragilityStudy& study, int jobs,
+    const std::function<void(const FragilityProgress&)>& progress = {});
+
+// Composes units, counts and fits of one motion from its sub-case results (exposed for
+// tests: a fit from known limits).
+void compose_fragility(const FragilityStudy& study, FragilityMotionResult& r);
+FragilityCounts count_limits(const std::vector<UnitLimit>& units, const std::vector<double>& levels,
+                             bool deviation);
+
+// Strict YAML, paths relative to the file (models/README.md conventions):
+//   study: fragility
+//   name: <string>?
+//   line: <line CSV>
+//   motions: [{name: <string>, synthesis: ... | record: ..., seed: ..., ...}]   (motion_spec.h)
+//   train: {cars?: 8, speed_kmh?: 270, direction?: forward|reverse, vehicle?: <vehicle YAML>}
+//   structure: {law?, yaw?, unloading_exponent?, ultimate_ductility?, deck_width?}
+//   wave: {vs?, incidence_deg?, direction?: with_train|against_train|none}
+//   rails: {model?: deck|beam, transition_m?: 3.4}
+//   post_derailment: {enabled?: true, guide?: external|internal|none, guide_height_mm?: 235,
+//                     surface?: flat|sleepers, surface_stiffness_kn_mm?: 150}
+//   run: {lead_s?: 3, tail_s?: 3, integrator?: ida|newmark, rtol?, atol?, newmark_step_s?}
+//   search: {method?: bracketing|stepwise, pga_min_gal?: 50, pga_max_gal?: 1500, step_gal?: 50,
+//            deviation?: true}
+//   sub_cases: [<index>, ...]?
+//   fit: {bootstrap?: 200, seed?: 1, expected_running_cars?: 3.674}
+FragilityStudy load_fragility_study(const std::string& path);
+FragilityStudy parse_fragility_study(const std::string& text, const std::string& file);
+
+// Outputs: units along the line (PGA_L), the counts per level, every run, and a JSON
+// summary with the fits.
+std::string fragility_units_csv(const std::vector<FragilityMotionResult>& results);
+std::string fragility_counts_csv(const std::vector<FragilityMotionResult>& results);
+std::string fragility_runs_csv(const std::vector<FragilityMotionResult>& results);
+std::string fragility_json(const FragilityStudy& study, const std::vector<FragilityMotionResult>& results,
+                           double wall_seconds, int jobs);
+
+}  // namespace railquake

@@ -1,0 +1,184 @@
+#include "fragility_command.h"
+
+#include "cli_support.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "railquake/io/model_file.h"
+#include "railquake/seismic/motion_processing.h"
+#include "railquake/study/fragility_study.h"
+#include "railquake/version.h"
+
+namespace railquake::cli {
+namespace {
+
+constexpr int kOk = 0, kFailure = 1, kBadInput = 2;
+
+bool make_out(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    std::cerr << "railquake: error: cannot create output directory '" << dir << "': " << ec.message() << "\n";
+    return false;
+  }
+  return true;
+}
+
+int fragility(const FragilityArguments& a) {
+  FragilityStudy st;
+  try {
+    st = load_fragility_study(a.study);
+  } catch (const ModelError& e) {
+    std::cerr << e.what() << "\n";
+    return kBadInput;
+  }
+  if (!make_out(a.out_dir)) return kBadInput;
+  const int jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const auto plan = plan_sub_cases(st.line, st.run.vehicle.car_length, st.run.cars, st.run.heading);
+  const std::size_t n_sub = st.sub_cases.empty() ? plan.size() : st.sub_cases.size();
+  std::cout << "railquake " << kVersion << ": fragility study '" << st.name << "' (" << st.file << "), line "
+            << st.line_file << " (" << num_units(st.line, st.run.vehicle.car_length) << " units, " << plan.size()
+            << " sub cases, " << n_sub << " run here), " << st.motions.size() << " motion(s), " << st.run.cars
+            << " cars at " << st.run.speed * 3.6 << " km/h, rails " << to_string(st.run.rails) << ", "
+            << to_string(st.search.method) << " search " << 100 * st.search.pga_min << "-" << 100 * st.search.pga_max
+            << " gal step " << 100 * st.search.step << ", on " << jobs << " thread(s)\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto results = run_fragility_study(st, jobs, [&](const FragilityProgress& p) {
+    const double rem = p.done > 0 ? p.elapsed / p.done * (p.total - p.done) : 0.0;
+    std::fprintf(stderr, "  %d/%d sub cases done, %d failed, %.0f s elapsed, ~%.0f s remaining\n", p.done, p.total,
+                 p.failures, p.elapsed, rem);
+  });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::filesystem::path out(a.out_dir);
+  const auto units = out / "fragility_units.csv", counts = out / "fragility_counts.csv", runs = out / "fragility_runs.csv",
+             json = out / "fragility.json";
+  if (!write_text(units, fragility_units_csv(results)) || !write_text(counts, fragility_counts_csv(results)) ||
+      !write_text(runs, fragility_runs_csv(results)) || !write_text(json, fragility_json(st, results, wall, jobs)))
+    return kFailure;
+  int failed = 0;
+  std::cout << "motion  state  median_gal (95% curvature; bootstrap)  zeta  R2(lsq)  median_lsq_gal  zeta_lsq  median_pgv_m_s\n";
+  for (const auto& r : results) {
+    failed += r.failed_units;
+    for (const FragilityCurve* c : {&r.derailment, &r.deviation}) {
+      if (c->state.empty()) continue;
+      if (!c->fitted) {
+        std::printf("%s  %s  not fitted: %s\n", r.name.c_str(), c->state.c_str(), c->message.c_str());
+        continue;
+      }
+      std::printf("%s  %s  %.0f (%.0f-%.0f; %.0f-%.0f)  %.3f  %.3f  %.0f  %.3f  %.3f\n", r.name.c_str(), c->state.c_str(),
+                  100 * c->mle.theta, 100 * c->mle.theta_low, 100 * c->mle.theta_high, 100 * c->mle.theta_boot_low,
+                  100 * c->mle.theta_boot_high, c->mle.beta, c->lsq.r_squared, 100 * c->lsq.theta, c->lsq.beta,
+                  c->median_pgv);
+    }
+  }
+  std::printf("wall %.1f s on %d thread(s); %d unit(s) without a result\n", wall, jobs, failed);
+  std::cout << "results: " << units.string() << ", " << counts.string() << ", " << runs.string() << ", " << json.string()
+            << "\n";
+  if (a.plot && run_figure_script("plot_fragility.py", {units.string(), counts.string(), json.string(),
+                                                        (out / "fragility").string()}))
+    std::cout << "figures: " << (out / "fragility").string() << ".png, .svg, " << (out / "fragility").string()
+              << "_pga_l.png, .svg\n";
+  return failed == 0 ? kOk : kFailure;
+}
+
+int coupled(const FragilityArguments& a) {
+  FragilityStudy st;
+  try {
+    st = load_fragility_study(a.study);
+  } catch (const ModelError& e) {
+    std::cerr << e.what() << "\n";
+    return kBadInput;
+  }
+  const FragilityMotion* m = nullptr;
+  for (const auto& fm : st.motions)
+    if (fm.name == a.motion) m = &fm;
+  if (!m) {
+    std::cerr << "railquake: error: --motion '" << a.motion << "' is not a motion of " << st.file << "\n";
+    return kBadInput;
+  }
+  const auto plan = plan_sub_cases(st.line, st.run.vehicle.car_length, st.run.cars, st.run.heading);
+  if (a.sub_case < 0 || a.sub_case >= static_cast<int>(plan.size())) {
+    std::cerr << "railquake: error: --sub-case " << a.sub_case << " is not in 0.." << plan.size() - 1 << "\n";
+    return kBadInput;
+  }
+  if (!make_out(a.out_dir)) return kBadInput;
+  const GroundMotion base = load_motion(m->spec);
+  const IntensityMeasures im = intensity_measures(base);
+  const double pga = a.pga_gal > 0.0 ? a.pga_gal / 100.0 : im.pga;
+  const GroundMotion g = scale(base, pga / im.pga);
+  const SubCase& sc = plan[static_cast<std::size_t>(a.sub_case)];
+  CoupledCase cc;
+  cc.line = &st.line;
+  cc.ground = &g;
+  cc.dominance_time = dominance_time_of(m->spec, base);
+  cc.x_front_at_dominance = sc.x_front_at_dominance;
+  cc.series_car = 0;
+  // The car that derails first is not known in advance: record every car's series? One car
+  // (the front one) keeps the file small; the verdicts of all are printed.
+  const CoupledRunResult r = run_coupled(cc, st.run);
+  std::printf("sub case %d (units %d-%d), %s at %.0f gal (PGV %.3f m/s), dominance time %.2f s, run %.2f-%.2f s, "
+              "section %.0f-%.0f m, %d DOFs\n",
+              sc.index, sc.first_unit, sc.first_unit + st.run.cars - 1, m->name.c_str(), 100 * pga,
+              im.pgv * pga / im.pga, cc.dominance_time, r.t_start, r.t_end, r.x_section_start, r.x_section_end, r.dofs);
+  std::printf("%s: %s, %ld steps, wall %.2f s (structure before: %ld steps)\n", r.summary.integrator.c_str(),
+              to_string(r.summary.reason), static_cast<long>(r.summary.steps), r.wall_seconds,
+              static_cast<long>(r.precursor.steps));
+  std::cout << r.summary.report();
+  std::printf("car  unit  max_lateral_mm  max_rise_mm  derailed_at_s  mode  deviated_at_s  max_surface_kN  max_guide_kN\n");
+  for (std::size_t k = 0; k < r.cars.size(); ++k) {
+    const CarVerdict& v = r.cars[k];
+    std::printf("%zu  %d  %.1f  %.1f  %s  %s  %s  %.0f  %.0f\n", k + 1, sc.car_unit[k], 1e3 * v.max_lateral_displacement,
+                1e3 * v.max_rise, v.derailed ? std::to_string(v.derailed_at).c_str() : "-", to_string(v.mode),
+                v.deviated ? std::to_string(v.deviated_at).c_str() : "-", 1e-3 * v.max_surface_force,
+                1e-3 * v.max_guide_force);
+  }
+  std::ostringstream s;
+  s.precision(8);
+  s << "t_s,body_y_m,body_roll_rad,deck_under_body_m";
+  for (int w = 0; w < 8; ++w) s << ",wheel" << w + 1 << "_lateral_m";
+  for (int w = 0; w < 8; ++w) s << ",wheel" << w + 1 << "_rise_m";
+  s << "\n";
+  for (const auto& p : r.series) {
+    s << p.t << "," << p.body_y << "," << p.body_roll << "," << p.deck_under_body;
+    for (double x : p.wheel_lateral) s << "," << x;
+    for (double x : p.wheel_rise) s << "," << x;
+    s << "\n";
+  }
+  const std::filesystem::path out(a.out_dir);
+  const auto series = out / "coupled_series.csv";
+  if (!write_text(series, s.str())) return kFailure;
+  std::cout << "series (car 1): " << series.string() << "\n";
+  return r.summary.ok() ? kOk : kFailure;
+}
+
+}  // namespace
+
+void add_fragility_commands(CLI::App& app, FragilityArguments& a) {
+  CLI::App* f = app.add_subcommand("fragility", "Run a fragility study: PGA_L along the line, fragility fits");
+  f->add_option("STUDY", a.study, "Study file (YAML, e.g. studies/fragility.yaml)")->required();
+  f->add_option("--out", a.out_dir, "Output directory (created)")->capture_default_str();
+  f->add_option("--jobs", a.jobs, "Threads (default: all cores)")->check(CLI::Range(1, 1024));
+  f->add_flag("!--no-plot", a.plot, "Do not make the figures");
+  f->callback([&] { a.command = "fragility"; });
+  CLI::App* c = app.add_subcommand("coupled", "One coupled run of a fragility study's sub case, with time series");
+  c->add_option("STUDY", a.study, "Study file (YAML)")->required();
+  c->add_option("--motion", a.motion, "Motion name in the study")->required();
+  c->add_option("--sub-case", a.sub_case, "Sub case index")->capture_default_str();
+  c->add_option("--pga-gal", a.pga_gal, "PGA to scale the motion to [gal] (default: as loaded)")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--out", a.out_dir, "Output directory (created)")->capture_default_str();
+  c->callback([&] { a.command = "coupled"; });
+}
+
+int run_fragility_command(const FragilityArguments& a) {
+  return run_guarded([&] { return a.command == "coupled" ? coupled(a) : fragility(a); });
+}
+
+}  // namespace railquake::cli

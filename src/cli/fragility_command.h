@@ -1,0 +1,28 @@
+// railquake fragility STUDY | railquake coupled STUDY: the coupled train-structure commands.
+#pragma once
+
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace railquake::cli {
+
+struct FragilityArguments {
+  std::string command;  // "fragility" or "coupled"
+  std::string study;
+  std::string out_dir = "results";
+  int jobs = 0;
+  bool plot = true;
+  // coupled: one run
+  std::string motion;
+  int sub_case = 0;
+  double pga_gal = 0.0;
+};
+
+void add_fragility_commands(CLI::App& app, FragilityArguments& args);
+// 0 ok, 1 failure (a solver failure, writing), 2 bad input.
+int run_fragility_command(const FragilityArguments& args);
+
+}  // namespace railquake::cli

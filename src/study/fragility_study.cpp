@@ -1,0 +1,479 @@
+#include "railquake/study/fragility_study.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <filesystem>
+#include <thread>
+
+#include "../io/yaml_schema.h"
+#include "railquake/integrators/run_summary.h"
+#include "railquake/io/line_file.h"
+#include "railquake/io/model_file.h"
+#include "railquake/io/vehicle_file.h"
+#include "railquake/seismic/motion_processing.h"
+
+namespace railquake {
+
+bool FragilityStudy::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) { if (error) *error = m; return false; };
+  std::string why;
+  if (motions.empty()) return fail("no motions");
+  if (!run.IsValid(&why)) return fail("run: " + why);
+  if (!search.IsValid(&why)) return fail("search: " + why);
+  if (bootstrap_samples < 0 || bootstrap_samples == 1) return fail("bootstrap must be 0 or >= 2");
+  if (!(expected_running_cars > 0.0) || !std::isfinite(expected_running_cars))
+    return fail("expected_running_cars must be > 0");
+  const int n = static_cast<int>(plan_sub_cases(line, run.vehicle.car_length, run.cars, run.heading).size());
+  for (int k : sub_cases)
+    if (k < 0 || k >= n) return fail("sub case " + std::to_string(k) + " is not in 0.." + std::to_string(n - 1));
+  return true;
+}
+
+FragilityCounts count_limits(const std::vector<UnitLimit>& units, const std::vector<double>& levels, bool deviation) {
+  FragilityCounts c;
+  for (double x : levels) {
+    int n = 0, z = 0;
+    for (const UnitLimit& u : units) {
+      if (u.failed) continue;
+      ++n;
+      const double lim = deviation ? u.pga_deviation : u.pga_derailment;
+      if (lim <= x * (1.0 + 1e-12)) ++z;
+    }
+    if (n == 0) continue;
+    c.im.push_back(x);
+    c.cases.push_back(n);
+    c.failures.push_back(z);
+  }
+  return c;
+}
+
+namespace {
+
+bool fittable(const FragilityCounts& c, std::string* why) {
+  int fail = 0, survive = 0;
+  for (std::size_t j = 0; j < c.im.size(); ++j) {
+    fail += c.failures[j];
+    survive += c.cases[j] - c.failures[j];
+  }
+  if (c.im.size() < 2) { *why = "fewer than 2 levels"; return false; }
+  if (fail == 0) { *why = "no unit fails at any level"; return false; }
+  if (survive == 0) { *why = "every unit fails at every level"; return false; }
+  return true;
+}
+
+// Percentile by R's type 7.
+double percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  const double h = p * static_cast<double>(v.size() - 1);
+  const auto i = static_cast<std::size_t>(std::floor(h));
+  if (i + 1 >= v.size()) return v.back();
+  return v[i] + (h - static_cast<double>(i)) * (v[i + 1] - v[i]);
+}
+
+void fit_curve(const FragilityStudy& st, const std::vector<UnitLimit>& units, const std::vector<double>& levels,
+               double pgv_per_pga, bool deviation, FragilityCurve& out) {
+  out.state = deviation ? "deviation" : "derailment";
+  out.counts = count_limits(units, levels, deviation);
+  out.pgv.clear();
+  for (double x : out.counts.im) out.pgv.push_back(x * pgv_per_pga);
+  std::string why;
+  if (!fittable(out.counts, &why)) {
+    out.fitted = false;
+    out.message = why;
+    return;
+  }
+  out.mle = fit_maximum_likelihood(out.counts);
+  out.lsq = fit_least_squares(out.counts);
+  out.fitted = true;
+  out.median_pgv = out.mle.theta * pgv_per_pga;
+  // Bootstrap over evaluation units (mt19937_64, the study's seed; deviation on its own stream).
+  if (st.bootstrap_samples >= 2) {
+    std::mt19937_64 rng(st.seed + (deviation ? 0x9e3779b97f4a7c15ULL : 0ULL));
+    std::vector<UnitLimit> valid;
+    for (const UnitLimit& u : units)
+      if (!u.failed) valid.push_back(u);
+    std::vector<double> th, be;
+    std::vector<UnitLimit> draw(valid.size());
+    for (int b = 0; b < st.bootstrap_samples; ++b) {
+      for (auto& d : draw) d = valid[static_cast<std::size_t>(rng() % valid.size())];
+      const FragilityCounts c = count_limits(draw, levels, deviation);
+      std::string w;
+      if (!fittable(c, &w)) continue;
+      try {
+        const LognormalFit f = fit_maximum_likelihood(c);
+        if (f.converged) {
+          th.push_back(f.theta);
+          be.push_back(f.beta);
+        }
+      } catch (const std::exception&) {
+      }
+    }
+    if (th.size() >= 2) {
+      out.mle.theta_boot_low = percentile(th, 0.025);
+      out.mle.theta_boot_high = percentile(th, 0.975);
+      out.mle.beta_boot_low = percentile(be, 0.025);
+      out.mle.beta_boot_high = percentile(be, 0.975);
+    }
+  }
+}
+
+}  // namespace
+
+void compose_fragility(const FragilityStudy& st, FragilityMotionResult& r) {
+  r.units.clear();
+  for (const SubCaseResult& s : r.sub_cases)
+    for (const UnitLimit& u : s.units) r.units.push_back(u);
+  std::sort(r.units.begin(), r.units.end(), [](const UnitLimit& a, const UnitLimit& b) { return a.unit < b.unit; });
+  r.failed_units = 0;
+  for (const UnitLimit& u : r.units) r.failed_units += u.failed ? 1 : 0;
+  std::vector<double> levels;
+  for (int k = 0; k < st.search.num_levels(); ++k) levels.push_back(st.search.level(k));
+  const double pgv_per_pga = r.pga > 0.0 ? r.pgv / r.pga : 0.0;
+  fit_curve(st, r.units, levels, pgv_per_pga, false, r.derailment);
+  if (st.search.deviation) fit_curve(st, r.units, levels, pgv_per_pga, true, r.deviation);
+  if (r.derailment.fitted && r.deviation.fitted) {
+    try {
+      const JointFit j = fit_non_crossing(r.derailment.counts, r.deviation.counts);
+      r.derailment.joint = j.lower;
+      r.deviation.joint = j.upper;
+    } catch (const std::exception& e) {
+      r.deviation.message = std::string("joint fit: ") + e.what();
+    }
+  }
+}
+
+std::vector<FragilityMotionResult> run_fragility_study(const FragilityStudy& st, int jobs,
+                                                       const std::function<void(const FragilityProgress&)>& progress) {
+  std::string why;
+  if (!st.IsValid(&why)) throw std::invalid_argument("fragility study: " + why);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<FragilityMotionResult> results(st.motions.size());
+  std::vector<GroundMotion> grounds;
+  for (std::size_t m = 0; m < st.motions.size(); ++m) {
+    grounds.push_back(load_motion(st.motions[m].spec));
+    const IntensityMeasures im = intensity_measures(grounds.back());
+    results[m].name = st.motions[m].name;
+    results[m].pga = im.pga;
+    results[m].pgv = im.pgv;
+    results[m].dominance_time = dominance_time_of(st.motions[m].spec, grounds.back());
+  }
+  const std::vector<SubCase> plan = plan_sub_cases(st.line, st.run.vehicle.car_length, st.run.cars, st.run.heading);
+  std::vector<int> chosen = st.sub_cases;
+  if (chosen.empty())
+    for (int k = 0; k < static_cast<int>(plan.size()); ++k) chosen.push_back(k);
+  struct Job { std::size_t motion; int sub_case; };
+  std::vector<Job> work;
+  for (std::size_t m = 0; m < st.motions.size(); ++m)
+    for (int k : chosen) work.push_back({m, k});
+  std::vector<SubCaseResult> out(work.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex lock;
+  FragilityProgress pr;
+  pr.total = static_cast<int>(work.size());
+  auto worker = [&] {
+    for (std::size_t i = next++; i < work.size(); i = next++) {
+      const Job& j = work[i];
+      const SubCase& sc = plan[static_cast<std::size_t>(j.sub_case)];
+      try {
+        out[i] = search_pga_limit(st.line, grounds[j.motion], results[j.motion].dominance_time, sc, st.run, st.search);
+      } catch (const std::exception& e) {  // never lose the others
+        out[i].sub_case = sc;
+        out[i].failure = e.what();
+        for (int u = 0; u < sc.owned_units; ++u) {
+          UnitLimit ul;
+          ul.unit = sc.first_owned + u;
+          ul.x_centre = st.line.x_start() + (ul.unit + 0.5) * st.run.vehicle.car_length;
+          ul.failed = true;
+          out[i].units.push_back(ul);
+        }
+      }
+      std::lock_guard<std::mutex> g(lock);
+      ++pr.done;
+      if (!out[i].failure.empty()) ++pr.failures;
+      pr.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (progress) progress(pr);
+    }
+  };
+  const int n = std::max(1, std::min<int>(jobs, static_cast<int>(work.size())));
+  std::vector<std::thread> pool;
+  for (int k = 0; k < n; ++k) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  for (std::size_t i = 0; i < work.size(); ++i) {
+    FragilityMotionResult& r = results[work[i].motion];
+    r.wall_seconds += out[i].wall_seconds;
+    r.sub_cases.push_back(std::move(out[i]));
+  }
+  for (auto& r : results) compose_fragility(st, r);
+  return results;
+}
+
+namespace {
+
+std::string limit_text(double x) {
+  if (std::isinf(x)) return "";
+  std::ostringstream s;
+  s.precision(10);
+  s << x * 100.0;  // gal
+  return s.str();
+}
+
+void fit_json(std::ostringstream& s, const LognormalFit& f, double to_gal) {
+  s << "{\"median\": " << f.theta * to_gal << ", \"zeta\": " << f.beta << ", \"log_likelihood\": " << f.log_likelihood
+    << ", \"r_squared\": " << f.r_squared << ", \"median_ci\": [" << f.theta_low * to_gal << ", " << f.theta_high * to_gal
+    << "], \"zeta_ci\": [" << f.beta_low << ", " << f.beta_high << "], \"median_boot_ci\": [" << f.theta_boot_low * to_gal
+    << ", " << f.theta_boot_high * to_gal << "], \"zeta_boot_ci\": [" << f.beta_boot_low << ", " << f.beta_boot_high
+    << "], \"converged\": " << (f.converged ? "true" : "false") << "}";
+}
+
+void curve_json(std::ostringstream& s, const FragilityCurve& c, double running_cars) {
+  s << "{\"state\": \"" << c.state << "\", \"fitted\": " << (c.fitted ? "true" : "false") << ", \"message\": \""
+    << json_escape(c.message) << "\"";
+  if (c.fitted) {
+    s << ", \"mle_gal\": ";
+    fit_json(s, c.mle, 100.0);
+    s << ", \"lsq_gal\": ";
+    fit_json(s, c.lsq, 100.0);
+    if (c.joint.theta > 0.0) {
+      s << ", \"joint_gal\": ";
+      fit_json(s, c.joint, 100.0);
+    }
+    s << ", \"median_pgv_m_s\": " << c.median_pgv;
+  }
+  s << ", \"levels\": [";
+  for (std::size_t j = 0; j < c.counts.im.size(); ++j) {
+    const double p = static_cast<double>(c.counts.failures[j]) / c.counts.cases[j];
+    s << (j ? ", " : "") << "{\"pga_gal\": " << c.counts.im[j] * 100.0 << ", \"pgv_m_s\": " << c.pgv[j]
+      << ", \"n\": " << c.counts.cases[j] << ", \"failures\": " << c.counts.failures[j] << ", \"fraction\": " << p
+      << ", \"expected_damaged_cars\": " << expected_damaged_cars(p, running_cars) << "}";
+  }
+  s << "]}";
+}
+
+}  // namespace
+
+std::string fragility_units_csv(const std::vector<FragilityMotionResult>& results) {
+  std::ostringstream s;
+  s.precision(10);
+  s << "motion,unit,x_centre_m,pga_l_derailment_gal,pga_l_deviation_gal,safe_derailment_gal,mode,max_surface_force_kn,failed\n";
+  for (const auto& r : results)
+    for (const auto& u : r.units)
+      s << r.name << "," << u.unit << "," << u.x_centre << "," << limit_text(u.pga_derailment) << ","
+        << limit_text(u.pga_deviation) << "," << u.safe_derailment * 100.0 << "," << to_string(u.mode) << ","
+        << u.max_surface_force * 1e-3 << "," << (u.failed ? 1 : 0) << "\n";
+  return s.str();
+}
+
+std::string fragility_counts_csv(const std::vector<FragilityMotionResult>& results) {
+  std::ostringstream s;
+  s.precision(10);
+  s << "motion,state,pga_gal,pgv_m_s,n,failures,fraction\n";
+  for (const auto& r : results)
+    for (const FragilityCurve* c : {&r.derailment, &r.deviation})
+      for (std::size_t j = 0; j < c->counts.im.size(); ++j)
+        s << r.name << "," << c->state << "," << c->counts.im[j] * 100.0 << "," << c->pgv[j] << "," << c->counts.cases[j]
+          << "," << c->counts.failures[j] << ","
+          << static_cast<double>(c->counts.failures[j]) / c->counts.cases[j] << "\n";
+  return s.str();
+}
+
+std::string fragility_runs_csv(const std::vector<FragilityMotionResult>& results) {
+  std::ostringstream s;
+  s.precision(10);
+  s << "motion,sub_case,pga_gal,ok,stopped_early,steps,derailed_cars,deviated_cars,wall_s,message\n";
+  for (const auto& r : results)
+    for (const auto& sc : r.sub_cases)
+      for (const auto& run : sc.runs) {
+        std::string msg = run.message;
+        std::replace(msg.begin(), msg.end(), ',', ';');
+        std::replace(msg.begin(), msg.end(), '\n', ' ');
+        s << r.name << "," << sc.sub_case.index << "," << run.pga * 100.0 << "," << (run.ok ? 1 : 0) << ","
+          << (run.stopped_early ? 1 : 0) << "," << run.steps << "," << run.derailed << "," << run.deviated << ","
+          << run.wall_seconds << "," << msg << "\n";
+      }
+  return s.str();
+}
+
+std::string fragility_json(const FragilityStudy& st, const std::vector<FragilityMotionResult>& results,
+                           double wall_seconds, int jobs) {
+  std::ostringstream s;
+  s.precision(10);
+  s << "{\n  \"study\": \"fragility\",\n  \"name\": \"" << json_escape(st.name) << "\",\n  \"file\": \""
+    << json_escape(st.file) << "\",\n  \"source_hash\": \"" << std::hex << st.source_hash << std::dec
+    << "\",\n  \"line\": \"" << json_escape(st.line_file) << "\",\n  \"units\": "
+    << num_units(st.line, st.run.vehicle.car_length) << ",\n  \"cars\": " << st.run.cars << ",\n  \"speed_m_s\": "
+    << st.run.speed << ",\n  \"heading\": " << st.run.heading << ",\n  \"rails\": \"" << to_string(st.run.rails)
+    << "\",\n  \"integrator\": \"" << to_string(st.run.integrator) << "\",\n  \"search\": \""
+    << to_string(st.search.method) << "\",\n  \"step_gal\": " << st.search.step * 100.0 << ",\n  \"jobs\": " << jobs
+    << ",\n  \"wall_seconds\": " << wall_seconds << ",\n  \"motions\": [\n";
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const auto& r = results[k];
+    long runs = 0;
+    double sub_wall = 0.0;
+    for (const auto& sc : r.sub_cases) {
+      runs += static_cast<long>(sc.runs.size());
+      sub_wall = std::max(sub_wall, sc.wall_seconds);
+    }
+    s << "    {\"name\": \"" << json_escape(r.name) << "\", \"pga_gal\": " << r.pga * 100.0 << ", \"pgv_m_s\": " << r.pgv
+      << ", \"dominance_time_s\": " << r.dominance_time << ", \"sub_cases\": " << r.sub_cases.size()
+      << ", \"runs\": " << runs << ", \"failed_units\": " << r.failed_units
+      << ", \"sum_of_sub_case_wall_s\": " << r.wall_seconds << ", \"longest_sub_case_wall_s\": " << sub_wall
+      << ",\n     \"derailment\": ";
+    curve_json(s, r.derailment, st.expected_running_cars);
+    s << ",\n     \"deviation\": ";
+    curve_json(s, r.deviation, st.expected_running_cars);
+    s << "}" << (k + 1 < results.size() ? "," : "") << "\n";
+  }
+  s << "  ]\n}\n";
+  return s.str();
+}
+
+}  // namespace railquake
+
+// ---- The study file ---------------------------------------------------------------------
+
+namespace railquake {
+
+using io_detail::Bound;
+using io_detail::MapReader;
+using io_detail::SchemaContext;
+
+FragilityStudy parse_fragility_study(const std::string& text, const std::string& file) {
+  const SchemaContext ctx(file);
+  const YAML::Node doc = io_detail::load_single_document(ctx, text, "study file");
+  const MapReader top(ctx, doc, "the study file",
+                      {"study", "name", "description", "line", "motions", "train", "structure", "wave", "rails",
+                       "post_derailment", "run", "search", "sub_cases", "fit"});
+  top.choice("study", {"fragility"});
+  FragilityStudy st;
+  st.file = file;
+  st.source_hash = fnv1a64(text);
+  st.name = top.string_or("name", st.name);
+  auto relative = [&](const std::string& p) {
+    std::filesystem::path lp(p);
+    if (lp.is_relative()) lp = std::filesystem::path(file).parent_path() / lp;
+    return lp.lexically_normal().string();
+  };
+  st.line_file = relative(top.string("line"));
+  io_detail::read_file_bytes(st.line_file, "line file '" + st.line_file + "'", &ctx, top.value_location("line"));
+  st.line = load_line(st.line_file);
+
+  const std::vector<YAML::Node> motions = top.sequence("motions");
+  if (motions.empty()) top.fail("motions", "motions must not be empty", "empty-list");
+  for (std::size_t i = 0; i < motions.size(); ++i) {
+    YAML::Node item = YAML::Clone(motions[i]);
+    if (!item.IsMap()) ctx.fail(top.item_location("motions", motions[i]), "motions[" + std::to_string(i) + "] must be a map", "type");
+    FragilityMotion m;
+    if (!item["name"]) ctx.fail(top.item_location("motions", motions[i]), "motions[" + std::to_string(i) + "] needs a name", "required");
+    m.name = item["name"].Scalar();
+    for (const auto& other : st.motions)
+      if (other.name == m.name)
+        ctx.fail(top.item_location("motions", motions[i]), "motion name '" + m.name + "' is used twice", "duplicate");
+    item.remove("name");
+    YAML::Node holder;
+    holder["motion"] = item;
+    const MapReader h(ctx, holder, "motions[" + std::to_string(i) + "] '" + m.name + "'", {"motion"},
+                      top.item_location("motions", motions[i]));
+    m.spec = io_detail::read_motion_spec(h, "motion");
+    st.motions.push_back(std::move(m));
+  }
+
+  CoupledRunOptions& run = st.run;
+  if (top.has("train")) {
+    const MapReader t = top.open("train", "the train section", {"cars", "speed_kmh", "direction", "vehicle"});
+    t.integer_into("cars", run.cars, 1, 16);
+    double kmh = run.speed * 3.6;
+    t.number_into("speed_kmh", kmh, Bound::non_negative);
+    run.speed = kmh / 3.6;
+    run.heading = t.choice_or("direction", "forward", {"forward", "reverse"}) == "reverse" ? -1 : 1;
+    if (t.has("vehicle")) {
+      const std::string vf = relative(t.string("vehicle"));
+      const std::string vtext = io_detail::read_file_bytes(vf, "vehicle file '" + vf + "'", &ctx, t.value_location("vehicle"));
+      run.vehicle = parse_vehicle(vtext, vf);
+    }
+  }
+  if (top.has("structure")) {
+    const MapReader s = top.open("structure", "the structure section",
+                                 {"law", "yaw", "unloading_exponent", "ultimate_ductility", "deck_width"});
+    run.viaduct.law = s.choice_or("law", "trilinear", {"trilinear", "linear"}) == "linear" ? SupportLaw::linear : SupportLaw::trilinear;
+    s.boolean_into("yaw", run.viaduct.yaw);
+    s.number_into("unloading_exponent", run.viaduct.unloading_exponent, Bound::non_negative);
+    s.number_into("ultimate_ductility", run.viaduct.ultimate_ductility, Bound::positive);
+    s.number_into("deck_width", run.viaduct.deck_width, Bound::positive);
+  }
+  if (top.has("wave")) {
+    const MapReader w = top.open("wave", "the wave section", {"vs", "incidence_deg", "direction"});
+    w.number_into("vs", run.viaduct.wave.vs, Bound::positive);
+    w.number_into("incidence_deg", run.viaduct.wave.incidence_deg, Bound::non_negative);
+    const std::string d = w.choice_or("direction", "with_train", {"with_train", "against_train", "none"});
+    run.viaduct.wave.direction = d == "none" ? WaveDirection::none : d == "against_train" ? WaveDirection::against_train : WaveDirection::with_train;
+  }
+  if (top.has("rails")) {
+    const MapReader r = top.open("rails", "the rails section", {"model", "transition_m"});
+    run.rails = r.choice_or("model", "deck", {"deck", "beam"}) == "beam" ? RailModel::beam : RailModel::deck;
+    r.number_into("transition_m", run.deck.transition_length, Bound::non_negative);
+  }
+  if (top.has("post_derailment")) {
+    const MapReader p = top.open("post_derailment", "the post_derailment section",
+                                 {"enabled", "guide", "guide_height_mm", "surface", "surface_stiffness_kn_mm"});
+    p.boolean_into("enabled", run.post_derailment);
+    const std::string g = p.choice_or("guide", "external", {"external", "internal", "none"});
+    run.post.guide = g == "none" ? GuideDevice::none : g == "internal" ? GuideDevice::internal : GuideDevice::external;
+    double hmm = run.post.guide_height * 1e3;
+    p.number_into("guide_height_mm", hmm, Bound::positive);
+    run.post.guide_height = hmm * 1e-3;
+    run.post.surface = p.choice_or("surface", "flat", {"flat", "sleepers"}) == "sleepers" ? TrackSurface::sleepers : TrackSurface::flat;
+    double k = run.post.surface_stiffness * 1e-6;
+    p.number_into("surface_stiffness_kn_mm", k, Bound::positive);
+    run.post.surface_stiffness = k * 1e6;
+  }
+  if (top.has("run")) {
+    const MapReader r = top.open("run", "the run section",
+                                 {"lead_s", "tail_s", "integrator", "rtol", "atol", "newmark_step_s", "section_margin_m"});
+    r.number_into("lead_s", run.lead_time, Bound::non_negative);
+    r.number_into("tail_s", run.tail_time, Bound::non_negative);
+    run.integrator = r.choice_or("integrator", "ida", {"ida", "newmark"}) == "newmark" ? CoupledIntegrator::newmark : CoupledIntegrator::ida;
+    r.number_into("rtol", run.ida.rtol, Bound::positive);
+    r.number_into("atol", run.ida.atol, Bound::positive);
+    r.number_into("newmark_step_s", run.newmark.step, Bound::positive);
+    r.number_into("section_margin_m", run.section_margin, Bound::non_negative);
+  }
+  if (top.has("search")) {
+    const MapReader s = top.open("search", "the search section",
+                                 {"method", "pga_min_gal", "pga_max_gal", "step_gal", "deviation"});
+    st.search.method = s.choice_or("method", "bracketing", {"bracketing", "stepwise"}) == "stepwise" ? PgaSearch::stepwise : PgaSearch::bracketing;
+    double lo = st.search.pga_min * 100, hi = st.search.pga_max * 100, step = st.search.step * 100;
+    s.number_into("pga_min_gal", lo, Bound::positive);
+    s.number_into("pga_max_gal", hi, Bound::positive);
+    s.number_into("step_gal", step, Bound::positive);
+    st.search.pga_min = lo / 100;
+    st.search.pga_max = hi / 100;
+    st.search.step = step / 100;
+    s.boolean_into("deviation", st.search.deviation);
+    if (std::string e; !st.search.IsValid(&e)) s.fail("step_gal", "invalid search: " + e, "search-option");
+  }
+  if (top.has("sub_cases")) {
+    for (long long k : top.integer_list("sub_cases", 0, 100000)) st.sub_cases.push_back(static_cast<int>(k));
+  }
+  if (top.has("fit")) {
+    const MapReader f = top.open("fit", "the fit section", {"bootstrap", "seed", "expected_running_cars"});
+    f.integer_into("bootstrap", st.bootstrap_samples, 0, 100000);
+    long long seed = static_cast<long long>(st.seed);
+    f.integer_into("seed", seed, 0, 9007199254740991LL);
+    st.seed = static_cast<std::uint64_t>(seed);
+    f.number_into("expected_running_cars", st.expected_running_cars, Bound::positive);
+  }
+  if (std::string e; !st.IsValid(&e)) ctx.fail(top.location(), "invalid study: " + e, "study-option");
+  return st;
+}
+
+FragilityStudy load_fragility_study(const std::string& path) {
+  return parse_fragility_study(io_detail::read_file_bytes(path, "study file"), path);
+}
+
+}  // namespace railquake

@@ -1,0 +1,218 @@
+#include "railquake/study/pga_limit.h"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+#include "railquake/seismic/motion_processing.h"
+
+namespace railquake {
+
+const char* to_string(PgaSearch s) { return s == PgaSearch::stepwise ? "stepwise" : "bracketing"; }
+
+bool PgaSearchOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) { if (error) *error = m; return false; };
+  if (!(pga_min > 0.0) || !std::isfinite(pga_min)) return fail("pga_min must be > 0");
+  if (!(pga_max >= pga_min) || !std::isfinite(pga_max)) return fail("pga_max must be >= pga_min");
+  if (!(step > 0.0) || !std::isfinite(step)) return fail("step must be > 0");
+  if ((pga_max - pga_min) / step > 999.0 + 1e-9) return fail("more than 1000 PGA levels: raise step");
+  if (method != PgaSearch::stepwise && method != PgaSearch::bracketing) return fail("unknown search method");
+  return true;
+}
+
+int PgaSearchOptions::num_levels() const {
+  return static_cast<int>(std::floor((pga_max - pga_min) / step + 1e-9)) + 1;
+}
+
+int num_units(const Line& line, double unit_length) {
+  if (!(unit_length > 0.0)) throw std::invalid_argument("unit_length must be > 0");
+  return static_cast<int>(std::floor((line.x_end() - line.x_start()) / unit_length + 1e-9));
+}
+
+std::vector<SubCase> plan_sub_cases(const Line& line, double unit_length, int cars, int heading) {
+  const int n_units = num_units(line, unit_length);
+  if (cars < 1) throw std::invalid_argument("sub cases: cars must be >= 1");
+  if (n_units < cars)
+    throw std::invalid_argument("sub cases: the line has " + std::to_string(n_units) + " units of " +
+                                std::to_string(unit_length) + " m, fewer than the " + std::to_string(cars) + " cars");
+  if (heading != 1 && heading != -1) throw std::invalid_argument("sub cases: heading must be +1 or -1");
+  std::vector<SubCase> out;
+  for (int k = 0; k * cars < n_units; ++k) {
+    SubCase s;
+    s.index = k;
+    s.first_owned = k * cars;
+    s.owned_units = std::min(cars, n_units - s.first_owned);
+    s.first_unit = std::min(s.first_owned, n_units - cars);
+    auto centre = [&](int u) { return line.x_start() + (u + 0.5) * unit_length; };
+    for (int c = 0; c < cars; ++c)
+      s.car_unit.push_back(heading > 0 ? s.first_unit + cars - 1 - c : s.first_unit + c);
+    s.x_front_at_dominance = centre(s.car_unit.front());
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+namespace {
+
+struct Bracket {
+  int lo = -1;  // highest level index known safe (-1: zero PGA)
+  int hi = 0;   // lowest level index known to fail (K: none known up to pga_max)
+  bool open() const { return hi - lo > 1; }
+};
+
+}  // namespace
+
+SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, double t_d, const SubCase& sc,
+                               const CoupledRunOptions& run, const PgaSearchOptions& search) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::string why;
+  if (!search.IsValid(&why)) throw std::invalid_argument("PGA search: " + why);
+  if (static_cast<int>(sc.car_unit.size()) != run.cars)
+    throw std::invalid_argument("PGA search: the sub case was planned for another number of cars");
+  const double pga0 = intensity_measures(base).pga;
+  if (!(pga0 > 0.0)) throw std::invalid_argument("PGA search: the motion has zero PGA");
+  const int K = search.num_levels();
+  const double unit_length = run.vehicle.car_length;
+
+  SubCaseResult out;
+  out.sub_case = sc;
+  const int n = sc.owned_units;
+  std::vector<int> car_of(static_cast<std::size_t>(n), -1);
+  for (int c = 0; c < run.cars; ++c) {
+    const int j = sc.car_unit[static_cast<std::size_t>(c)] - sc.first_owned;
+    if (j >= 0 && j < n) car_of[static_cast<std::size_t>(j)] = c;
+  }
+  out.units.resize(static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j) {
+    UnitLimit& u = out.units[static_cast<std::size_t>(j)];
+    u.unit = sc.first_owned + j;
+    u.x_centre = line.x_start() + (u.unit + 0.5) * unit_length;
+  }
+  std::vector<Bracket> der(static_cast<std::size_t>(n), Bracket{-1, K}), dev = der;
+  if (!search.deviation)
+    for (auto& b : dev) b = Bracket{K - 1, K};  // closed: not searched
+
+  // One run at level m, watching the units whose brackets contain m. Returns false if it failed.
+  auto run_level = [&](int m) {
+    const double pga = search.level(m);
+    const GroundMotion g = scale(base, pga / pga0);
+    CoupledCase cc;
+    cc.line = &line;
+    cc.ground = &g;
+    cc.dominance_time = t_d;
+    cc.x_front_at_dominance = sc.x_front_at_dominance;
+    cc.watch.assign(static_cast<std::size_t>(run.cars), false);
+    for (int j = 0; j < n; ++j) {
+      const auto J = static_cast<std::size_t>(j);
+      if (out.units[J].failed) continue;
+      const bool need = (der[J].lo < m && m < der[J].hi) || (dev[J].lo < m && m < dev[J].hi);
+      if (need) cc.watch[static_cast<std::size_t>(car_of[J])] = true;
+    }
+    cc.watch_deviation = search.deviation;
+    cc.stop_when_settled = true;
+    SearchRun rec;
+    rec.pga = pga;
+    CoupledRunResult r;
+    try {
+      r = run_coupled(cc, run);
+    } catch (const std::exception& e) {
+      r.summary.reason = TerminationReason::solver_failure;
+      r.summary.message = e.what();
+    }
+    out.dofs = std::max(out.dofs, r.dofs);
+    rec.ok = r.summary.ok();
+    rec.message = r.summary.message;
+    rec.stopped_early = r.stopped_early;
+    rec.steps = static_cast<long>(r.summary.steps);
+    rec.wall_seconds = r.wall_seconds;
+    for (const CarVerdict& v : r.cars) {
+      rec.derailed += v.derailed ? 1 : 0;
+      rec.deviated += v.deviated ? 1 : 0;
+    }
+    out.runs.push_back(rec);
+    if (!rec.ok) {
+      if (out.failure.empty())
+        out.failure = "PGA " + std::to_string(pga) + " m/s2: " + to_string(r.summary.reason) + ": " + r.summary.message;
+      for (int j = 0; j < n; ++j)
+        if (cc.watch[static_cast<std::size_t>(car_of[static_cast<std::size_t>(j)])]) out.units[static_cast<std::size_t>(j)].failed = true;
+      return false;
+    }
+    for (int j = 0; j < n; ++j) {
+      const auto J = static_cast<std::size_t>(j);
+      UnitLimit& u = out.units[J];
+      if (u.failed) continue;
+      const CarVerdict& v = r.cars[static_cast<std::size_t>(car_of[J])];
+      if (der[J].lo < m && m < der[J].hi) {
+        if (v.derailed) {
+          der[J].hi = m;
+          u.mode = v.mode;
+        } else {
+          der[J].lo = m;
+        }
+      }
+      if (dev[J].lo < m && m < dev[J].hi) {
+        if (v.deviated) {
+          dev[J].hi = m;
+          u.max_surface_force = v.max_surface_force;
+        } else {
+          dev[J].lo = m;
+        }
+      }
+    }
+    return true;
+  };
+
+  auto any_open = [&] {
+    for (int j = 0; j < n; ++j) {
+      const auto J = static_cast<std::size_t>(j);
+      if (!out.units[J].failed && (der[J].open() || dev[J].open())) return true;
+    }
+    return false;
+  };
+
+  if (search.method == PgaSearch::stepwise) {
+    // Levels upwards; a unit is decided at its first failing level (its bracket closes from
+    // above as lo climbs to m - 1).
+    for (int m = 0; m < K && any_open(); ++m) {
+      run_level(m);
+      // Everything below m + 1 is now known for the watched units: a unit still open whose
+      // hi is K at the top level stays "none up to pga_max".
+    }
+    for (int j = 0; j < n; ++j) {
+      const auto J = static_cast<std::size_t>(j);
+      if (der[J].hi == K) der[J].lo = K - 1;
+      if (dev[J].hi == K) dev[J].lo = K - 1;
+    }
+  } else {
+    run_level(K - 1);
+    while (any_open()) {
+      // The widest open bracket (lowest unit first on ties; derailment before deviation).
+      int best = -1, width = 0;
+      for (int j = 0; j < n; ++j) {
+        const auto J = static_cast<std::size_t>(j);
+        if (out.units[J].failed) continue;
+        for (const Bracket* b : {&der[J], &dev[J]}) {
+          const int w = b->hi - b->lo;
+          if (b->open() && w > width) {
+            width = w;
+            best = (b->lo + b->hi) / 2;
+          }
+        }
+      }
+      if (best < 0) break;
+      run_level(best);
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    const auto J = static_cast<std::size_t>(j);
+    UnitLimit& u = out.units[J];
+    if (u.failed) continue;
+    u.pga_derailment = der[J].hi < K ? search.level(der[J].hi) : kNoLimit;
+    u.safe_derailment = der[J].lo >= 0 ? search.level(der[J].lo) : 0.0;
+    u.pga_deviation = search.deviation && dev[J].hi < K ? search.level(dev[J].hi) : kNoLimit;
+  }
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return out;
+}
+
+}  // namespace railquake

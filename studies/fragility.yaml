@@ -1,0 +1,18 @@
+# The paper's main result (Fig. 11 and 12): PGA_L of derailment and deviation per 25 m
+# evaluation unit along the whole model line, and the fragility curves, for L2 spectrum I
+# and II (surface ground G2, synthesised waves, seed 1).
+#   railquake fragility studies/fragility.yaml --out studies/results/fragility
+study: fragility
+name: model line, 8-car train at 270 km/h, L2 spectrum I and II
+line: ../models/line_6300.csv
+motions:
+  - {name: spectrum_I, synthesis: ../models/motions/l2_spectrum_I_g2.yaml, seed: 1}
+  - {name: spectrum_II, synthesis: ../models/motions/l2_spectrum_II_g2.yaml, seed: 1}
+train: {cars: 8, speed_kmh: 270, direction: forward}
+structure: {law: trilinear, yaw: true}
+wave: {vs: 400, incidence_deg: 30, direction: with_train}
+rails: {model: deck, transition_m: 3.4}
+post_derailment: {enabled: true, guide: external, guide_height_mm: 235, surface: flat, surface_stiffness_kn_mm: 150}
+run: {lead_s: 3, tail_s: 3, integrator: ida, rtol: 1.0e-4, atol: 1.0e-7}
+search: {method: bracketing, pga_min_gal: 50, pga_max_gal: 1500, step_gal: 50, deviation: true}
+fit: {bootstrap: 200, seed: 1, expected_running_cars: 3.674}
