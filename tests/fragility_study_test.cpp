@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "railquake/io/model_file.h"
+#include "railquake/io/line_file.h"
 #include "railquake/study/fragility_study.h"
 #include "structure_support.h"
 
@@ -45,6 +46,21 @@ TEST(SubCases, EightCarTrainCoversEightUnitsEachUnitOnce) {
     EXPECT_EQ(plan.back().first_owned, 24);
   }
   EXPECT_THROW(plan_sub_cases(testing::uniform_line(2, false), 25.0, 8, 1), std::invalid_argument);
+}
+
+TEST(SubCases, PreRunAndPostRunSectionsAreNotEvaluated) {
+  // The model line: PRE 0-200 m, the line proper 200-6496 m, POST 6496-6696 m. Units start
+  // at 200 m: floor(6296 / 25) = 251 units, 32 sub cases (31 of 8 and a last of 3).
+  const Line line = load_line(std::string(RAILQUAKE_SOURCE_DIR) + "/models/line_6300.csv");
+  EXPECT_DOUBLE_EQ(evaluation_start(line), 200.0);
+  EXPECT_DOUBLE_EQ(evaluation_end(line), 6496.0);
+  EXPECT_EQ(num_units(line, 25.0), 251);
+  const std::vector<SubCase> plan = plan_sub_cases(line, 25.0, 8, 1);
+  ASSERT_EQ(plan.size(), 32u);
+  EXPECT_DOUBLE_EQ(unit_centre(line, 0, 25.0), 212.5);
+  EXPECT_DOUBLE_EQ(plan[0].x_front_at_dominance, 200.0 + 7.5 * 25.0);
+  EXPECT_EQ(plan.back().owned_units, 3);
+  EXPECT_LE(unit_centre(line, plan.back().car_unit.front(), 25.0) + 12.5, 6496.0);
 }
 
 TEST(FragilityCounting, ShareOfUnitsAtOrBelowEachLevel) {

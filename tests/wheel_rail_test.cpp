@@ -137,6 +137,30 @@ TEST(WheelRail, FlangeGapGrowsWithRise) {
   EXPECT_NEAR(s.flange_force, kParams.rail_lateral_stiffness * (0.011 - 0.006 - h / std::tan(kParams.flange_angle)), 1e-6);
 }
 
+TEST(WheelRail, LateralForceHasNoJumpAtFlangeOnset) {
+  // The tread's lateral creep is withdrawn over the first 0.5 mm of flange overlap
+  // (smoothstep): across dy = 0 the total lateral force changes by O(delta) only. With a
+  // lateral slip of 0.05 m/s the creep force is ~ 20 kN; a jump would show as that much
+  // between dy = -1e-9 and +1e-9 m. Bound: k_p 2e-9 m + the creep's smoothstep change
+  // (3 (1e-9/5e-4)^2 of 20 kN) + the slope of the tread force over 2e-9 m: well under 1 N.
+  const WheelRailContact c = make(1);
+  const double onset = kParams.flange_clearance;  // at zero rise the gap is the clearance
+  const WheelRailState a = evaluate(c, state(onset - 1e-9, -kStatic, 0, 0, 0.05));
+  const WheelRailState b = evaluate(c, state(onset + 1e-9, -kStatic, 0, 0, 0.05));
+  ASSERT_FALSE(a.flange_contact);
+  ASSERT_TRUE(b.flange_contact);
+  ASSERT_GT(std::abs(a.creep_lateral), 5e3);
+  EXPECT_NEAR(a.lateral_force, b.lateral_force, 1.0);
+  // Past the fade band only the flange pressure acts laterally (the paper's law).
+  const WheelRailState f = evaluate(c, state(onset + 2 * kParams.flange_creep_fade, -kStatic, 0, 0, 0.05));
+  EXPECT_EQ(f.creep_lateral, 0.0);
+  // Inside the band, half way: smoothstep(1/2) = 1/2 of the creep remains.
+  const WheelRailState h = evaluate(c, state(onset + 0.5 * kParams.flange_creep_fade, -kStatic, 0, 0, 0.05));
+  EXPECT_GT(std::abs(h.creep_lateral), 0.3 * std::abs(a.creep_lateral));
+  EXPECT_LT(std::abs(h.creep_lateral), 0.7 * std::abs(a.creep_lateral));
+  expect_jacobian(c, state(onset + 0.3 * kParams.flange_creep_fade, -kStatic, 0, 0, 0.05), "creep fade");
+}
+
 TEST(WheelRail, FlangeFaceLiftsTheWheelAndFadesAtTheTip) {
   // Flange contact at rest (no sliding along the face: friction tanh(0) = 0): the face
   // normal at 65 deg carries N_f = Q_f / sin 65, whose vertical part Q_f cot 65 lifts the

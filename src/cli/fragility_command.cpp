@@ -51,6 +51,13 @@ int fragility(const FragilityArguments& a) {
             << " gal step " << 100 * st.search.step << ", on " << jobs << " thread(s)\n";
   const auto t0 = std::chrono::steady_clock::now();
   const auto results = run_fragility_study(st, jobs, [&](const FragilityProgress& p) {
+    if (p.run) {
+      std::fprintf(stderr, "    %s sub case %d: %.0f gal: %s, %d derailed, %d deviated%s, %ld steps, %.1f s\n",
+                   p.motion.c_str(), p.sub_case, 100 * p.run->pga, p.run->ok ? "ok" : p.run->message.c_str(),
+                   p.run->derailed, p.run->deviated, p.run->stopped_early ? " (stopped early)" : "", p.run->steps,
+                   p.run->wall_seconds);
+      return;
+    }
     const double rem = p.done > 0 ? p.elapsed / p.done * (p.total - p.done) : 0.0;
     std::fprintf(stderr, "  %d/%d sub cases done, %d failed, %.0f s elapsed, ~%.0f s remaining\n", p.done, p.total,
                  p.failures, p.elapsed, rem);

@@ -43,6 +43,7 @@ bool WheelRailParameters::IsValid(std::string* error) const {
   if (!positive(rail_lateral_stiffness)) return fail("rail_lateral_stiffness must be > 0");
   if (!positive(max_compression)) return fail("max_compression must be > 0");
   if (!positive(flange_slip_speed)) return fail("flange_slip_speed must be > 0");
+  if (!positive(flange_creep_fade)) return fail("flange_creep_fade must be > 0");
   if (!positive(flange_tip_rounding) || !(flange_tip_rounding < flange_height))
     return fail("flange_tip_rounding must be in (0, flange_height)");
   if (!geometry) return fail("geometry is missing");
@@ -247,7 +248,16 @@ EvalStatus WheelRailContact::evaluate(double t, const T* q, const T* v, std::arr
   if (contact) {
     const T scale = pow(N / p_.reference_load, 2.0 / 3.0);
     const T Fx_lin = -p_.f11 * scale * wx / Ve;
-    const T Fy_lin = flange ? constant<T>(0.0) : T(-(p_.f22 * wy + p_.f23 * wsp) * scale / Ve);
+    // The lateral creep is withdrawn as the flange comes on: over the first
+    // flange_creep_fade of overlap (smoothstep, C1) and, near the tip, with the flange
+    // force's own fade, so the law has no jump at dy = 0 or at the flange height.
+    T creep_on = constant<T>(1.0);
+    if (flange) {
+      const T xi = dy / p_.flange_creep_fade;
+      const T sm = value_of(xi) >= 1.0 ? constant<T>(1.0) : T(xi * xi * (3.0 - 2.0 * xi));
+      creep_on = 1.0 - sm * tip;
+    }
+    const T Fy_lin = -(p_.f22 * wy + p_.f23 * wsp) * scale / Ve * creep_on;
     const T F2 = Fx_lin * Fx_lin + Fy_lin * Fy_lin;
     T eps = constant<T>(1.0);
     if (value_of(F2) > 1e-24 && p_.friction > 0.0) {

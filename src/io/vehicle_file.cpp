@@ -98,6 +98,7 @@ const std::vector<NumberField<WP>>& contact_numbers() {
       {"max_compression", &WP::max_compression, Bound::positive},
       {"flange_slip_speed", &WP::flange_slip_speed, Bound::positive},
       {"flange_tip_rounding", &WP::flange_tip_rounding, Bound::positive},
+      {"flange_creep_fade", &WP::flange_creep_fade, Bound::positive},
   };
   return fields;
 }

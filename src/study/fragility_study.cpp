@@ -181,14 +181,24 @@ std::vector<FragilityMotionResult> run_fragility_study(const FragilityStudy& st,
       const Job& j = work[i];
       const SubCase& sc = plan[static_cast<std::size_t>(j.sub_case)];
       try {
-        out[i] = search_pga_limit(st.line, grounds[j.motion], results[j.motion].dominance_time, sc, st.run, st.search);
+        out[i] = search_pga_limit(st.line, grounds[j.motion], results[j.motion].dominance_time, sc, st.run, st.search,
+                                  [&](const SearchRun& run) {
+                                    if (!progress) return;
+                                    std::lock_guard<std::mutex> g(lock);
+                                    FragilityProgress p = pr;
+                                    p.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                                    p.run = &run;
+                                    p.motion = st.motions[j.motion].name;
+                                    p.sub_case = j.sub_case;
+                                    progress(p);
+                                  });
       } catch (const std::exception& e) {  // never lose the others
         out[i].sub_case = sc;
         out[i].failure = e.what();
         for (int u = 0; u < sc.owned_units; ++u) {
           UnitLimit ul;
           ul.unit = sc.first_owned + u;
-          ul.x_centre = st.line.x_start() + (ul.unit + 0.5) * st.run.vehicle.car_length;
+          ul.x_centre = unit_centre(st.line, ul.unit, st.run.vehicle.car_length);
           ul.failed = true;
           out[i].units.push_back(ul);
         }

@@ -24,9 +24,26 @@ int PgaSearchOptions::num_levels() const {
   return static_cast<int>(std::floor((pga_max - pga_min) / step + 1e-9)) + 1;
 }
 
+double evaluation_start(const Line& line) {
+  if (line.blocks.empty()) return 0.0;
+  const StructureBlock& b = line.blocks.front();
+  return b.type == BlockType::pre_run ? b.x_end() : b.x_start;
+}
+
+double evaluation_end(const Line& line) {
+  if (line.blocks.empty()) return 0.0;
+  const StructureBlock& b = line.blocks.back();
+  return b.type == BlockType::post_run ? b.x_start : b.x_end();
+}
+
+double unit_centre(const Line& line, int unit, double unit_length) {
+  return evaluation_start(line) + (unit + 0.5) * unit_length;
+}
+
 int num_units(const Line& line, double unit_length) {
   if (!(unit_length > 0.0)) throw std::invalid_argument("unit_length must be > 0");
-  return static_cast<int>(std::floor((line.x_end() - line.x_start()) / unit_length + 1e-9));
+  const double span = evaluation_end(line) - evaluation_start(line);
+  return span > 0.0 ? static_cast<int>(std::floor(span / unit_length + 1e-9)) : 0;
 }
 
 std::vector<SubCase> plan_sub_cases(const Line& line, double unit_length, int cars, int heading) {
@@ -43,7 +60,7 @@ std::vector<SubCase> plan_sub_cases(const Line& line, double unit_length, int ca
     s.first_owned = k * cars;
     s.owned_units = std::min(cars, n_units - s.first_owned);
     s.first_unit = std::min(s.first_owned, n_units - cars);
-    auto centre = [&](int u) { return line.x_start() + (u + 0.5) * unit_length; };
+    auto centre = [&](int u) { return unit_centre(line, u, unit_length); };
     for (int c = 0; c < cars; ++c)
       s.car_unit.push_back(heading > 0 ? s.first_unit + cars - 1 - c : s.first_unit + c);
     s.x_front_at_dominance = centre(s.car_unit.front());
@@ -63,7 +80,8 @@ struct Bracket {
 }  // namespace
 
 SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, double t_d, const SubCase& sc,
-                               const CoupledRunOptions& run, const PgaSearchOptions& search) {
+                               const CoupledRunOptions& run, const PgaSearchOptions& search,
+                               const std::function<void(const SearchRun&)>& on_run) {
   const auto wall0 = std::chrono::steady_clock::now();
   std::string why;
   if (!search.IsValid(&why)) throw std::invalid_argument("PGA search: " + why);
@@ -86,7 +104,7 @@ SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, doubl
   for (int j = 0; j < n; ++j) {
     UnitLimit& u = out.units[static_cast<std::size_t>(j)];
     u.unit = sc.first_owned + j;
-    u.x_centre = line.x_start() + (u.unit + 0.5) * unit_length;
+    u.x_centre = unit_centre(line, u.unit, unit_length);
   }
   std::vector<Bracket> der(static_cast<std::size_t>(n), Bracket{-1, K}), dev = der;
   if (!search.deviation)
@@ -130,6 +148,7 @@ SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, doubl
       rec.deviated += v.deviated ? 1 : 0;
     }
     out.runs.push_back(rec);
+    if (on_run) on_run(rec);
     if (!rec.ok) {
       if (out.failure.empty())
         out.failure = "PGA " + std::to_string(pga) + " m/s2: " + to_string(r.summary.reason) + ": " + r.summary.message;

@@ -16,7 +16,10 @@
 //   sliding along the face (regularised by tanh(w_t / flange_slip_speed)): this is what
 //   makes a wheel climb when Q/P exceeds Nadal's limit (tan af - mu) / (1 + mu tan af). During
 //   flange contact the lateral creep force is not applied ("only the flange pressure
-//   acts", paper); the longitudinal creep (steering) is.
+//   acts", paper); the longitudinal creep (steering) is. The withdrawal is smoothed over the
+//   first flange_creep_fade (0.5 mm, where Q_f is 15 kN) of overlap, C1, and follows the
+//   tip fade: a jump there made Newton fail at every step while a wheel rode lightly on its
+//   flange (the step size fell to 1e-8 s in a 900 gal run).
 // Creep (Kalker's linear theory, coefficients scaled by (N / N_ref)^(2/3)), written with
 //   slip velocities so that it holds at standstill too:
 //   longitudinal  w_x = -V dr / r0 - s b yaw'
@@ -78,6 +81,7 @@ struct WheelRailParameters {
   double max_compression = 0.005;         // beyond: non-physical, recoverable [m]
   double flange_slip_speed = 0.01;        // tanh regularisation of flange friction [m/s] [E]
   double flange_tip_rounding = 0.005;     // flange force fades to 0 over the last 5 mm [m] [E]
+  double flange_creep_fade = 0.0005;      // lateral creep withdrawn over this overlap [m] [E]
   std::shared_ptr<const ContactGeometry> geometry = make_conical_tread(1.0 / 40.0);  // [S]
 
   bool IsValid(std::string* error) const;

@@ -68,9 +68,14 @@ struct FragilityMotionResult {
   double wall_seconds = 0.0;      // sum over its sub cases (CPU-ish when run in parallel)
 };
 
+// Reported after each sub case (run == nullptr) and after each coupled run of a search
+// (run set, with the motion and sub case it belongs to).
 struct FragilityProgress {
   int done = 0, total = 0, failures = 0;
   double elapsed = 0.0;
+  const SearchRun* run = nullptr;
+  std::string motion;
+  int sub_case = -1;
 };
 
 // Runs every (motion, sub case) on `jobs` threads; results do not depend on `jobs`.

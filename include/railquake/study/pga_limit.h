@@ -1,13 +1,15 @@
 // Sub cases along the line and PGA_L per evaluation unit (studies.md "From one run to a
 // line", paper Fig. 5 and 11).
 //
-// Sub cases: the line is cut into evaluation units of unit_length (25 m, a car) from its
-// start; sub case k covers units [k n, k n + n) with an n-car train (n = 8), placed so that
+// Sub cases: the line is cut into evaluation units of unit_length (25 m, a car) from the
+// start of its first structure after the pre-run section (the pre-run and post-run sections
+// are not evaluated: they stand for what lies beyond the line); sub case k covers units [k n, k n + n) with an n-car train (n = 8), placed so that
 // at the motion's dominance time the cars stand over those units, the first car over the
 // unit furthest along the running direction. The last sub case, when fewer than n units
 // remain, is moved back to end at the line's end: its cars over units already covered are
 // run but not counted (each unit is counted once, by the sub case that owns it). The model
-// line's 6 300 m make 252 units in 32 sub cases (the paper's line: 248 in about 31).
+// line's 6 296 m between its pre-run and post-run sections make 251 units in 32 sub cases
+// (the paper's line: 248 in about 31).
 //
 // The dominance time is the motion's (seismic/dominance.h, or the file's override). The
 // section that a coupled run models starts its own wave-passage clock (structure/viaduct.h:
@@ -51,6 +53,12 @@ struct SubCase {
   std::vector<int> car_unit;
 };
 
+// The evaluated stretch: from the end of a leading pre_run block (else the line's start) to
+// the start of a trailing post_run block (else the line's end).
+double evaluation_start(const Line& line);
+double evaluation_end(const Line& line);
+// Centre of evaluation unit `unit` along the line [m].
+double unit_centre(const Line& line, int unit, double unit_length);
 int num_units(const Line& line, double unit_length);
 // std::invalid_argument when the line is shorter than `cars` units or unit_length <= 0.
 std::vector<SubCase> plan_sub_cases(const Line& line, double unit_length, int cars, int heading);
@@ -105,9 +113,11 @@ struct SubCaseResult {
 
 // Runs the search for one sub case. `base` is the processed motion; the run scales it to
 // each level (PGV scales with it). Failed runs are recorded and make the units that needed
-// them failed; they are never counted as either verdict.
+// them failed; they are never counted as either verdict. `on_run`, when set, is called after
+// each run (progress reports).
 SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, double dominance_time,
                                const SubCase& sub_case, const CoupledRunOptions& run,
-                               const PgaSearchOptions& search);
+                               const PgaSearchOptions& search,
+                               const std::function<void(const SearchRun&)>& on_run = {});
 
 }  // namespace railquake
