@@ -52,8 +52,9 @@ int fragility(const FragilityArguments& a) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto results = run_fragility_study(st, jobs, [&](const FragilityProgress& p) {
     if (p.run) {
-      std::fprintf(stderr, "    %s sub case %d: %.0f gal: %s, %d derailed, %d deviated%s, %ld steps, %.1f s\n",
+      std::fprintf(stderr, "    %s sub case %d: %.0f gal: %s%s, %d derailed, %d deviated%s, %ld steps, %.1f s\n",
                    p.motion.c_str(), p.sub_case, 100 * p.run->pga, p.run->ok ? "ok" : p.run->message.c_str(),
+                   p.run->ida_failure.empty() ? "" : " (IDA failed, run again with Newmark)",
                    p.run->derailed, p.run->deviated, p.run->stopped_early ? " (stopped early)" : "", p.run->steps,
                    p.run->wall_seconds);
       return;
@@ -126,9 +127,11 @@ int coupled(const FragilityArguments& a) {
   cc.ground = &g;
   cc.dominance_time = dominance_time_of(m->spec, base);
   cc.x_front_at_dominance = sc.x_front_at_dominance;
-  cc.series_car = 0;
-  // The car that derails first is not known in advance: record every car's series? One car
-  // (the front one) keeps the file small; the verdicts of all are printed.
+  if (a.car < 1 || a.car > st.run.cars) {
+    std::cerr << "railquake: error: --car " << a.car << " is not in 1.." << st.run.cars << "\n";
+    return kBadInput;
+  }
+  cc.series_car = a.car - 1;  // one car's series keeps the file small; every car's verdict is written
   const CoupledRunResult r = run_coupled(cc, st.run);
   std::printf("sub case %d (units %d-%d), %s at %.0f gal (PGV %.3f m/s), dominance time %.2f s, run %.2f-%.2f s, "
               "section %.0f-%.0f m, %d DOFs\n",
@@ -138,12 +141,12 @@ int coupled(const FragilityArguments& a) {
               to_string(r.summary.reason), static_cast<long>(r.summary.steps), r.wall_seconds,
               static_cast<long>(r.precursor.steps));
   std::cout << r.summary.report();
-  std::printf("car  unit  max_lateral_mm  max_rise_mm  derailed_at_s  mode  deviated_at_s  max_surface_kN  max_guide_kN\n");
+  std::printf("car  unit  max_lateral_mm  max_rise_mm  derailed_at_s  mode  guide_hit_at_s  deviated_at_s  max_surface_kN  max_guide_kN\n");
   for (std::size_t k = 0; k < r.cars.size(); ++k) {
     const CarVerdict& v = r.cars[k];
-    std::printf("%zu  %d  %.1f  %.1f  %s  %s  %s  %.0f  %.0f\n", k + 1, sc.car_unit[k], 1e3 * v.max_lateral_displacement,
+    std::printf("%zu  %d  %.1f  %.1f  %s  %s  %s  %s  %.0f  %.0f\n", k + 1, sc.car_unit[k], 1e3 * v.max_lateral_displacement,
                 1e3 * v.max_rise, v.derailed ? std::to_string(v.derailed_at).c_str() : "-", to_string(v.mode),
-                v.deviated ? std::to_string(v.deviated_at).c_str() : "-", 1e-3 * v.max_surface_force,
+                v.guide_hit_at >= 0.0 ? std::to_string(v.guide_hit_at).c_str() : "-", v.deviated ? std::to_string(v.deviated_at).c_str() : "-", 1e-3 * v.max_surface_force,
                 1e-3 * v.max_guide_force);
   }
   std::ostringstream s;
@@ -161,7 +164,33 @@ int coupled(const FragilityArguments& a) {
   const std::filesystem::path out(a.out_dir);
   const auto series = out / "coupled_series.csv";
   if (!write_text(series, s.str())) return kFailure;
-  std::cout << "series (car 1): " << series.string() << "\n";
+  // The run's verdicts and counters (the figure marks the moments of derailment and of
+  // hitting the guide from them).
+  std::ostringstream j;
+  j.precision(10);
+  auto t_or_null = [](bool b, double t) { return b ? std::to_string(t) : std::string("null"); };
+  j << "{\n  \"railquake\": \"" << kVersion << "\",\n  \"study\": \"" << json_escape(st.file)
+    << "\",\n  \"motion\": \"" << json_escape(m->name) << "\",\n  \"sub_case\": " << sc.index
+    << ",\n  \"pga_gal\": " << 100 * pga << ",\n  \"pgv_m_s\": " << im.pgv * pga / im.pga
+    << ",\n  \"dominance_time_s\": " << cc.dominance_time << ",\n  \"t_start_s\": " << r.t_start
+    << ",\n  \"t_end_s\": " << r.t_end << ",\n  \"dofs\": " << r.dofs << ",\n  \"series_car\": " << a.car
+    << ",\n  \"summary\": " << r.summary.to_json() << ",\n  \"wall_s\": " << r.wall_seconds << ",\n  \"cars\": [";
+  for (std::size_t k = 0; k < r.cars.size(); ++k) {
+    const CarVerdict& v = r.cars[k];
+    j << (k ? "," : "") << "\n    {\"car\": " << k + 1 << ", \"unit\": " << sc.car_unit[k]
+      << ", \"max_lateral_m\": " << v.max_lateral_displacement << ", \"max_rise_m\": " << v.max_rise
+      << ", \"derailed_at_s\": " << t_or_null(v.derailed, v.derailed_at) << ", \"mode\": \"" << to_string(v.mode)
+      << "\", \"guide_hit_at_s\": " << t_or_null(v.guide_hit_at >= 0.0, v.guide_hit_at)
+      << ", \"deviated_at_s\": " << t_or_null(v.deviated, v.deviated_at)
+      << ", \"max_surface_force_n\": " << v.max_surface_force << ", \"max_guide_force_n\": " << v.max_guide_force
+      << ", \"max_rail_force_n\": " << v.max_rail_force << "}";
+  }
+  j << "\n  ]\n}\n";
+  const auto json = out / "coupled.json";
+  if (!write_text(json, j.str())) return kFailure;
+  std::cout << "series (car " << a.car << "): " << series.string() << "; verdicts: " << json.string() << "\n";
+  if (a.plot && run_figure_script("plot_coupled.py", {series.string(), json.string(), (out / "coupled").string()}))
+    std::cout << "figure: " << (out / "coupled").string() << ".png, .svg\n";
   return r.summary.ok() ? kOk : kFailure;
 }
 
@@ -180,7 +209,9 @@ void add_fragility_commands(CLI::App& app, FragilityArguments& a) {
   c->add_option("--sub-case", a.sub_case, "Sub case index")->capture_default_str();
   c->add_option("--pga-gal", a.pga_gal, "PGA to scale the motion to [gal] (default: as loaded)")
       ->check(CLI::PositiveNumber);
+  c->add_option("--car", a.car, "Car whose time series is written (1 = front)")->capture_default_str();
   c->add_option("--out", a.out_dir, "Output directory (created)")->capture_default_str();
+  c->add_flag("!--no-plot", a.plot, "Do not make the figure");
   c->callback([&] { a.command = "coupled"; });
 }
 

@@ -19,6 +19,7 @@ struct FragilityArguments {
   std::string motion;
   int sub_case = 0;
   double pga_gal = 0.0;
+  int car = 1;  // whose time series (1-based, front car first)
 };
 
 void add_fragility_commands(CLI::App& app, FragilityArguments& args);

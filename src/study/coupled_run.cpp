@@ -107,6 +107,7 @@ class CoupledObserver final : public Observer {
         const PostDerailmentState st = p->state(a_.local_state(*p, t, y, zeros_));
         v.max_surface_force = std::max(v.max_surface_force, st.surface_force);
         v.max_guide_force = std::max(v.max_guide_force, st.guide_force);
+        if (st.guide_force > 0.0 && v.guide_hit_at < 0.0) v.guide_hit_at = t;
         v.max_rail_force = std::max(v.max_rail_force, st.rail_force);
         if (st.past_guide && !v.deviated) {
           v.deviated = true;
@@ -174,7 +175,13 @@ CoupledRunResult run_coupled(const CoupledCase& c, const CoupledRunOptions& o) {
   const Line& line = *c.line;
   const double xa = std::max(line.x_start(), lo - o.section_margin);
   const double xb = std::min(line.x_end(), hi + o.section_margin);
-  const Line section = extract_section(line, xa, xb, o.run_length);
+  Line section = extract_section(line, xa, xb, o.run_length);
+  // A train near an end of the line runs beyond it during the lead or tail: the pre-/post-run
+  // (the averages of the structures nearby, standing for the line beyond) is lengthened to
+  // carry it.
+  const double short_by = std::max(lo - o.section_margin < section.x_start() ? section.x_start() - (lo - o.section_margin) : 0.0,
+                                   hi + o.section_margin > section.x_end() ? hi + o.section_margin - section.x_end() : 0.0);
+  if (short_by > 0.0) section = extract_section(line, xa, xb, o.run_length + short_by);
   out.x_section_start = section.x_start();
   out.x_section_end = section.x_end();
   if (lo < section.x_start() + 1.0 || hi > section.x_end() - 1.0)

@@ -295,16 +295,16 @@ std::string fragility_counts_csv(const std::vector<FragilityMotionResult>& resul
 std::string fragility_runs_csv(const std::vector<FragilityMotionResult>& results) {
   std::ostringstream s;
   s.precision(10);
-  s << "motion,sub_case,pga_gal,ok,stopped_early,steps,derailed_cars,deviated_cars,wall_s,message\n";
+  s << "motion,sub_case,pga_gal,ok,stopped_early,steps,derailed_cars,deviated_cars,wall_s,integrator,message\n";
   for (const auto& r : results)
     for (const auto& sc : r.sub_cases)
       for (const auto& run : sc.runs) {
-        std::string msg = run.message;
+        std::string msg = run.ida_failure.empty() ? run.message : "IDA: " + run.ida_failure + (run.message.empty() ? "" : "; " + run.message);
         std::replace(msg.begin(), msg.end(), ',', ';');
         std::replace(msg.begin(), msg.end(), '\n', ' ');
         s << r.name << "," << sc.sub_case.index << "," << run.pga * 100.0 << "," << (run.ok ? 1 : 0) << ","
           << (run.stopped_early ? 1 : 0) << "," << run.steps << "," << run.derailed << "," << run.deviated << ","
-          << run.wall_seconds << "," << msg << "\n";
+          << run.wall_seconds << "," << run.integrator << "," << msg << "\n";
       }
   return s.str();
 }

@@ -130,12 +130,27 @@ SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, doubl
     cc.stop_when_settled = true;
     SearchRun rec;
     rec.pga = pga;
-    CoupledRunResult r;
-    try {
-      r = run_coupled(cc, run);
-    } catch (const std::exception& e) {
-      r.summary.reason = TerminationReason::solver_failure;
-      r.summary.message = e.what();
+    auto attempt = [&](const CoupledRunOptions& o) {
+      CoupledRunResult r;
+      try {
+        r = run_coupled(cc, o);
+      } catch (const std::exception& e) {
+        r.summary.reason = TerminationReason::solver_failure;
+        r.summary.message = e.what();
+      }
+      return r;
+    };
+    CoupledRunResult r = attempt(run);
+    rec.integrator = run.integrator == CoupledIntegrator::ida ? "ida" : "newmark";
+    if (!r.summary.ok() && r.summary.reason == TerminationReason::solver_failure && r.summary.steps > 0 &&
+        run.integrator == CoupledIntegrator::ida) {
+      rec.ida_failure = r.summary.message;
+      const double ida_wall = r.wall_seconds;
+      CoupledRunOptions nm = run;
+      nm.integrator = CoupledIntegrator::newmark;
+      r = attempt(nm);
+      r.wall_seconds += ida_wall;
+      rec.integrator = "newmark";
     }
     out.dofs = std::max(out.dofs, r.dofs);
     rec.ok = r.summary.ok();

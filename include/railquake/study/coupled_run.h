@@ -103,6 +103,7 @@ struct CarVerdict {
   bool switched = false;   // a wheel switched to the post-derailment model
   bool deviated = false;
   double deviated_at = -1.0;
+  double guide_hit_at = -1.0;  // first contact of one of its wheels with the guide device [s]
   double max_surface_force = 0.0, max_guide_force = 0.0, max_rail_force = 0.0;  // [N]
 };
 

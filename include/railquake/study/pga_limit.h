@@ -87,6 +87,9 @@ struct SearchRun {
   long steps = 0;
   double wall_seconds = 0.0;
   int derailed = 0, deviated = 0;  // cars
+  // "ida" or "newmark"; "newmark" after an IDA failure too (ida_failure says why IDA failed).
+  std::string integrator;
+  std::string ida_failure;
 };
 
 inline constexpr double kNoLimit = std::numeric_limits<double>::infinity();
@@ -112,7 +115,10 @@ struct SubCaseResult {
 };
 
 // Runs the search for one sub case. `base` is the processed motion; the run scales it to
-// each level (PGV scales with it). Failed runs are recorded and make the units that needed
+// each level (PGV scales with it). A run whose IDA integration fails (the corrector does not
+// converge down to the minimum step: a wheel in a non-smooth contact state) is run again,
+// once, with Newmark on the same residual (CoupledRunOptions::newmark, fixed step with
+// halving), and the run records both. Runs that still fail are recorded and make the units that needed
 // them failed; they are never counted as either verdict. `on_run`, when set, is called after
 // each run (progress reports).
 SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, double dominance_time,
