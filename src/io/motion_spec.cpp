@@ -6,6 +6,7 @@
 #include "railquake/seismic/time_function.h"
 #include "railquake/seismic/wave_passage.h"
 #include "yaml_schema.h"
+#include "railquake/structure/viaduct.h"
 
 namespace railquake {
 
@@ -99,6 +100,49 @@ MotionSpec read_motion_spec(const MapReader& parent, const std::string& key) {
     if (std::string e; !s.dominance.IsValid(&e)) ctx.fail(d.location(), "dominance: " + e, "range");
   }
   return s;
+}
+
+
+std::vector<std::pair<std::string, MotionSpec>> read_named_motions(const MapReader& top, const std::string& key) {
+  const SchemaContext& ctx = top.context();
+  const std::vector<YAML::Node> motions = top.sequence(key);
+  if (motions.empty()) top.fail(key, key + " must not be empty", "empty-list");
+  std::vector<std::pair<std::string, MotionSpec>> out;
+  for (std::size_t i = 0; i < motions.size(); ++i) {
+    const std::string what = key + "[" + std::to_string(i) + "]";
+    YAML::Node item = YAML::Clone(motions[i]);
+    if (!item.IsMap()) ctx.fail(top.item_location(key, motions[i]), what + " must be a map", "type");
+    if (!item["name"]) ctx.fail(top.item_location(key, motions[i]), what + " needs a name", "required");
+    const std::string name = item["name"].Scalar();
+    for (const auto& other : out)
+      if (other.first == name)
+        ctx.fail(top.item_location(key, motions[i]), "motion name '" + name + "' is used twice", "duplicate");
+    item.remove("name");
+    YAML::Node holder;
+    holder["motion"] = item;
+    const MapReader h(ctx, holder, what + " '" + name + "'", {"motion"}, top.item_location(key, motions[i]));
+    out.emplace_back(name, read_motion_spec(h, "motion"));
+  }
+  return out;
+}
+
+void read_structure_sections(const MapReader& top, ViaductOptions& o) {
+  if (top.has("structure")) {
+    const MapReader s = top.open("structure", "the structure section",
+                                 {"law", "yaw", "unloading_exponent", "ultimate_ductility", "deck_width"});
+    o.law = s.choice_or("law", "trilinear", {"trilinear", "linear"}) == "linear" ? SupportLaw::linear : SupportLaw::trilinear;
+    s.boolean_into("yaw", o.yaw);
+    s.number_into("unloading_exponent", o.unloading_exponent, Bound::non_negative);
+    s.number_into("ultimate_ductility", o.ultimate_ductility, Bound::positive);
+    s.number_into("deck_width", o.deck_width, Bound::positive);
+  }
+  if (top.has("wave")) {
+    const MapReader w = top.open("wave", "the wave section", {"vs", "incidence_deg", "direction"});
+    w.number_into("vs", o.wave.vs, Bound::positive);
+    w.number_into("incidence_deg", o.wave.incidence_deg, Bound::non_negative);
+    const std::string d = w.choice_or("direction", "with_train", {"with_train", "against_train", "none"});
+    o.wave.direction = d == "none" ? WaveDirection::none : d == "against_train" ? WaveDirection::against_train : WaveDirection::with_train;
+  }
 }
 
 }  // namespace io_detail

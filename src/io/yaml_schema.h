@@ -19,6 +19,10 @@
 #include "railquake/io/motion_spec.h"
 #include "railquake/vehicle/car.h"
 
+namespace railquake {
+struct ViaductOptions;
+}
+
 namespace railquake::io_detail {
 
 // 1-based position of a node; {0, 0} when yaml-cpp has none (e.g. an empty document).
@@ -184,5 +188,12 @@ VehicleParameters read_vehicle(const SchemaContext& ctx, const YAML::Node& node,
 // The `motion` map of parent's `key` (motion_spec.h), paths resolved against ctx's file;
 // record and target files are checked readable here (located at their key).
 MotionSpec read_motion_spec(const MapReader& parent, const std::string& key);
+
+// A study's list of named motions under `key`: each item a map with a `name` (unique) and
+// the motion keys of read_motion_spec. Not empty.
+std::vector<std::pair<std::string, MotionSpec>> read_named_motions(const MapReader& top, const std::string& key);
+
+// A study's optional `structure` and `wave` sections into viaduct options.
+void read_structure_sections(const MapReader& top, ViaductOptions& o);
 
 }  // namespace railquake::io_detail

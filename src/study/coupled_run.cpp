@@ -181,10 +181,10 @@ CoupledRunResult run_coupled(const CoupledCase& c, const CoupledRunOptions& o) {
   Line section = extract_section(line, xa, xb, o.run_length);
   // A train near an end of the line runs beyond it during the lead or tail: the pre-/post-run
   // (the averages of the structures nearby, standing for the line beyond) is lengthened to
-  // carry it.
+  // carry it, by at most its own length (a train that needs more is rejected below).
   const double short_by = std::max(lo - o.section_margin < section.x_start() ? section.x_start() - (lo - o.section_margin) : 0.0,
                                    hi + o.section_margin > section.x_end() ? hi + o.section_margin - section.x_end() : 0.0);
-  if (short_by > 0.0) section = extract_section(line, xa, xb, o.run_length + short_by);
+  if (short_by > 0.0 && short_by <= o.run_length) section = extract_section(line, xa, xb, o.run_length + short_by);
   out.x_section_start = section.x_start();
   out.x_section_end = section.x_end();
   if (lo < section.x_start() + 1.0 || hi > section.x_end() - 1.0)

@@ -373,25 +373,7 @@ FragilityStudy parse_fragility_study(const std::string& text, const std::string&
   io_detail::read_file_bytes(st.line_file, "line file '" + st.line_file + "'", &ctx, top.value_location("line"));
   st.line = load_line(st.line_file);
 
-  const std::vector<YAML::Node> motions = top.sequence("motions");
-  if (motions.empty()) top.fail("motions", "motions must not be empty", "empty-list");
-  for (std::size_t i = 0; i < motions.size(); ++i) {
-    YAML::Node item = YAML::Clone(motions[i]);
-    if (!item.IsMap()) ctx.fail(top.item_location("motions", motions[i]), "motions[" + std::to_string(i) + "] must be a map", "type");
-    FragilityMotion m;
-    if (!item["name"]) ctx.fail(top.item_location("motions", motions[i]), "motions[" + std::to_string(i) + "] needs a name", "required");
-    m.name = item["name"].Scalar();
-    for (const auto& other : st.motions)
-      if (other.name == m.name)
-        ctx.fail(top.item_location("motions", motions[i]), "motion name '" + m.name + "' is used twice", "duplicate");
-    item.remove("name");
-    YAML::Node holder;
-    holder["motion"] = item;
-    const MapReader h(ctx, holder, "motions[" + std::to_string(i) + "] '" + m.name + "'", {"motion"},
-                      top.item_location("motions", motions[i]));
-    m.spec = io_detail::read_motion_spec(h, "motion");
-    st.motions.push_back(std::move(m));
-  }
+  for (auto& [name, spec] : io_detail::read_named_motions(top, "motions")) st.motions.push_back({name, std::move(spec)});
 
   CoupledRunOptions& run = st.run;
   if (top.has("train")) {
@@ -407,22 +389,7 @@ FragilityStudy parse_fragility_study(const std::string& text, const std::string&
       run.vehicle = parse_vehicle(vtext, vf);
     }
   }
-  if (top.has("structure")) {
-    const MapReader s = top.open("structure", "the structure section",
-                                 {"law", "yaw", "unloading_exponent", "ultimate_ductility", "deck_width"});
-    run.viaduct.law = s.choice_or("law", "trilinear", {"trilinear", "linear"}) == "linear" ? SupportLaw::linear : SupportLaw::trilinear;
-    s.boolean_into("yaw", run.viaduct.yaw);
-    s.number_into("unloading_exponent", run.viaduct.unloading_exponent, Bound::non_negative);
-    s.number_into("ultimate_ductility", run.viaduct.ultimate_ductility, Bound::positive);
-    s.number_into("deck_width", run.viaduct.deck_width, Bound::positive);
-  }
-  if (top.has("wave")) {
-    const MapReader w = top.open("wave", "the wave section", {"vs", "incidence_deg", "direction"});
-    w.number_into("vs", run.viaduct.wave.vs, Bound::positive);
-    w.number_into("incidence_deg", run.viaduct.wave.incidence_deg, Bound::non_negative);
-    const std::string d = w.choice_or("direction", "with_train", {"with_train", "against_train", "none"});
-    run.viaduct.wave.direction = d == "none" ? WaveDirection::none : d == "against_train" ? WaveDirection::against_train : WaveDirection::with_train;
-  }
+  io_detail::read_structure_sections(top, run.viaduct);
   if (top.has("rails")) {
     const MapReader r = top.open("rails", "the rails section", {"model", "transition_m"});
     run.rails = r.choice_or("model", "deck", {"deck", "beam"}) == "beam" ? RailModel::beam : RailModel::deck;

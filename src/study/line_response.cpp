@@ -139,39 +139,8 @@ LineResponseStudy parse_line_response_study(const std::string& text, const std::
   io_detail::read_file_bytes(st.line_file, "line file '" + st.line_file + "'", &ctx, top.value_location("line"));
   st.line = load_line(st.line_file);
 
-  const std::vector<YAML::Node> motions = top.sequence("motions");
-  if (motions.empty()) top.fail("motions", "motions must not be empty", "empty-list");
-  for (std::size_t i = 0; i < motions.size(); ++i) {
-    // Each item: a name plus the motion keys (motion_spec.h).
-    YAML::Node item = YAML::Clone(motions[i]);
-    if (!item.IsMap()) ctx.fail(top.item_location("motions", motions[i]), "motions[" + std::to_string(i) + "] must be a map", "type");
-    LineResponseMotion m;
-    if (!item["name"]) ctx.fail(top.item_location("motions", motions[i]), "motions[" + std::to_string(i) + "] needs a name", "required");
-    m.name = item["name"].Scalar();
-    item.remove("name");
-    YAML::Node holder;
-    holder["motion"] = item;
-    const MapReader h(ctx, holder, "motions[" + std::to_string(i) + "] '" + m.name + "'", {"motion"},
-                      top.item_location("motions", motions[i]));
-    m.spec = io_detail::read_motion_spec(h, "motion");
-    st.motions.push_back(std::move(m));
-  }
-  if (top.has("structure")) {
-    const MapReader s = top.open("structure", "the structure section",
-                                 {"law", "yaw", "unloading_exponent", "ultimate_ductility", "deck_width"});
-    st.structure.law = s.choice_or("law", "trilinear", {"trilinear", "linear"}) == "linear" ? SupportLaw::linear : SupportLaw::trilinear;
-    s.boolean_into("yaw", st.structure.yaw);
-    s.number_into("unloading_exponent", st.structure.unloading_exponent, Bound::non_negative);
-    s.number_into("ultimate_ductility", st.structure.ultimate_ductility, Bound::positive);
-    s.number_into("deck_width", st.structure.deck_width, Bound::positive);
-  }
-  if (top.has("wave")) {
-    const MapReader w = top.open("wave", "the wave section", {"vs", "incidence_deg", "direction"});
-    w.number_into("vs", st.structure.wave.vs, Bound::positive);
-    w.number_into("incidence_deg", st.structure.wave.incidence_deg, Bound::non_negative);
-    const std::string d = w.choice_or("direction", "with_train", {"with_train", "against_train", "none"});
-    st.structure.wave.direction = d == "none" ? WaveDirection::none : d == "against_train" ? WaveDirection::against_train : WaveDirection::with_train;
-  }
+  for (auto& [name, spec] : io_detail::read_named_motions(top, "motions")) st.motions.push_back({name, std::move(spec)});
+  io_detail::read_structure_sections(top, st.structure);
   if (std::string e; !st.structure.IsValid(&e)) ctx.fail(top.location(), "invalid structure options: " + e, "structure-option");
   st.ida.rtol = 1e-4;  // maxima to ~0.1 % (the block tests)
   st.ida.atol = 1e-7;
