@@ -14,19 +14,7 @@ namespace railquake {
 namespace {
 
 // A tapered sine burst (cycles at f, Hann window), baseline-corrected: the ground.
-GroundMotion burst(double amplitude, double f, double cycles, double t0 = 1.0, double duration = 12.0) {
-  GroundMotion g;
-  g.name = "burst";
-  g.format = "synthetic";
-  g.dt = 0.005;
-  const double T = cycles / f;
-  for (double t = 0.0; t <= duration + 1e-9; t += g.dt) {
-    const double s = t - t0;
-    const double w = (s > 0.0 && s < T) ? 0.5 * (1.0 - std::cos(2.0 * M_PI * s / T)) : 0.0;
-    g.acceleration.push_back(amplitude * w * std::sin(2.0 * M_PI * f * s));
-  }
-  return baseline_correct(g);
-}
+using testing::burst;
 
 CoupledRunOptions small_options(int cars) {
   CoupledRunOptions o;
