@@ -21,25 +21,10 @@ namespace {
 
 constexpr int kOk = 0, kFailure = 1, kBadInput = 2;
 
-bool make_out(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) {
-    std::cerr << "railquake: error: cannot create output directory '" << dir << "': " << ec.message() << "\n";
-    return false;
-  }
-  return true;
-}
-
 int fragility(const FragilityArguments& a) {
-  FragilityStudy st;
-  try {
-    st = load_fragility_study(a.study);
-  } catch (const ModelError& e) {
-    std::cerr << e.what() << "\n";
-    return kBadInput;
-  }
-  if (!make_out(a.out_dir)) return kBadInput;
+  // A bad study file throws a located ModelError: run_guarded reports it (exit 2).
+  const FragilityStudy st = load_fragility_study(a.study);
+  if (!make_directory(a.out_dir)) return kBadInput;
   const int jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const auto plan = plan_sub_cases(st.line, st.run.vehicle.car_length, st.run.cars, st.run.heading);
   const std::size_t n_sub = st.sub_cases.empty() ? plan.size() : st.sub_cases.size();
@@ -97,13 +82,8 @@ int fragility(const FragilityArguments& a) {
 }
 
 int coupled(const FragilityArguments& a) {
-  FragilityStudy st;
-  try {
-    st = load_fragility_study(a.study);
-  } catch (const ModelError& e) {
-    std::cerr << e.what() << "\n";
-    return kBadInput;
-  }
+  // A bad study file throws a located ModelError: run_guarded reports it (exit 2).
+  const FragilityStudy st = load_fragility_study(a.study);
   const FragilityMotion* m = nullptr;
   for (const auto& fm : st.motions)
     if (fm.name == a.motion) m = &fm;
@@ -116,7 +96,7 @@ int coupled(const FragilityArguments& a) {
     std::cerr << "railquake: error: --sub-case " << a.sub_case << " is not in 0.." << plan.size() - 1 << "\n";
     return kBadInput;
   }
-  if (!make_out(a.out_dir)) return kBadInput;
+  if (!make_directory(a.out_dir)) return kBadInput;
   const GroundMotion base = load_motion(m->spec);
   const IntensityMeasures im = intensity_measures(base);
   const double pga = a.pga_gal > 0.0 ? a.pga_gal / 100.0 : im.pga;
