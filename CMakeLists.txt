@@ -40,6 +40,17 @@ message(STATUS "railquake: SUNDIALS ${SUNDIALS_VERSION} ${RAILQUAKE_SUNDIALS_BUI
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(Ceres 2.1 REQUIRED)  # fragility fits (analysis/fragility.h)
+find_package(SQLite3 REQUIRED)    # the study store (study/study_store.h)
+# MPI is optional: `railquake study run` under mpirun distributes cases over ranks.
+option(RAILQUAKE_WITH_MPI "Build the MPI study runner when MPI is found" ON)
+if(RAILQUAKE_WITH_MPI)
+  find_package(MPI COMPONENTS C QUIET)
+endif()
+if(MPI_C_FOUND)
+  message(STATUS "railquake: MPI study runner on (${MPI_C_LIBRARY_VERSION_STRING})")
+else()
+  message(STATUS "railquake: MPI study runner off (MPI not found or RAILQUAKE_WITH_MPI=OFF)")
+endif()
 find_package(CLI11 CONFIG QUIET)
 if(NOT CLI11_FOUND)
   find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
@@ -54,8 +65,17 @@ list(FILTER RAILQUAKE_SOURCES EXCLUDE REGEX ".*/src/cli/.*\\.cpp$")
 
 configure_file(src/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/railquake/version.h @ONLY)
 
+# The code's identity (git describe) is part of every study case's input hash.
+set(RAILQUAKE_GIT_INFO ${CMAKE_CURRENT_BINARY_DIR}/generated/railquake/git_info.h)
+add_custom_target(railquake_git_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DOUTPUT=${RAILQUAKE_GIT_INFO}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/src/git_info.cmake
+  BYPRODUCTS ${RAILQUAKE_GIT_INFO}
+  VERBATIM)
+
 add_library(railquake ${RAILQUAKE_SOURCES})
 add_library(railquake::railquake ALIAS railquake)
+add_dependencies(railquake railquake_git_info)
 target_include_directories(railquake PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
@@ -63,7 +83,7 @@ target_include_directories(railquake PUBLIC
 target_compile_options(railquake PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(railquake
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp Ceres::ceres
+  PRIVATE yaml-cpp Ceres::ceres SQLite::SQLite3
           SUNDIALS::ida_shared SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsolklu_shared SUNDIALS::sunlinsoldense_shared)
@@ -79,6 +99,10 @@ target_link_libraries(railquake_cli PRIVATE railquake CLI11::CLI11)
 target_compile_definitions(railquake_cli PRIVATE
   RAILQUAKE_STUDIES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/studies")
 target_compile_options(railquake_cli PRIVATE -Wall -Wextra -Wpedantic)
+if(MPI_C_FOUND)
+  target_link_libraries(railquake_cli PRIVATE MPI::MPI_C)
+  target_compile_definitions(railquake_cli PRIVATE RAILQUAKE_HAVE_MPI=1)
+endif()
 
 # --- install + exported config ---------------------------------------------------------
 install(TARGETS railquake railquake_cli EXPORT railquakeTargets

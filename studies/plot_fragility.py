@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
-"""Figures of a fragility study (railquake fragility): per motion, the counted damage
-probability of derailment and deviation at each PGA level with the fitted lognormal curves
-(maximum likelihood solid, least squares dashed; paper Fig. 12), and the PGA_L of each
-25 m evaluation unit along the line (paper Fig. 11).
+"""Figures of a fragility study (railquake study report / railquake fragility): per variant
+and motion, the counted damage probability of derailment and deviation at each PGA level
+with the fitted lognormal curves (maximum likelihood solid, least squares dashed; paper
+Fig. 12) and the expected number of damaged cars on the right axis; the PGA_L of each 25 m
+evaluation unit along the line (paper Fig. 11); and, when the study has variants, their
+fitted curves side by side per motion (paper Fig. 13-16: OUT_STEM_variants.png/.svg).
 
 usage: plot_fragility.py UNITS.csv COUNTS.csv FRAGILITY.json OUT_STEM
        (writes OUT_STEM.png/.svg and OUT_STEM_pga_l.png/.svg)
@@ -36,15 +38,22 @@ def main(argv):
         with open(argv[3]) as f:
             summary = json.load(f)
         stem = argv[4]
-        motions = [m["name"] for m in summary["motions"]]
+        def label(m):
+            return f"{m['variant']}: {m['name']}" if m.get("variant") else m["name"]
+
+        def same(r, m):
+            return r["motion"] == m["name"] and r.get("variant", "") == m.get("variant", "")
+
+        motions = [label(m) for m in summary["motions"]]
+        cars = summary.get("expected_running_cars", 3.674)
         colours = {"derailment": "tab:red", "deviation": "tab:blue"}
 
         fig, axes = plt.subplots(1, len(motions), figsize=(5.5 * len(motions), 4.2), squeeze=False)
         for ax, m in zip(axes[0], summary["motions"]):
-            top = max(float(r["pga_gal"]) for r in counts if r["motion"] == m["name"])
+            top = max([float(r["pga_gal"]) for r in counts if same(r, m)] or [1500.0])
             xs = [top * k / 300.0 for k in range(1, 301)]
             for state in ("derailment", "deviation"):
-                pts = [r for r in counts if r["motion"] == m["name"] and r["state"] == state]
+                pts = [r for r in counts if same(r, m) and r["state"] == state]
                 if not pts:
                     continue
                 c = colours[state]
@@ -57,10 +66,13 @@ def main(argv):
                         med, zeta = fit["median"], fit["zeta"]
                         ax.plot(xs, [phi(math.log(x / med) / zeta) for x in xs], style, color=c, lw=1.2,
                                 label=f"{state} {name}: median {med:.0f} gal, zeta {zeta:.2f}")
-            ax.set_title(f"{m['name']} (PGV/PGA {m['pgv_m_s'] / m['pga_gal'] * 100:.3f} s)")
+            ax.set_title(f"{label(m)} (PGV/PGA {m['pgv_m_s'] / max(m['pga_gal'], 1e-9) * 100:.3f} s)")
             ax.set_xlabel("PGA [gal]")
             ax.set_ylabel("damage probability")
             ax.set_ylim(-0.02, 1.02)
+            right = ax.twinx()
+            right.set_ylim(-0.02 * cars, 1.02 * cars)
+            right.set_ylabel(f"expected damaged cars (x {cars:g} running)")
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7, loc="lower right")
         fig.suptitle(summary["name"], fontsize=10)
@@ -69,8 +81,8 @@ def main(argv):
         fig.savefig(stem + ".svg")
 
         fig, axes = plt.subplots(len(motions), 1, figsize=(11, 2.8 * len(motions)), sharex=True, squeeze=False)
-        for ax, name in zip(axes[:, 0], motions):
-            rows = [r for r in units if r["motion"] == name]
+        for ax, m, name in zip(axes[:, 0], summary["motions"], motions):
+            rows = [r for r in units if same(r, m)]
             for state, key in (("derailment", "pga_l_derailment_gal"), ("deviation", "pga_l_deviation_gal")):
                 x = [float(r["x_centre_m"]) for r in rows if r[key]]
                 y = [float(r[key]) for r in rows if r[key]]
@@ -89,6 +101,35 @@ def main(argv):
         fig.tight_layout()
         fig.savefig(stem + "_pga_l.png", dpi=130)
         fig.savefig(stem + "_pga_l.svg")
+        plt.close("all")
+
+        variants = summary.get("variants", [])
+        if len(variants) > 1:
+            names = []
+            for m in summary["motions"]:
+                if m["name"] not in names:
+                    names.append(m["name"])
+            fig, axes = plt.subplots(1, len(names), figsize=(5.5 * len(names), 4.2), squeeze=False)
+            styles = ["-", "--", ":", "-."]
+            for ax, name in zip(axes[0], names):
+                for k, m in enumerate(x for x in summary["motions"] if x["name"] == name):
+                    for state in ("derailment", "deviation"):
+                        curve = m[state]
+                        if not curve.get("fitted"):
+                            continue
+                        fit = curve.get("joint_gal", curve["mle_gal"])
+                        xs = [3000.0 * j / 300.0 for j in range(1, 301)]
+                        ax.plot(xs, [phi(math.log(x / fit["median"]) / fit["zeta"]) for x in xs],
+                                styles[k % len(styles)], color=colours[state], lw=1.2,
+                                label=f"{m['variant']} {state}: {fit['median']:.0f} gal, zeta {fit['zeta']:.2f}")
+                ax.set_title(name)
+                ax.set_xlabel("PGA [gal]")
+                ax.set_ylabel("damage probability")
+                ax.grid(alpha=0.3)
+                ax.legend(fontsize=6, loc="lower right")
+            fig.tight_layout()
+            fig.savefig(stem + "_variants.png", dpi=130)
+            fig.savefig(stem + "_variants.svg")
     except (OSError, KeyError, ValueError, json.JSONDecodeError) as e:
         print(f"plot_fragility.py: error: {e}", file=sys.stderr)
         return 1

@@ -42,9 +42,12 @@ class CliFixture : public ::testing::Test {
 
   // Runs the built executable with `args` (shell words), no standard input.
   CliResult run(const std::string& args) const {
+    return shell(std::string("'") + RAILQUAKE_CLI + "' " + args);
+  }
+  // Runs a shell command line (e.g. the executable under mpirun), no standard input.
+  CliResult shell(const std::string& line) const {
     const auto out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string command = std::string("'") + RAILQUAKE_CLI + "' " + args + " > '" +
-                                out.string() + "' 2> '" + err.string() + "' < /dev/null";
+    const std::string command = "{ " + line + " ; } > '" + out.string() + "' 2> '" + err.string() + "' < /dev/null";
     const int status = std::system(command.c_str());
     CliResult r;
     if (status != -1 && WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);

@@ -21,66 +21,6 @@ namespace {
 
 constexpr int kOk = 0, kFailure = 1, kBadInput = 2;
 
-int fragility(const FragilityArguments& a) {
-  // A bad study file throws a located ModelError: run_guarded reports it (exit 2).
-  const FragilityStudy st = load_fragility_study(a.study);
-  if (!make_directory(a.out_dir)) return kBadInput;
-  const int jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const auto plan = plan_sub_cases(st.line, st.run.vehicle.car_length, st.run.cars, st.run.heading);
-  const std::size_t n_sub = st.sub_cases.empty() ? plan.size() : st.sub_cases.size();
-  std::cout << "railquake " << kVersion << ": fragility study '" << st.name << "' (" << st.file << "), line "
-            << st.line_file << " (" << num_units(st.line, st.run.vehicle.car_length) << " units, " << plan.size()
-            << " sub cases, " << n_sub << " run here), " << st.motions.size() << " motion(s), " << st.run.cars
-            << " cars at " << st.run.speed * 3.6 << " km/h, rails " << to_string(st.run.rails) << ", "
-            << to_string(st.search.method) << " search " << 100 * st.search.pga_min << "-" << 100 * st.search.pga_max
-            << " gal step " << 100 * st.search.step << ", on " << jobs << " thread(s)\n";
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto results = run_fragility_study(st, jobs, [&](const FragilityProgress& p) {
-    if (p.run) {
-      std::fprintf(stderr, "    %s sub case %d: %.0f gal: %s%s, %d derailed, %d deviated%s, %ld steps, %.1f s\n",
-                   p.motion.c_str(), p.sub_case, 100 * p.run->pga, p.run->ok ? "ok" : p.run->message.c_str(),
-                   p.run->ida_failure.empty() ? "" : " (IDA failed, run again with Newmark)",
-                   p.run->derailed, p.run->deviated, p.run->stopped_early ? " (stopped early)" : "", p.run->steps,
-                   p.run->wall_seconds);
-      return;
-    }
-    const double rem = p.done > 0 ? p.elapsed / p.done * (p.total - p.done) : 0.0;
-    std::fprintf(stderr, "  %d/%d sub cases done, %d failed, %.0f s elapsed, ~%.0f s remaining\n", p.done, p.total,
-                 p.failures, p.elapsed, rem);
-  });
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const std::filesystem::path out(a.out_dir);
-  const auto units = out / "fragility_units.csv", counts = out / "fragility_counts.csv", runs = out / "fragility_runs.csv",
-             json = out / "fragility.json";
-  if (!write_text(units, fragility_units_csv(results)) || !write_text(counts, fragility_counts_csv(results)) ||
-      !write_text(runs, fragility_runs_csv(results)) || !write_text(json, fragility_json(st, results, wall, jobs)))
-    return kFailure;
-  int failed = 0;
-  std::cout << "motion  state  median_gal (95% curvature; bootstrap)  zeta  R2(lsq)  median_lsq_gal  zeta_lsq  median_pgv_m_s\n";
-  for (const auto& r : results) {
-    failed += r.failed_units;
-    for (const FragilityCurve* c : {&r.derailment, &r.deviation}) {
-      if (c->state.empty()) continue;
-      if (!c->fitted) {
-        std::printf("%s  %s  not fitted: %s\n", r.name.c_str(), c->state.c_str(), c->message.c_str());
-        continue;
-      }
-      std::printf("%s  %s  %.0f (%.0f-%.0f; %.0f-%.0f)  %.3f  %.3f  %.0f  %.3f  %.3f\n", r.name.c_str(), c->state.c_str(),
-                  100 * c->mle.theta, 100 * c->mle.theta_low, 100 * c->mle.theta_high, 100 * c->mle.theta_boot_low,
-                  100 * c->mle.theta_boot_high, c->mle.beta, c->lsq.r_squared, 100 * c->lsq.theta, c->lsq.beta,
-                  c->median_pgv);
-    }
-  }
-  std::printf("wall %.1f s on %d thread(s); %d unit(s) without a result\n", wall, jobs, failed);
-  std::cout << "results: " << units.string() << ", " << counts.string() << ", " << runs.string() << ", " << json.string()
-            << "\n";
-  if (a.plot && run_figure_script("plot_fragility.py", {units.string(), counts.string(), json.string(),
-                                                        (out / "fragility").string()}))
-    std::cout << "figures: " << (out / "fragility").string() << ".png, .svg, " << (out / "fragility").string()
-              << "_pga_l.png, .svg\n";
-  return failed == 0 ? kOk : kFailure;
-}
-
 int coupled(const FragilityArguments& a) {
   // A bad study file throws a located ModelError: run_guarded reports it (exit 2).
   const FragilityStudy st = load_fragility_study(a.study);
@@ -177,12 +117,6 @@ int coupled(const FragilityArguments& a) {
 }  // namespace
 
 void add_fragility_commands(CLI::App& app, FragilityArguments& a) {
-  CLI::App* f = app.add_subcommand("fragility", "Run a fragility study: PGA_L along the line, fragility fits");
-  f->add_option("STUDY", a.study, "Study file (YAML, e.g. studies/fragility.yaml)")->required();
-  f->add_option("--out", a.out_dir, "Output directory (created)")->capture_default_str();
-  f->add_option("--jobs", a.jobs, "Threads (default: all cores)")->check(CLI::Range(1, 1024));
-  f->add_flag("!--no-plot", a.plot, "Do not make the figures");
-  f->callback([&] { a.command = "fragility"; });
   CLI::App* c = app.add_subcommand("coupled", "One coupled run of a fragility study's sub case, with time series");
   c->add_option("STUDY", a.study, "Study file (YAML)")->required();
   c->add_option("--motion", a.motion, "Motion name in the study")->required();
@@ -196,7 +130,7 @@ void add_fragility_commands(CLI::App& app, FragilityArguments& a) {
 }
 
 int run_fragility_command(const FragilityArguments& a) {
-  return run_guarded([&] { return a.command == "coupled" ? coupled(a) : fragility(a); });
+  return run_guarded([&] { return coupled(a); });
 }
 
 }  // namespace railquake::cli

@@ -1,4 +1,5 @@
-// railquake fragility STUDY | railquake coupled STUDY: the coupled train-structure commands.
+// railquake coupled STUDY: one coupled run of a fragility study's sub case, with time series
+// (railquake fragility / study: study_command.h).
 #pragma once
 
 #include <string>
@@ -10,7 +11,7 @@ class App;
 namespace railquake::cli {
 
 struct FragilityArguments {
-  std::string command;  // "fragility" or "coupled"
+  std::string command;  // "coupled"
   std::string study;
   std::string out_dir = "results";
   int jobs = 0;

@@ -33,6 +33,7 @@
 #include "fit_command.h"
 #include "motion_command.h"
 #include "fragility_command.h"
+#include "study_command.h"
 #include "structure_command.h"
 #include "railquake/study/shake_table_file.h"
 
@@ -270,6 +271,8 @@ int run_cli(int argc, char** argv) {
   railquake::cli::add_fit_command(app, fit);
   railquake::cli::FragilityArguments fragility;
   railquake::cli::add_fragility_commands(app, fragility);
+  railquake::cli::StudyArguments study;
+  railquake::cli::add_study_commands(app, study);
 
   try {
     app.parse(argc, argv);
@@ -285,7 +288,8 @@ int run_cli(int argc, char** argv) {
   if (!structure.command.empty()) return railquake::cli::run_structure_command(structure);
   if (fit.parsed) return railquake::cli::run_fit_command(fit);
   if (!fragility.command.empty()) return railquake::cli::run_fragility_command(fragility);
-  std::cerr << app.help() << "railquake: error: a command is required (run, shake-table, motion, line, line-response, section, fit, fragility, coupled)\n";
+  if (!study.command.empty()) return railquake::cli::run_study_command(study);
+  std::cerr << app.help() << "railquake: error: a command is required (run, shake-table, motion, line, line-response, section, fit, study, fragility, coupled, risk)\n";
   return kExitBadInput;
 }
 

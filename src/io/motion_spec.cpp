@@ -130,7 +130,9 @@ void read_structure_sections(const MapReader& top, ViaductOptions& o) {
   if (top.has("structure")) {
     const MapReader s = top.open("structure", "the structure section",
                                  {"law", "yaw", "unloading_exponent", "ultimate_ductility", "deck_width"});
-    o.law = s.choice_or("law", "trilinear", {"trilinear", "linear"}) == "linear" ? SupportLaw::linear : SupportLaw::trilinear;
+    // Defaults are the current values, so that a study variant changes only what it names.
+    o.law = s.choice_or("law", o.law == SupportLaw::linear ? "linear" : "trilinear", {"trilinear", "linear"}) == "linear"
+                ? SupportLaw::linear : SupportLaw::trilinear;
     s.boolean_into("yaw", o.yaw);
     s.number_into("unloading_exponent", o.unloading_exponent, Bound::non_negative);
     s.number_into("ultimate_ductility", o.ultimate_ductility, Bound::positive);
@@ -140,7 +142,9 @@ void read_structure_sections(const MapReader& top, ViaductOptions& o) {
     const MapReader w = top.open("wave", "the wave section", {"vs", "incidence_deg", "direction"});
     w.number_into("vs", o.wave.vs, Bound::positive);
     w.number_into("incidence_deg", o.wave.incidence_deg, Bound::non_negative);
-    const std::string d = w.choice_or("direction", "with_train", {"with_train", "against_train", "none"});
+    const char* now = o.wave.direction == WaveDirection::none ? "none"
+                      : o.wave.direction == WaveDirection::against_train ? "against_train" : "with_train";
+    const std::string d = w.choice_or("direction", now, {"with_train", "against_train", "none"});
     o.wave.direction = d == "none" ? WaveDirection::none : d == "against_train" ? WaveDirection::against_train : WaveDirection::with_train;
   }
 }

@@ -29,10 +29,25 @@ bool FragilityStudy::IsValid(std::string* error) const {
   if (bootstrap_samples < 0 || bootstrap_samples == 1) return fail("bootstrap must be 0 or >= 2");
   if (!(expected_running_cars > 0.0) || !std::isfinite(expected_running_cars))
     return fail("expected_running_cars must be > 0");
-  const int n = static_cast<int>(plan_sub_cases(line, run.vehicle.car_length, run.cars, run.heading).size());
-  for (int k : sub_cases)
-    if (k < 0 || k >= n) return fail("sub case " + std::to_string(k) + " is not in 0.." + std::to_string(n - 1));
+  for (const StudyVariant& v : effective_variants()) {
+    const std::string in = v.name.empty() ? std::string() : " (variant '" + v.name + "')";
+    if (!v.run.IsValid(&why)) return fail("run" + in + ": " + why);
+    const int n = static_cast<int>(plan_sub_cases(line, v.run.vehicle.car_length, v.run.cars, v.run.heading).size());
+    for (int k : sub_cases)
+      if (k < 0 || k >= n) return fail("sub case " + std::to_string(k) + " is not in 0.." + std::to_string(n - 1) + in);
+  }
+  for (std::size_t i = 0; i < variants.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (variants[i].name == variants[j].name) return fail("variant name '" + variants[i].name + "' is used twice");
+  for (std::size_t i = 0; i < motions.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (motions[i].name == motions[j].name) return fail("motion name '" + motions[i].name + "' is used twice");
   return true;
+}
+
+std::vector<StudyVariant> FragilityStudy::effective_variants() const {
+  if (!variants.empty()) return variants;
+  return {StudyVariant{"", run, ""}};
 }
 
 FragilityCounts count_limits(const std::vector<UnitLimit>& units, const std::vector<double>& levels, bool deviation) {
@@ -148,81 +163,6 @@ void compose_fragility(const FragilityStudy& st, FragilityMotionResult& r) {
   }
 }
 
-std::vector<FragilityMotionResult> run_fragility_study(const FragilityStudy& st, int jobs,
-                                                       const std::function<void(const FragilityProgress&)>& progress) {
-  std::string why;
-  if (!st.IsValid(&why)) throw std::invalid_argument("fragility study: " + why);
-  const auto t0 = std::chrono::steady_clock::now();
-  std::vector<FragilityMotionResult> results(st.motions.size());
-  std::vector<GroundMotion> grounds;
-  for (std::size_t m = 0; m < st.motions.size(); ++m) {
-    grounds.push_back(load_motion(st.motions[m].spec));
-    const IntensityMeasures im = intensity_measures(grounds.back());
-    results[m].name = st.motions[m].name;
-    results[m].pga = im.pga;
-    results[m].pgv = im.pgv;
-    results[m].dominance_time = dominance_time_of(st.motions[m].spec, grounds.back());
-  }
-  const std::vector<SubCase> plan = plan_sub_cases(st.line, st.run.vehicle.car_length, st.run.cars, st.run.heading);
-  std::vector<int> chosen = st.sub_cases;
-  if (chosen.empty())
-    for (int k = 0; k < static_cast<int>(plan.size()); ++k) chosen.push_back(k);
-  struct Job { std::size_t motion; int sub_case; };
-  std::vector<Job> work;
-  for (std::size_t m = 0; m < st.motions.size(); ++m)
-    for (int k : chosen) work.push_back({m, k});
-  std::vector<SubCaseResult> out(work.size());
-  std::atomic<std::size_t> next{0};
-  std::mutex lock;
-  FragilityProgress pr;
-  pr.total = static_cast<int>(work.size());
-  auto worker = [&] {
-    for (std::size_t i = next++; i < work.size(); i = next++) {
-      const Job& j = work[i];
-      const SubCase& sc = plan[static_cast<std::size_t>(j.sub_case)];
-      try {
-        out[i] = search_pga_limit(st.line, grounds[j.motion], results[j.motion].dominance_time, sc, st.run, st.search,
-                                  [&](const SearchRun& run) {
-                                    if (!progress) return;
-                                    std::lock_guard<std::mutex> g(lock);
-                                    FragilityProgress p = pr;
-                                    p.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                                    p.run = &run;
-                                    p.motion = st.motions[j.motion].name;
-                                    p.sub_case = j.sub_case;
-                                    progress(p);
-                                  });
-      } catch (const std::exception& e) {  // never lose the others
-        out[i].sub_case = sc;
-        out[i].failure = e.what();
-        for (int u = 0; u < sc.owned_units; ++u) {
-          UnitLimit ul;
-          ul.unit = sc.first_owned + u;
-          ul.x_centre = unit_centre(st.line, ul.unit, st.run.vehicle.car_length);
-          ul.failed = true;
-          out[i].units.push_back(ul);
-        }
-      }
-      std::lock_guard<std::mutex> g(lock);
-      ++pr.done;
-      if (!out[i].failure.empty()) ++pr.failures;
-      pr.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (progress) progress(pr);
-    }
-  };
-  const int n = std::max(1, std::min<int>(jobs, static_cast<int>(work.size())));
-  std::vector<std::thread> pool;
-  for (int k = 0; k < n; ++k) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  for (std::size_t i = 0; i < work.size(); ++i) {
-    FragilityMotionResult& r = results[work[i].motion];
-    r.wall_seconds += out[i].wall_seconds;
-    r.sub_cases.push_back(std::move(out[i]));
-  }
-  for (auto& r : results) compose_fragility(st, r);
-  return results;
-}
-
 namespace {
 
 std::string limit_text(double x) {
@@ -270,10 +210,10 @@ void curve_json(std::ostringstream& s, const FragilityCurve& c, double running_c
 std::string fragility_units_csv(const std::vector<FragilityMotionResult>& results) {
   std::ostringstream s;
   s.precision(10);
-  s << "motion,unit,x_centre_m,pga_l_derailment_gal,pga_l_deviation_gal,safe_derailment_gal,mode,max_surface_force_kn,failed\n";
+  s << "variant,motion,unit,x_centre_m,pga_l_derailment_gal,pga_l_deviation_gal,safe_derailment_gal,mode,max_surface_force_kn,failed\n";
   for (const auto& r : results)
     for (const auto& u : r.units)
-      s << r.name << "," << u.unit << "," << u.x_centre << "," << limit_text(u.pga_derailment) << ","
+      s << r.variant << "," << r.name << "," << u.unit << "," << u.x_centre << "," << limit_text(u.pga_derailment) << ","
         << limit_text(u.pga_deviation) << "," << u.safe_derailment * 100.0 << "," << to_string(u.mode) << ","
         << u.max_surface_force * 1e-3 << "," << (u.failed ? 1 : 0) << "\n";
   return s.str();
@@ -282,11 +222,11 @@ std::string fragility_units_csv(const std::vector<FragilityMotionResult>& result
 std::string fragility_counts_csv(const std::vector<FragilityMotionResult>& results) {
   std::ostringstream s;
   s.precision(10);
-  s << "motion,state,pga_gal,pgv_m_s,n,failures,fraction\n";
+  s << "variant,motion,state,pga_gal,pgv_m_s,n,failures,fraction\n";
   for (const auto& r : results)
     for (const FragilityCurve* c : {&r.derailment, &r.deviation})
       for (std::size_t j = 0; j < c->counts.im.size(); ++j)
-        s << r.name << "," << c->state << "," << c->counts.im[j] * 100.0 << "," << c->pgv[j] << "," << c->counts.cases[j]
+        s << r.variant << "," << r.name << "," << c->state << "," << c->counts.im[j] * 100.0 << "," << c->pgv[j] << "," << c->counts.cases[j]
           << "," << c->counts.failures[j] << ","
           << static_cast<double>(c->counts.failures[j]) / c->counts.cases[j] << "\n";
   return s.str();
@@ -295,14 +235,14 @@ std::string fragility_counts_csv(const std::vector<FragilityMotionResult>& resul
 std::string fragility_runs_csv(const std::vector<FragilityMotionResult>& results) {
   std::ostringstream s;
   s.precision(10);
-  s << "motion,sub_case,pga_gal,ok,stopped_early,steps,derailed_cars,deviated_cars,wall_s,integrator,message\n";
+  s << "variant,motion,sub_case,pga_gal,ok,stopped_early,steps,derailed_cars,deviated_cars,wall_s,integrator,message\n";
   for (const auto& r : results)
     for (const auto& sc : r.sub_cases)
       for (const auto& run : sc.runs) {
         std::string msg = run.ida_failure.empty() ? run.message : "IDA: " + run.ida_failure + (run.message.empty() ? "" : "; " + run.message);
         std::replace(msg.begin(), msg.end(), ',', ';');
         std::replace(msg.begin(), msg.end(), '\n', ' ');
-        s << r.name << "," << sc.sub_case.index << "," << run.pga * 100.0 << "," << (run.ok ? 1 : 0) << ","
+        s << r.variant << "," << r.name << "," << sc.sub_case.index << "," << run.pga * 100.0 << "," << (run.ok ? 1 : 0) << ","
           << (run.stopped_early ? 1 : 0) << "," << run.steps << "," << run.derailed << "," << run.deviated << ","
           << run.wall_seconds << "," << run.integrator << "," << msg << "\n";
       }
@@ -318,9 +258,11 @@ std::string fragility_json(const FragilityStudy& st, const std::vector<Fragility
     << "\",\n  \"line\": \"" << json_escape(st.line_file) << "\",\n  \"units\": "
     << num_units(st.line, st.run.vehicle.car_length) << ",\n  \"cars\": " << st.run.cars << ",\n  \"speed_m_s\": "
     << st.run.speed << ",\n  \"heading\": " << st.run.heading << ",\n  \"rails\": \"" << to_string(st.run.rails)
-    << "\",\n  \"integrator\": \"" << to_string(st.run.integrator) << "\",\n  \"search\": \""
+    << "\",\n  \"integrator\": \"" << to_string(st.run.integrator) << "\",\n  \"variants\": [";
+  for (std::size_t v = 0; v < st.variants.size(); ++v) s << (v ? ", " : "") << "\"" << json_escape(st.variants[v].name) << "\"";
+  s << "],\n  \"search\": \""
     << to_string(st.search.method) << "\",\n  \"step_gal\": " << st.search.step * 100.0 << ",\n  \"jobs\": " << jobs
-    << ",\n  \"wall_seconds\": " << wall_seconds << ",\n  \"motions\": [\n";
+    << ",\n  \"expected_running_cars\": " << st.expected_running_cars << ",\n  \"wall_seconds\": " << wall_seconds << ",\n  \"motions\": [\n";
   for (std::size_t k = 0; k < results.size(); ++k) {
     const auto& r = results[k];
     long runs = 0;
@@ -329,7 +271,7 @@ std::string fragility_json(const FragilityStudy& st, const std::vector<Fragility
       runs += static_cast<long>(sc.runs.size());
       sub_wall = std::max(sub_wall, sc.wall_seconds);
     }
-    s << "    {\"name\": \"" << json_escape(r.name) << "\", \"pga_gal\": " << r.pga * 100.0 << ", \"pgv_m_s\": " << r.pgv
+    s << "    {\"variant\": \"" << json_escape(r.variant) << "\", \"name\": \"" << json_escape(r.name) << "\", \"pga_gal\": " << r.pga * 100.0 << ", \"pgv_m_s\": " << r.pgv
       << ", \"dominance_time_s\": " << r.dominance_time << ", \"sub_cases\": " << r.sub_cases.size()
       << ", \"runs\": " << runs << ", \"failed_units\": " << r.failed_units
       << ", \"sum_of_sub_case_wall_s\": " << r.wall_seconds << ", \"longest_sub_case_wall_s\": " << sub_wall
@@ -358,7 +300,7 @@ FragilityStudy parse_fragility_study(const std::string& text, const std::string&
   const YAML::Node doc = io_detail::load_single_document(ctx, text, "study file");
   const MapReader top(ctx, doc, "the study file",
                       {"study", "name", "description", "line", "motions", "train", "structure", "wave", "rails",
-                       "post_derailment", "run", "search", "sub_cases", "fit"});
+                       "post_derailment", "run", "search", "sub_cases", "fit", "variants"});
   top.choice("study", {"fragility"});
   FragilityStudy st;
   st.file = file;
@@ -370,55 +312,100 @@ FragilityStudy parse_fragility_study(const std::string& text, const std::string&
     return lp.lexically_normal().string();
   };
   st.line_file = relative(top.string("line"));
-  io_detail::read_file_bytes(st.line_file, "line file '" + st.line_file + "'", &ctx, top.value_location("line"));
+  const std::string line_text =
+      io_detail::read_file_bytes(st.line_file, "line file '" + st.line_file + "'", &ctx, top.value_location("line"));
   st.line = load_line(st.line_file);
+  std::string file_hashes = "line fnv1a64:" + std::to_string(fnv1a64(line_text)) + "\n";
 
-  for (auto& [name, spec] : io_detail::read_named_motions(top, "motions")) st.motions.push_back({name, std::move(spec)});
-
-  CoupledRunOptions& run = st.run;
-  if (top.has("train")) {
-    const MapReader t = top.open("train", "the train section", {"cars", "speed_kmh", "direction", "vehicle"});
-    t.integer_into("cars", run.cars, 1, 16);
-    double kmh = run.speed * 3.6;
-    t.number_into("speed_kmh", kmh, Bound::non_negative);
-    run.speed = kmh / 3.6;
-    run.heading = t.choice_or("direction", "forward", {"forward", "reverse"}) == "reverse" ? -1 : 1;
-    if (t.has("vehicle")) {
-      const std::string vf = relative(t.string("vehicle"));
-      const std::string vtext = io_detail::read_file_bytes(vf, "vehicle file '" + vf + "'", &ctx, t.value_location("vehicle"));
-      run.vehicle = parse_vehicle(vtext, vf);
+  {
+    const std::vector<YAML::Node> nodes = top.sequence("motions");
+    auto named = io_detail::read_named_motions(top, "motions");
+    for (std::size_t i = 0; i < named.size(); ++i) {
+      FragilityMotion fm{named[i].first, std::move(named[i].second), YAML::Dump(nodes[i])};
+      for (const std::string& f : {fm.spec.record, fm.spec.synthesis})
+        if (!f.empty()) fm.input_text += "\nfile fnv1a64:" + std::to_string(fnv1a64(io_detail::read_file_bytes(f, "motion file '" + f + "'")));
+      st.motions.push_back(std::move(fm));
     }
   }
-  io_detail::read_structure_sections(top, run.viaduct);
-  if (top.has("rails")) {
-    const MapReader r = top.open("rails", "the rails section", {"model", "transition_m"});
-    run.rails = r.choice_or("model", "deck", {"deck", "beam"}) == "beam" ? RailModel::beam : RailModel::deck;
-    r.number_into("transition_m", run.deck.transition_length, Bound::non_negative);
-  }
-  if (top.has("post_derailment")) {
-    const MapReader p = top.open("post_derailment", "the post_derailment section",
+
+  // The sections of the model, for the base model and (on a copy) for each variant: a key
+  // a variant does not name keeps the base model's value.
+  auto read_model = [&](const MapReader& m, CoupledRunOptions& run) {
+    if (m.has("train")) {
+      const MapReader t = m.open("train", "the train section", {"cars", "speed_kmh", "direction", "vehicle"});
+      t.integer_into("cars", run.cars, 1, 16);
+      double kmh = run.speed * 3.6;
+      t.number_into("speed_kmh", kmh, Bound::non_negative);
+      run.speed = kmh / 3.6;
+      run.heading = t.choice_or("direction", run.heading < 0 ? "reverse" : "forward", {"forward", "reverse"}) == "reverse" ? -1 : 1;
+      if (t.has("vehicle")) {
+        const std::string vf = relative(t.string("vehicle"));
+        const std::string vtext = io_detail::read_file_bytes(vf, "vehicle file '" + vf + "'", &ctx, t.value_location("vehicle"));
+        run.vehicle = parse_vehicle(vtext, vf);
+        file_hashes += "vehicle " + vf + " fnv1a64:" + std::to_string(fnv1a64(vtext)) + "\n";
+      }
+    }
+    io_detail::read_structure_sections(m, run.viaduct);
+    if (m.has("rails")) {
+      const MapReader r = m.open("rails", "the rails section", {"model", "transition_m"});
+      run.rails = r.choice_or("model", run.rails == RailModel::beam ? "beam" : "deck", {"deck", "beam"}) == "beam" ? RailModel::beam : RailModel::deck;
+      r.number_into("transition_m", run.deck.transition_length, Bound::non_negative);
+    }
+    if (m.has("post_derailment")) {
+      const MapReader p = m.open("post_derailment", "the post_derailment section",
                                  {"enabled", "guide", "guide_height_mm", "surface", "surface_stiffness_kn_mm"});
-    p.boolean_into("enabled", run.post_derailment);
-    const std::string g = p.choice_or("guide", "external", {"external", "internal", "none"});
-    run.post.guide = g == "none" ? GuideDevice::none : g == "internal" ? GuideDevice::internal : GuideDevice::external;
-    double hmm = run.post.guide_height * 1e3;
-    p.number_into("guide_height_mm", hmm, Bound::positive);
-    run.post.guide_height = hmm * 1e-3;
-    run.post.surface = p.choice_or("surface", "flat", {"flat", "sleepers"}) == "sleepers" ? TrackSurface::sleepers : TrackSurface::flat;
-    double k = run.post.surface_stiffness * 1e-6;
-    p.number_into("surface_stiffness_kn_mm", k, Bound::positive);
-    run.post.surface_stiffness = k * 1e6;
-  }
-  if (top.has("run")) {
-    const MapReader r = top.open("run", "the run section",
-                                 {"lead_s", "tail_s", "integrator", "rtol", "atol", "newmark_step_s", "section_margin_m"});
-    r.number_into("lead_s", run.lead_time, Bound::non_negative);
-    r.number_into("tail_s", run.tail_time, Bound::non_negative);
-    run.integrator = r.choice_or("integrator", "ida", {"ida", "newmark"}) == "newmark" ? CoupledIntegrator::newmark : CoupledIntegrator::ida;
-    r.number_into("rtol", run.ida.rtol, Bound::positive);
-    r.number_into("atol", run.ida.atol, Bound::positive);
-    r.number_into("newmark_step_s", run.newmark.step, Bound::positive);
-    r.number_into("section_margin_m", run.section_margin, Bound::non_negative);
+      p.boolean_into("enabled", run.post_derailment);
+      const char* guide_now = run.post.guide == GuideDevice::none ? "none" : run.post.guide == GuideDevice::internal ? "internal" : "external";
+      const std::string g = p.choice_or("guide", guide_now, {"external", "internal", "none"});
+      run.post.guide = g == "none" ? GuideDevice::none : g == "internal" ? GuideDevice::internal : GuideDevice::external;
+      double hmm = run.post.guide_height * 1e3;
+      p.number_into("guide_height_mm", hmm, Bound::positive);
+      run.post.guide_height = hmm * 1e-3;
+      run.post.surface = p.choice_or("surface", run.post.surface == TrackSurface::sleepers ? "sleepers" : "flat", {"flat", "sleepers"}) == "sleepers"
+                             ? TrackSurface::sleepers : TrackSurface::flat;
+      double k = run.post.surface_stiffness * 1e-6;
+      p.number_into("surface_stiffness_kn_mm", k, Bound::positive);
+      run.post.surface_stiffness = k * 1e6;
+    }
+    if (m.has("run")) {
+      const MapReader r = m.open("run", "the run section",
+                                 {"lead_s", "tail_s", "integrator", "rtol", "atol", "newmark_step_s", "section_margin_m",
+                                  "max_steps", "fallback"});
+      r.number_into("lead_s", run.lead_time, Bound::non_negative);
+      r.number_into("tail_s", run.tail_time, Bound::non_negative);
+      run.integrator = r.choice_or("integrator", run.integrator == CoupledIntegrator::newmark ? "newmark" : "ida", {"ida", "newmark"}) == "newmark"
+                           ? CoupledIntegrator::newmark : CoupledIntegrator::ida;
+      r.number_into("rtol", run.ida.rtol, Bound::positive);
+      r.number_into("atol", run.ida.atol, Bound::positive);
+      r.number_into("newmark_step_s", run.newmark.step, Bound::positive);
+      r.number_into("section_margin_m", run.section_margin, Bound::non_negative);
+      r.integer_into("max_steps", run.ida.max_steps, 1, 1'000'000'000);
+      run.newmark_after_ida_failure =
+          r.choice_or("fallback", run.newmark_after_ida_failure ? "newmark" : "none", {"newmark", "none"}) == "newmark";
+    }
+  };
+  read_model(top, st.run);
+  if (top.has("variants")) {
+    const std::vector<YAML::Node> items = top.sequence("variants");
+    if (items.empty()) top.fail("variants", "variants must not be empty", "empty-list");
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string what = "variants[" + std::to_string(i) + "]";
+      const MapReader v(ctx, items[i], what, {"name", "train", "structure", "wave", "rails", "post_derailment", "run"},
+                        top.item_location("variants", items[i]));
+      StudyVariant sv;
+      sv.name = v.string("name");
+      const bool word = !sv.name.empty() && std::all_of(sv.name.begin(), sv.name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+      });
+      if (!word) v.fail("name", "a variant name must be letters, digits, '_' or '-'", "name");
+      for (const StudyVariant& o : st.variants)
+        if (o.name == sv.name) v.fail("name", "variant name '" + sv.name + "' is used twice", "duplicate");
+      sv.run = st.run;
+      read_model(v, sv.run);
+      if (std::string e; !sv.run.IsValid(&e)) v.fail("name", "invalid variant '" + sv.name + "': " + e, "study-option");
+      sv.input_text = YAML::Dump(items[i]);
+      st.variants.push_back(std::move(sv));
+    }
   }
   if (top.has("search")) {
     const MapReader s = top.open("search", "the search section",
@@ -445,6 +432,9 @@ FragilityStudy parse_fragility_study(const std::string& text, const std::string&
     st.seed = static_cast<std::uint64_t>(seed);
     f.number_into("expected_running_cars", st.expected_running_cars, Bound::positive);
   }
+  for (const char* key : {"train", "structure", "wave", "rails", "post_derailment", "run", "search"})
+    if (top.has(key)) st.input_text += std::string(key) + ": " + YAML::Dump(top.node()[key]) + "\n";
+  st.input_text += file_hashes;
   if (std::string e; !st.IsValid(&e)) ctx.fail(top.location(), "invalid study: " + e, "study-option");
   return st;
 }

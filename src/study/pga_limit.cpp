@@ -143,7 +143,7 @@ SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, doubl
     CoupledRunResult r = attempt(run);
     rec.integrator = run.integrator == CoupledIntegrator::ida ? "ida" : "newmark";
     if (!r.summary.ok() && r.summary.reason == TerminationReason::solver_failure && r.summary.steps > 0 &&
-        run.integrator == CoupledIntegrator::ida) {
+        run.integrator == CoupledIntegrator::ida && run.newmark_after_ida_failure) {
       rec.ida_failure = r.summary.message;
       const double ida_wall = r.wall_seconds;
       CoupledRunOptions nm = run;

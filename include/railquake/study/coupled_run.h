@@ -72,6 +72,9 @@ struct CoupledRunOptions {
   double tail_time = 3.0;  // s after t_d
   double section_margin = 30.0;  // m of line beyond the train's extent during the run
   double run_length = 200.0;     // pre-run and post-run [m]
+  // A PGA search (study/pga_limit.h) runs an IDA failure again once with Newmark on the same
+  // residual; false keeps the failure (a study file's run: {fallback: none}).
+  bool newmark_after_ida_failure = true;
   CoupledRunOptions();
   // false with a message naming the option: cars 1..16, speed >= 0, heading +-1, lead and
   // tail >= 0 with lead + tail > 0, margins >= 0, and the nested options' own IsValid.

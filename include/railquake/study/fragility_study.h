@@ -28,6 +28,18 @@ namespace railquake {
 struct FragilityMotion {
   std::string name;
   MotionSpec spec;
+  // What the motion's results depend on, as text (its YAML and a hash of the record or
+  // target file's bytes): part of each case's input hash (study/study_store.h).
+  std::string input_text;
+};
+
+// A variant of the study's model (studies.md: direction, phase difference, guide height,
+// track surface, integrator and its options): the base model with some sections replaced.
+// Every (variant, motion, sub case) is one case of the study.
+struct StudyVariant {
+  std::string name;       // "" for the base model of a file without variants
+  CoupledRunOptions run;
+  std::string input_text;  // its YAML (what it overrides)
 };
 
 struct FragilityStudy {
@@ -37,12 +49,19 @@ struct FragilityStudy {
   std::string line_file;
   Line line;
   std::vector<FragilityMotion> motions;
-  CoupledRunOptions run;
+  CoupledRunOptions run;               // the base model
+  std::vector<StudyVariant> variants;  // empty: the base model alone, named ""
   PgaSearchOptions search;
   std::vector<int> sub_cases;  // empty: all
   int bootstrap_samples = 200;
   std::uint64_t seed = 1;
   double expected_running_cars = 3.674;  // parameters.md "Operation" [P]
+  // What every case depends on besides its variant and motion, as text: the YAML of the
+  // line, train, structure, wave, rails, post_derailment, run and search sections and a hash
+  // of the line and vehicle files' bytes (a change to any of them changes every case's hash).
+  std::string input_text;
+  // The variants that are run: `variants`, or the base model alone.
+  std::vector<StudyVariant> effective_variants() const;
   bool IsValid(std::string* error) const;
 };
 
@@ -58,7 +77,8 @@ struct FragilityCurve {
 };
 
 struct FragilityMotionResult {
-  std::string name;
+  std::string variant;  // "" for the base model
+  std::string name;     // the motion
   double pga = 0.0, pgv = 0.0;    // of the base motion (m/s^2, m/s)
   double dominance_time = 0.0;    // s
   std::vector<SubCaseResult> sub_cases;
@@ -74,11 +94,14 @@ struct FragilityProgress {
   int done = 0, total = 0, failures = 0;
   double elapsed = 0.0;
   const SearchRun* run = nullptr;
-  std::string motion;
+  std::string variant, motion;
   int sub_case = -1;
+  int reused = 0;  // cases taken from the store (done at the start)
 };
 
-// Runs every (motion, sub case) on `jobs` threads; results do not depend on `jobs`.
+// Runs every (variant, motion, sub case) on `jobs` threads in a store in memory
+// (study/study_engine.h: run_study for a store on disk that resumes); results do not
+// depend on `jobs`.
 std::vector<FragilityMotionResult> run_fragility_study(
     const FragilityStudy& study, int jobs,
     const std::function<void(const FragilityProgress&)>& progress = {});
@@ -100,10 +123,14 @@ FragilityCounts count_limits(const std::vector<UnitLimit>& units, const std::vec
 //   rails: {model?: deck|beam, transition_m?: 3.4}
 //   post_derailment: {enabled?: true, guide?: external|internal|none, guide_height_mm?: 235,
 //                     surface?: flat|sleepers, surface_stiffness_kn_mm?: 150}
-//   run: {lead_s?: 3, tail_s?: 3, integrator?: ida|newmark, rtol?, atol?, newmark_step_s?}
+//   run: {lead_s?: 3, tail_s?: 3, integrator?: ida|newmark, rtol?, atol?, newmark_step_s?,
+//         section_margin_m?: 30, max_steps?: 150000, fallback?: newmark|none}
 //   search: {method?: bracketing|stepwise, pga_min_gal?: 50, pga_max_gal?: 1500, step_gal?: 50,
 //            deviation?: true}
 //   sub_cases: [<index>, ...]?
+//   variants: [{name: <string>, train?: {...}, structure?: {...}, wave?: {...}, rails?: {...},
+//               post_derailment?: {...}, run?: {...}}]?   (each section as above, applied on
+//               top of the base model: only the keys it names change; names unique, [A-Za-z0-9_-])
 //   fit: {bootstrap?: 200, seed?: 1, expected_running_cars?: 3.674}
 FragilityStudy load_fragility_study(const std::string& path);
 FragilityStudy parse_fragility_study(const std::string& text, const std::string& file);

@@ -1,0 +1,182 @@
+// `railquake study run` under mpirun: rank 0 plans, holds the store (its one writer) and
+// hands out cases one at a time to whichever rank asks (dynamic distribution); ranks 1..n-1
+// run them (study/study_engine.h run_case, one case at a time each) and send the finished
+// case back as text (encode_case: exact doubles). A case's result does not depend on the rank
+// that ran it, so the store is the same as with threads. Rank 0 does not run cases itself:
+// with -np 2 one rank works.
+//
+// Messages (MPI_COMM_WORLD): worker -> 0: kReady (empty) once, then kResult (the case's text);
+// 0 -> worker: kWork (the case's index in plan_study) or kStop.
+#include "study_command.h"
+#include "study_report.h"
+
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli_support.h"
+
+#ifdef RAILQUAKE_HAVE_MPI
+// The C API only (Open MPI's and MPICH's mpi.h pull in their deprecated C++ bindings).
+#define OMPI_SKIP_MPICXX 1
+#define MPICH_SKIP_MPICXX 1
+#include <mpi.h>
+#endif
+
+namespace railquake::cli {
+namespace {
+
+// The size mpirun (Open MPI, MPICH/PMI, PMIx) gives this process; 1 when not under mpirun.
+int launched_size() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+    if (const char* s = std::getenv(v)) return std::max(1, std::atoi(s));
+  return 1;
+}
+
+}  // namespace
+
+#ifndef RAILQUAKE_HAVE_MPI
+
+bool run_study_under_mpi(const StudyArguments&, int* exit_code) {
+  if (launched_size() <= 1) return false;
+  std::cerr << "railquake: error: started by mpirun with " << launched_size()
+            << " ranks, but this railquake was built without MPI (install libopenmpi-dev and reconfigure); "
+               "every rank would run the whole study\n";
+  *exit_code = 2;
+  return true;
+}
+
+#else
+
+namespace {
+
+constexpr int kReady = 1, kResult = 2, kWork = 3, kStop = 4;
+
+void send_text(const std::string& s, int to, int tag) {
+  MPI_Send(s.data(), static_cast<int>(s.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD);
+}
+
+std::string receive_text(MPI_Status* st) {
+  MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, st);
+  int n = 0;
+  MPI_Get_count(st, MPI_CHAR, &n);
+  std::string s(static_cast<std::size_t>(n), '\0');
+  MPI_Recv(s.data(), n, MPI_CHAR, st->MPI_SOURCE, st->MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return s;
+}
+
+int writer(const FragilityStudy& st, const StudyArguments& a, int size) {
+  const auto out = study_out_dir(a);
+  if (!make_directory(out)) return 2;
+  StudyStore store((out / "study.sqlite").string());
+  store.set_meta("study", st.name);
+  store.set_meta("study_file", st.file);
+  const std::vector<StudyCase> plan = plan_study(st);
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < plan.size(); ++i) index[plan[i].key] = i;
+  const std::vector<StudyCase> work = pending_cases(st, store, a.retry_failed);
+  std::cout << "railquake: study '" << st.name << "': " << plan.size() << " case(s), " << work.size()
+            << " to run on " << size - 1 << " MPI worker rank(s); store " << store.path() << "\n"
+            << std::flush;
+  const double t0 = MPI_Wtime();
+  // The motions' measures for the composition (the workers load their own copies).
+  for (std::size_t m = 0; m < st.motions.size(); ++m) {
+    const auto stored = store.motion(st.motions[m].name);
+    if (!stored || stored->input_hash != motion_hash(st, m)) store.put_motion(load_study_motion(st, m).info);
+  }
+  std::size_t next = 0;
+  int active = size - 1, computed = 0, failed = 0;
+  while (active > 0) {
+    MPI_Status s;
+    const std::string text = receive_text(&s);
+    if (s.MPI_TAG == kResult) {
+      const StoredCase c = decode_case(text);
+      store.commit(c);
+      ++computed;
+      failed += c.status == CaseStatus::failed ? 1 : 0;
+      if (a.verbose)
+        std::cerr << "  " << c.key << " " << to_string(c.status) << " on " << c.worker << " (" << computed << "/"
+                  << work.size() << ")\n";
+    }
+    if (next < work.size()) {
+      StoredCase started;
+      const StudyCase& c = work[next];
+      started.key = c.key;
+      started.variant = st.effective_variants()[c.variant].name;
+      started.motion = st.motions[c.motion].name;
+      started.sub_case = c.sub_case;
+      started.input_hash = c.input_hash;
+      started.code_version = railquake_code_identity();
+      started.worker = "rank " + std::to_string(s.MPI_SOURCE);
+      store.mark_running(started);
+      send_text(std::to_string(index.at(c.key)), s.MPI_SOURCE, kWork);
+      ++next;
+    } else {
+      send_text("", s.MPI_SOURCE, kStop);
+      --active;
+    }
+  }
+  const double wall = MPI_Wtime() - t0;
+  store.set_meta("last_run_wall_s", std::to_string(wall));
+  store.set_meta("last_run_jobs", std::to_string(size - 1));
+  int all_failed = 0;
+  for (const CaseStatusRow& r : study_status(st, store)) all_failed += r.state == CaseState::failed ? 1 : 0;
+  std::printf("ran %d case(s) in %.1f s on %d MPI worker rank(s), %zu from the store, %d failed\n", computed, wall,
+              size - 1, plan.size() - work.size(), all_failed);
+  const int rc = write_study_report(st, store, out, a.plot);
+  return rc != 0 ? rc : (all_failed > 0 ? 1 : 0);
+}
+
+int worker(const FragilityStudy& st, int rank) {
+  char host[MPI_MAX_PROCESSOR_NAME];
+  int len = 0;
+  MPI_Get_processor_name(host, &len);
+  const std::string name = "rank " + std::to_string(rank) + " " + std::string(host, static_cast<std::size_t>(len));
+  const std::vector<StudyCase> plan = plan_study(st);
+  std::map<std::size_t, LoadedMotion> motions;
+  send_text("", 0, kReady);
+  for (;;) {
+    MPI_Status s;
+    const std::string text = receive_text(&s);
+    if (s.MPI_TAG == kStop) return 0;
+    const StudyCase& c = plan.at(std::stoul(text));
+    if (!motions.count(c.motion)) motions.emplace(c.motion, load_study_motion(st, c.motion));
+    send_text(encode_case(run_case(st, c, motions.at(c.motion), name)), 0, kResult);
+  }
+}
+
+}  // namespace
+
+bool run_study_under_mpi(const StudyArguments& a, int* exit_code) {
+  if (launched_size() <= 1) return false;
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  int rc = 0;
+  try {
+    // Every rank reads the study (the same file, the same plan); a bad file is reported once.
+    std::optional<FragilityStudy> st;
+    try {
+      st = load_fragility_study(a.study);
+    } catch (const std::exception& e) {
+      if (rank == 0) std::cerr << e.what() << "\n";
+      rc = 2;
+    }
+    if (rc == 0) rc = rank == 0 ? writer(*st, a, size) : worker(*st, rank);
+  } catch (const std::exception& e) {
+    std::cerr << "railquake: error (rank " << rank << "): " << e.what() << "\n";
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  }
+  MPI_Finalize();
+  *exit_code = rc;
+  return true;
+}
+
+#endif
+
+}  // namespace railquake::cli

@@ -1,0 +1,52 @@
+#include "study_report.h"
+
+#include "cli_support.h"
+
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+namespace railquake::cli {
+
+int write_study_report(const FragilityStudy& st, const StudyStore& store, const std::filesystem::path& out, bool plot) {
+  if (!make_directory(out)) return 2;
+  const ComposedStudy c = compose_study(st, store);
+  double wall = 0.0;
+  int jobs = 0;
+  if (auto w = store.meta("last_run_wall_s")) wall = std::stod(*w);
+  if (auto j = store.meta("last_run_jobs")) jobs = std::stoi(*j);
+  const auto units = out / "fragility_units.csv", counts = out / "fragility_counts.csv", runs = out / "fragility_runs.csv",
+             json = out / "fragility.json";
+  if (!write_text(units, fragility_units_csv(c.results)) || !write_text(counts, fragility_counts_csv(c.results)) ||
+      !write_text(runs, fragility_runs_csv(c.results)) || !write_text(json, fragility_json(st, c.results, wall, jobs)))
+    return 1;
+  int failed = 0;
+  std::cout << "variant  motion  state  median_gal (95% curvature; bootstrap)  zeta  R2(lsq)  median_lsq_gal  zeta_lsq  "
+               "median_pgv_m_s\n";
+  for (const auto& r : c.results) {
+    failed += r.failed_units;
+    const std::string v = r.variant.empty() ? "-" : r.variant;
+    for (const FragilityCurve* k : {&r.derailment, &r.deviation}) {
+      if (k->state.empty()) continue;
+      if (!k->fitted) {
+        std::printf("%s  %s  %s  not fitted: %s\n", v.c_str(), r.name.c_str(), k->state.c_str(), k->message.c_str());
+        continue;
+      }
+      std::printf("%s  %s  %s  %.0f (%.0f-%.0f; %.0f-%.0f)  %.3f  %.3f  %.0f  %.3f  %.3f\n", v.c_str(), r.name.c_str(),
+                  k->state.c_str(), 100 * k->mle.theta, 100 * k->mle.theta_low, 100 * k->mle.theta_high,
+                  100 * k->mle.theta_boot_low, 100 * k->mle.theta_boot_high, k->mle.beta, k->lsq.r_squared,
+                  100 * k->lsq.theta, k->lsq.beta, k->median_pgv);
+    }
+  }
+  std::printf("%d unit(s) without a result; %zu case(s) missing from the store\n", failed, c.missing.size());
+  for (std::size_t k = 0; k < c.missing.size() && k < 10; ++k) std::printf("  missing: %s\n", c.missing[k].c_str());
+  std::cout << "results: " << units.string() << ", " << counts.string() << ", " << runs.string() << ", "
+            << json.string() << "\n";
+  if (plot && run_figure_script("plot_fragility.py", {units.string(), counts.string(), json.string(),
+                                                        (out / "fragility").string()}))
+    std::cout << "figures: " << (out / "fragility").string() << ".png, .svg, " << (out / "fragility").string()
+              << "_pga_l.png, .svg" << (st.variants.size() > 1 ? ", _variants.png, .svg" : "") << "\n";
+  return failed == 0 && c.missing.empty() ? 0 : 1;
+}
+
+}  // namespace railquake::cli

@@ -1,0 +1,20 @@
+# Writes OUTPUT (railquake/git_info.h) with `git describe --always --dirty` of SOURCE_DIR,
+# only when it changed (so that only what includes it is rebuilt). Run at every build.
+find_package(Git QUIET)
+set(describe "unknown")
+if(GIT_FOUND)
+  execute_process(COMMAND "${GIT_EXECUTABLE}" -C "${SOURCE_DIR}" describe --always --dirty --abbrev=12
+                  OUTPUT_VARIABLE out RESULT_VARIABLE rc ERROR_QUIET OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(rc EQUAL 0 AND out)
+    set(describe "${out}")
+  endif()
+endif()
+set(text "#pragma once\n// Generated at build time by src/git_info.cmake.\nnamespace railquake {\ninline constexpr const char* kGitDescribe = \"${describe}\";\n}  // namespace railquake\n")
+if(EXISTS "${OUTPUT}")
+  file(READ "${OUTPUT}" old)
+else()
+  set(old "")
+endif()
+if(NOT old STREQUAL text)
+  file(WRITE "${OUTPUT}" "${text}")
+endif()

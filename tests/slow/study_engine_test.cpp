@@ -1,0 +1,158 @@
+// The study engine run as a user runs it (railquake study run, a real subprocess): a study
+// killed with SIGKILL in the middle and run again ends with exactly the store and the fits
+// of an uninterrupted run (no case lost, none duplicated); --jobs 1, --jobs 2 and mpirun
+// -np 3 (two worker ranks) give identical stores apart from timings; a case whose solver
+// fails is stored as failed with the solver's reason and the study completes.
+//
+// The study is small on purpose: a 2-car train on three sub cases of the model line, 1 s
+// coupled windows, three PGA levels (Debug: about 15 s a case).
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <thread>
+
+#include "../cli_support.h"
+#include "railquake/study/study_store.h"
+
+extern char** environ;
+
+namespace railquake {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::read_file;
+
+const std::string kModels = std::string(RAILQUAKE_SOURCE_DIR) + "/models";
+
+class StudyRuns : public testing::CliFixture {
+ protected:
+  std::string study(const std::string& extra) const {
+    const auto path = dir_ / "quick.yaml";
+    std::ofstream(path) << "study: fragility\nname: quick\nline: " << kModels
+                        << "/line_6300.csv\nmotions:\n  - {name: II, synthesis: " << kModels
+                        << "/motions/l2_spectrum_II_g2.yaml, seed: 1}\ntrain: {cars: 2}\n"
+                           "search: {method: bracketing, pga_min_gal: 400, pga_max_gal: 1200, step_gal: 400}\n"
+                           "fit: {bootstrap: 20, seed: 1}\n"
+                        << extra;
+    return path.string();
+  }
+  std::string dump(const std::string& out) const {
+    StudyStore s((dir_ / out / "study.sqlite").string());
+    return s.dump(false);
+  }
+  // The fits and counts, without the wall times and the thread count.
+  std::string fits(const std::string& out) const {
+    static const std::regex timing("\"(jobs|wall_seconds|sum_of_sub_case_wall_s|longest_sub_case_wall_s)\": [-+.0-9e]+");
+    const std::string j = std::regex_replace(read_file(dir_ / out / "fragility.json"), timing, "");
+    return read_file(dir_ / out / "fragility_counts.csv") + read_file(dir_ / out / "fragility_units.csv") + j;
+  }
+};
+
+TEST_F(StudyRuns, KilledStudyResumesToTheUninterruptedResultAndThreadsAndRanksAgree) {
+  const std::string file = study("run: {lead_s: 0.5, tail_s: 0.5}\nsub_cases: [40, 41, 42]\n");
+  const auto ref = run("study run '" + file + "' --out '" + (dir_ / "ref").string() + "' --jobs 1 --no-plot");
+  ASSERT_EQ(ref.exit_code, 0) << ref.out << ref.err;
+  const std::string reference = dump("ref");
+  EXPECT_NE(reference.find("II/42"), std::string::npos) << reference;
+  EXPECT_EQ(reference.find("running"), std::string::npos) << reference;
+
+  const auto two = run("study run '" + file + "' --out '" + (dir_ / "j2").string() + "' --jobs 2 --no-plot");
+  ASSERT_EQ(two.exit_code, 0) << two.out << two.err;
+  EXPECT_EQ(dump("j2"), reference);
+  EXPECT_EQ(fits("j2"), fits("ref"));
+
+  // Kill -9 once the first case is committed (the second is then running).
+  const std::string out = (dir_ / "killed").string();
+  fs::create_directories(out);
+  std::vector<std::string> args = {RAILQUAKE_CLI, "study", "run", file, "--out", out, "--jobs", "1", "--no-plot"};
+  std::vector<char*> argv;
+  for (auto& s : args) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, (dir_ / "killed.out").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, (dir_ / "killed.err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, RAILQUAKE_CLI, &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  int done = 0;
+  for (int k = 0; k < 1200 && done == 0; ++k) {  // at most 10 min
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    if (!fs::exists(out + "/study.sqlite")) continue;
+    StudyStore s(out + "/study.sqlite");
+    for (const StoredCase& c : s.list()) done += c.status == CaseStatus::done ? 1 : 0;
+  }
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the study ended before it was killed";
+  ASSERT_GE(done, 1);
+  {
+    StudyStore s(out + "/study.sqlite");
+    int finished = 0;
+    for (const StoredCase& c : s.list()) finished += c.status != CaseStatus::running ? 1 : 0;
+    EXPECT_LT(finished, 3) << s.dump(true);
+  }
+  const auto resumed = run("study run '" + file + "' --out '" + out + "' --jobs 1 --no-plot");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
+  EXPECT_NE(resumed.out.find(std::to_string(done) + " from the store"), std::string::npos) << resumed.out;
+  EXPECT_EQ(dump("killed"), reference);  // none lost, none duplicated (keys are unique), same numbers
+  EXPECT_EQ(fits("killed"), fits("ref"));
+
+  // Once more: everything from the store, nothing run.
+  const auto again = run("study run '" + file + "' --out '" + out + "' --jobs 2 --no-plot");
+  ASSERT_EQ(again.exit_code, 0) << again.out << again.err;
+  EXPECT_NE(again.out.find("ran 0 case(s)"), std::string::npos) << again.out;
+
+  if (std::string(RAILQUAKE_MPIEXEC).empty()) {
+    GTEST_SKIP() << "built without MPI: the mpirun comparison is not run";
+  }
+  // Open MPI refuses to run as root unless told (CI runs as root).
+  const auto mpi = shell("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '" + std::string(RAILQUAKE_MPIEXEC) +
+                         "' --oversubscribe -np 3 '" + RAILQUAKE_CLI + "' study run '" + file + "' --out '" +
+                         (dir_ / "mpi").string() + "' --no-plot");
+  ASSERT_EQ(mpi.exit_code, 0) << mpi.out << mpi.err;
+  EXPECT_NE(mpi.out.find("on 2 MPI worker rank(s)"), std::string::npos) << mpi.out;
+  EXPECT_EQ(dump("mpi"), reference);
+  EXPECT_EQ(fits("mpi"), fits("ref"));
+}
+
+TEST_F(StudyRuns, AFailedCaseIsStoredWithItsReasonAndTheStudyCompletes) {
+  // 40 IDA steps cannot reach the end of a 1 s window; no Newmark retry: every run fails.
+  const std::string file = study("run: {lead_s: 0.5, tail_s: 0.5, max_steps: 40, fallback: none}\nsub_cases: [40, 41]\n");
+  const std::string out = (dir_ / "f").string();
+  const auto r = run("study run '" + file + "' --out '" + out + "' --jobs 2 --no-plot");
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;  // completed, with failures
+  EXPECT_NE(r.out.find("2 failed"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("4 unit(s) without a result"), std::string::npos) << r.out;
+  StudyStore s(out + "/study.sqlite");
+  const auto rows = s.list();
+  ASSERT_EQ(rows.size(), 2u);
+  for (const StoredCase& c : rows) {
+    EXPECT_EQ(c.status, CaseStatus::failed);
+    EXPECT_NE(c.reason.find("max_steps"), std::string::npos) << c.reason;  // the solver's own reason
+    const auto full = s.find(c.key);
+    ASSERT_FALSE(full->result.runs.empty());
+    EXPECT_FALSE(full->result.runs[0].ok);
+  }
+  const auto st = run("study status '" + file + "' --out '" + out + "'");
+  EXPECT_EQ(st.exit_code, 0);
+  EXPECT_NE(st.out.find("2 failed"), std::string::npos) << st.out;
+  EXPECT_NE(st.out.find("max_steps"), std::string::npos) << st.out;
+  // Failed cases are finished: a second run does not redo them (unless --retry-failed).
+  const auto again = run("study run '" + file + "' --out '" + out + "' --jobs 2 --no-plot");
+  EXPECT_NE(again.out.find("ran 0 case(s)"), std::string::npos) << again.out;
+}
+
+}  // namespace
+}  // namespace railquake
