@@ -5,6 +5,9 @@
 //   railquake motion info|spectrum FILE [...], railquake motion synth TARGET --seed N --out FILE
 //   railquake line generate --seed N --out FILE, railquake line-response STUDY [--out] [--jobs]
 //   railquake section --line F --from A --to B [--track], railquake fit COUNTS.csv [--bootstrap N]
+//   railquake study plan|run|status|report STUDY [--out DIR] [--jobs N], railquake fragility STUDY
+//   railquake coupled STUDY --motion M --sub-case K [--pga-gal X] [--car C]
+//   railquake risk RISK.yaml [--out DIR]
 // Exit status: 0 success; 1 the solver (or writing the results) failed; 2 bad input (model
 // file, command line, output directory), with "file:line:col: error: ..." on stderr.
 // A derailment is a result, not an error: a run that derails (and possibly stops there,
@@ -33,6 +36,7 @@
 #include "fit_command.h"
 #include "motion_command.h"
 #include "fragility_command.h"
+#include "risk_command.h"
 #include "study_command.h"
 #include "structure_command.h"
 #include "railquake/study/shake_table_file.h"
@@ -273,6 +277,8 @@ int run_cli(int argc, char** argv) {
   railquake::cli::add_fragility_commands(app, fragility);
   railquake::cli::StudyArguments study;
   railquake::cli::add_study_commands(app, study);
+  railquake::cli::RiskArguments risk;
+  railquake::cli::add_risk_command(app, risk);
 
   try {
     app.parse(argc, argv);
@@ -289,6 +295,7 @@ int run_cli(int argc, char** argv) {
   if (fit.parsed) return railquake::cli::run_fit_command(fit);
   if (!fragility.command.empty()) return railquake::cli::run_fragility_command(fragility);
   if (!study.command.empty()) return railquake::cli::run_study_command(study);
+  if (risk.parsed) return railquake::cli::run_risk_command(risk);
   std::cerr << app.help() << "railquake: error: a command is required (run, shake-table, motion, line, line-response, section, fit, study, fragility, coupled, risk)\n";
   return kExitBadInput;
 }
