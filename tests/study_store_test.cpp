@@ -9,6 +9,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <sstream>
 #include <unistd.h>
 
 #include "railquake/io/model_file.h"
@@ -345,6 +347,42 @@ TEST(StudyEngine, EstimateUsesTheStoresMeasuredRunsWhenItHasThem) {
   EXPECT_TRUE(e1.measured);
   EXPECT_EQ(e1.pending, 1);
   EXPECT_NEAR(e1.seconds_per_run, (9.3 + 10.3) / 2, 1e-12);
+}
+
+}  // namespace
+}  // namespace railquake
+
+namespace railquake {
+namespace {
+
+TEST(ShippedStudies, EveryStudyFileParsesAndPlansItsCases) {
+  // studies/*.yaml of kind fragility: the cases each plans (variants x motions x sub cases;
+  // the model line has 32 sub cases of an 8-car train in either direction).
+  const std::string dir = std::string(RAILQUAKE_SOURCE_DIR) + "/studies/";
+  const std::vector<std::pair<std::string, std::size_t>> files = {
+      {"quick.yaml", 1 * 2 * 4},       {"fragility.yaml", 1 * 2 * 32}, {"direction.yaml", 2 * 2 * 32},
+      {"phase.yaml", 3 * 2 * 32},      {"guide_height.yaml", 3 * 2 * 32}, {"track_surface.yaml", 3 * 2 * 32}};
+  for (const auto& [name, cases] : files) {
+    const FragilityStudy st = load_fragility_study(dir + name);
+    const std::vector<StudyCase> plan = plan_study(st);
+    EXPECT_EQ(plan.size(), cases) << name;
+    std::set<std::string> keys, hashes;
+    for (const StudyCase& c : plan) {
+      keys.insert(c.key);
+      hashes.insert(c.input_hash);
+    }
+    EXPECT_EQ(keys.size(), cases) << name;    // no key twice
+    EXPECT_EQ(hashes.size(), cases) << name;  // every case its own inputs
+  }
+  // The variants change what they say they change.
+  const FragilityStudy d = load_fragility_study(dir + "direction.yaml");
+  EXPECT_EQ(d.variants[1].run.heading, -1);
+  const FragilityStudy g = load_fragility_study(dir + "guide_height.yaml");
+  EXPECT_NEAR(g.variants[1].run.post.guide_height, 0.135, 1e-15);
+  EXPECT_EQ(g.variants[2].run.post.guide, GuideDevice::none);
+  const FragilityStudy t = load_fragility_study(dir + "track_surface.yaml");
+  EXPECT_EQ(t.variants[2].run.post.surface, TrackSurface::sleepers);
+  EXPECT_NEAR(t.variants[1].run.post.surface_stiffness, 4e8, 1e-3);
 }
 
 }  // namespace

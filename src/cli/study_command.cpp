@@ -24,6 +24,15 @@ std::filesystem::path study_out_dir(const StudyArguments& a) {
   return std::filesystem::path("out") / std::filesystem::path(a.study).stem();
 }
 
+FragilityStudy load_study_for(const StudyArguments& a) {
+  FragilityStudy st = load_fragility_study(a.study);
+  if (!a.sub_cases.empty()) {
+    st.sub_cases = a.sub_cases;
+    if (std::string why; !st.IsValid(&why)) throw std::invalid_argument("--sub-cases: " + why);
+  }
+  return st;
+}
+
 namespace {
 
 constexpr int kOk = 0, kFailure = 1, kBadInput = 2;
@@ -38,7 +47,7 @@ std::string hms(double s) {
 }
 
 int plan(const StudyArguments& a) {
-  const FragilityStudy st = load_fragility_study(a.study);
+  const FragilityStudy st = load_study_for(a);
   const auto store_path = study_out_dir(a) / "study.sqlite";
   std::unique_ptr<StudyStore> store;
   if (std::filesystem::exists(store_path)) store = std::make_unique<StudyStore>(store_path.string());
@@ -70,7 +79,7 @@ int plan(const StudyArguments& a) {
 }
 
 int status(const StudyArguments& a) {
-  const FragilityStudy st = load_fragility_study(a.study);
+  const FragilityStudy st = load_study_for(a);
   const auto store_path = study_out_dir(a) / "study.sqlite";
   if (!std::filesystem::exists(store_path)) {
     std::cout << "no store at " << store_path.string() << ": nothing has run (" << plan_study(st).size()
@@ -139,7 +148,7 @@ class Progress {
 };
 
 int run(const StudyArguments& a) {
-  const FragilityStudy st = load_fragility_study(a.study);
+  const FragilityStudy st = load_study_for(a);
   const auto out = study_out_dir(a);
   if (!make_directory(out)) return kBadInput;
   StudyStore store((out / "study.sqlite").string());
@@ -165,7 +174,7 @@ int run(const StudyArguments& a) {
 }
 
 int report(const StudyArguments& a) {
-  const FragilityStudy st = load_fragility_study(a.study);
+  const FragilityStudy st = load_study_for(a);
   const auto out = study_out_dir(a);
   const auto path = out / "study.sqlite";
   if (!std::filesystem::exists(path)) {
@@ -185,6 +194,7 @@ void add_study_commands(CLI::App& app, StudyArguments& a) {
   auto common = [&](CLI::App* c) {
     c->add_option("STUDY", a.study, "Study file (YAML, e.g. studies/fragility.yaml)")->required();
     c->add_option("--out", a.out_dir, "Output directory with the store study.sqlite (default: out/<study name>)");
+    c->add_option("--sub-cases", a.sub_cases, "Only these sub cases (e.g. --sub-cases 8 9 10), instead of the file's");
   };
   CLI::App* p = s->add_subcommand("plan", "Print the cases and an estimate of their cost");
   common(p);
@@ -209,6 +219,7 @@ void add_study_commands(CLI::App& app, StudyArguments& a) {
   CLI::App* f = app.add_subcommand("fragility", "Run a fragility study (the same as `railquake study run`)");
   f->add_option("STUDY", a.study, "Study file (YAML, e.g. studies/fragility.yaml)")->required();
   f->add_option("--out", a.out_dir, "Output directory with the store (default: out/<study name>)");
+  f->add_option("--sub-cases", a.sub_cases, "Only these sub cases, instead of the file's");
   f->add_option("--jobs", a.jobs, "Threads (default: all cores)")->check(CLI::Range(1, 1024));
   f->add_flag("--retry-failed", a.retry_failed, "Run failed cases again");
   f->add_flag("--verbose", a.verbose, "A line per coupled run on stderr");

@@ -3,9 +3,14 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace CLI {
 class App;
+}
+
+namespace railquake {
+struct FragilityStudy;
 }
 
 namespace railquake::cli {
@@ -18,9 +23,16 @@ struct StudyArguments {
   bool plot = true;
   bool retry_failed = false;
   bool verbose = false;  // a line per coupled run on stderr
+  // --sub-cases: run (or plan, report) these sub cases instead of the file's. Not part of
+  // the cases' hashes: a reduced run fills the same store that the full study then reuses.
+  std::vector<int> sub_cases;
 };
 
+
+
 void add_study_commands(CLI::App& app, StudyArguments& args);
+// The study file with --sub-cases applied (std::invalid_argument when one is out of range).
+FragilityStudy load_study_for(const StudyArguments& args);
 // 0 ok, 1 failure (failed or missing cases, writing), 2 bad input.
 int run_study_command(const StudyArguments& args);
 

@@ -29,9 +29,10 @@
 namespace railquake::cli {
 namespace {
 
-// The size mpirun (Open MPI, MPICH/PMI, PMIx) gives this process; 1 when not under mpirun.
+// The number of processes the launcher started (mpirun of Open MPI or MPICH, PMIx, an srun
+// step of Slurm); 1 when not launched as several processes.
 int launched_size() {
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE", "SLURM_STEP_NUM_TASKS"})
     if (const char* s = std::getenv(v)) return std::max(1, std::atoi(s));
   return 1;
 }
@@ -162,7 +163,7 @@ bool run_study_under_mpi(const StudyArguments& a, int* exit_code) {
     // Every rank reads the study (the same file, the same plan); a bad file is reported once.
     std::optional<FragilityStudy> st;
     try {
-      st = load_fragility_study(a.study);
+      st = load_study_for(a);
     } catch (const std::exception& e) {
       if (rank == 0) std::cerr << e.what() << "\n";
       rc = 2;

@@ -1,0 +1,23 @@
+# Guide device height (paper Fig. 12): the external guide 235 mm (the default) vs 135 mm,
+# and no guide device, for the deviation fragility (derailment does not depend on it: the
+# guide acts only after a wheel has derailed). studies/risk_guide.yaml turns the three into
+# annual risk. Whole line, both spectra.
+#   railquake study run studies/guide_height.yaml --out studies/results/guide_height
+study: fragility
+name: guide device height (235 mm, 135 mm, none), model line
+line: ../models/line_6300.csv
+motions:
+  - {name: spectrum_I, synthesis: ../models/motions/l2_spectrum_I_g2.yaml, seed: 1}
+  - {name: spectrum_II, synthesis: ../models/motions/l2_spectrum_II_g2.yaml, seed: 1}
+train: {cars: 8, speed_kmh: 270, direction: forward}
+structure: {law: trilinear, yaw: true}
+wave: {vs: 400, incidence_deg: 30, direction: with_train}
+rails: {model: deck, transition_m: 3.4}
+post_derailment: {enabled: true, guide: external, guide_height_mm: 235, surface: flat, surface_stiffness_kn_mm: 150}
+run: {lead_s: 2, tail_s: 3, integrator: ida, rtol: 1.0e-4, atol: 1.0e-7}
+search: {method: bracketing, pga_min_gal: 100, pga_max_gal: 1500, step_gal: 100, deviation: true}
+fit: {bootstrap: 200, seed: 1, expected_running_cars: 3.674}
+variants:
+  - {name: guide_235}
+  - {name: guide_135, post_derailment: {guide_height_mm: 135}}
+  - {name: no_guide, post_derailment: {guide: none}}

@@ -1,0 +1,23 @@
+# Track surface after derailment (paper Fig. 15-16): a flat slab (slab or ladder track)
+# with the wheel-surface contact spring 150 kN/mm (the default) or 400 kN/mm, and ballasted
+# track with cross sleepers (the sleeper height profile) at 400 kN/mm. Whole line, both
+# spectra.
+#   railquake study run studies/track_surface.yaml --out studies/results/track_surface
+study: fragility
+name: track surface (slab 150 / 400 kN/mm, sleepers 400 kN/mm), model line
+line: ../models/line_6300.csv
+motions:
+  - {name: spectrum_I, synthesis: ../models/motions/l2_spectrum_I_g2.yaml, seed: 1}
+  - {name: spectrum_II, synthesis: ../models/motions/l2_spectrum_II_g2.yaml, seed: 1}
+train: {cars: 8, speed_kmh: 270, direction: forward}
+structure: {law: trilinear, yaw: true}
+wave: {vs: 400, incidence_deg: 30, direction: with_train}
+rails: {model: deck, transition_m: 3.4}
+post_derailment: {enabled: true, guide: external, guide_height_mm: 235, surface: flat, surface_stiffness_kn_mm: 150}
+run: {lead_s: 2, tail_s: 3, integrator: ida, rtol: 1.0e-4, atol: 1.0e-7}
+search: {method: bracketing, pga_min_gal: 100, pga_max_gal: 1500, step_gal: 100, deviation: true}
+fit: {bootstrap: 200, seed: 1, expected_running_cars: 3.674}
+variants:
+  - {name: slab_150}
+  - {name: slab_400, post_derailment: {surface_stiffness_kn_mm: 400}}
+  - {name: sleepers_400, post_derailment: {surface: sleepers, surface_stiffness_kn_mm: 400}}
