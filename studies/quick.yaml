@@ -18,3 +18,6 @@ run: {lead_s: 2, tail_s: 3, integrator: ida, rtol: 1.0e-4, atol: 1.0e-7}
 search: {method: bracketing, pga_min_gal: 300, pga_max_gal: 1500, step_gal: 200, deviation: true}
 sub_cases: [8, 9, 10, 11]
 fit: {bootstrap: 100, seed: 1, expected_running_cars: 3.674}
+# One run written with its time series beside the store (out/quick/series/): car 1 of sub
+# case 10 under spectrum I at 900 gal (the paper's Fig. 8 kind).
+outputs: {series: [{motion: spectrum_I, sub_case: 10, pga_gal: 900, car: 1}]}

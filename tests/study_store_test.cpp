@@ -242,6 +242,14 @@ TEST(StudyVariants, EachOverridesOnlyWhatItNamesAndAddingOneKeepsTheOthersHashes
   ASSERT_EQ(h2.size(), 6u);
   for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(h1[k], h2[k]);
   EXPECT_EQ(plan_study(two)[4].key, "reverse/II/0");
+  // A time series beside the store: named by variant, motion, sub case, PGA and car.
+  const FragilityStudy three = load_fragility_study(f.study(
+      "variants:\n  - {name: g235}\noutputs: {figures: false, series: [{variant: g235, motion: II, sub_case: 1, pga_gal: 300, car: 7}]}\n"));
+  ASSERT_EQ(three.series.size(), 1u);
+  EXPECT_FALSE(three.figures);
+  EXPECT_EQ(three.series[0].stem(), "g235_II_sc1_300gal_car7");
+  const FragilityStudy same = load_fragility_study(f.study("variants:\n  - {name: g235}\n"));
+  EXPECT_EQ(hashes(three), hashes(same));  // outputs are not inputs of the cases
 }
 
 TEST(StudyVariants, BadVariantsGiveOneLocatedError) {
@@ -254,6 +262,8 @@ TEST(StudyVariants, BadVariantsGiveOneLocatedError) {
       {"variants:\n  - {post_derailment: {guide: none}}\n", "required", 10},
       {"variants:\n  - {name: x, run: {fallback: maybe}}\n", "enum", 10},
       {"variants: []\n", "empty-list", 9},
+      {"outputs: {series: [{motion: I, sub_case: 0}]}\n", "reference", 9},
+      {"variants:\n  - {name: a}\noutputs:\n  series:\n    - {variant: b, motion: II, sub_case: 0}\n", "reference", 13},
   };
   for (const Case& c : cases) {
     const std::string path = f.study(c.extra, "bad.yaml");

@@ -24,38 +24,57 @@ constexpr int kOk = 0, kFailure = 1, kBadInput = 2;
 int coupled(const FragilityArguments& a) {
   // A bad study file throws a located ModelError: run_guarded reports it (exit 2).
   const FragilityStudy st = load_fragility_study(a.study);
+  SeriesOutput o;
+  o.variant = a.variant;
+  o.motion = a.motion;
+  o.sub_case = a.sub_case;
+  o.pga = a.pga_gal / 100.0;
+  o.car = a.car;
+  return write_coupled_output(st, o, a.out_dir, "coupled", a.plot);
+}
+
+}  // namespace
+
+int write_coupled_output(const FragilityStudy& st, const SeriesOutput& o, const std::filesystem::path& dir,
+                         const std::string& stem, bool plot) {
+  const std::vector<StudyVariant> variants = st.effective_variants();
+  const StudyVariant* v = nullptr;
+  for (const auto& x : variants)
+    if (x.name == o.variant) v = &x;
   const FragilityMotion* m = nullptr;
   for (const auto& fm : st.motions)
-    if (fm.name == a.motion) m = &fm;
-  if (!m) {
-    std::cerr << "railquake: error: --motion '" << a.motion << "' is not a motion of " << st.file << "\n";
+    if (fm.name == o.motion) m = &fm;
+  if (!v || !m) {
+    std::cerr << "railquake: error: " << (v ? "motion '" + o.motion : "variant '" + o.variant) << "' is not in "
+              << st.file << "\n";
     return kBadInput;
   }
-  const auto plan = plan_sub_cases(st.line, st.run.vehicle.car_length, st.run.cars, st.run.heading);
-  if (a.sub_case < 0 || a.sub_case >= static_cast<int>(plan.size())) {
-    std::cerr << "railquake: error: --sub-case " << a.sub_case << " is not in 0.." << plan.size() - 1 << "\n";
+  const CoupledRunOptions& run = v->run;
+  const auto plan = plan_sub_cases(st.line, run.vehicle.car_length, run.cars, run.heading);
+  if (o.sub_case < 0 || o.sub_case >= static_cast<int>(plan.size())) {
+    std::cerr << "railquake: error: sub case " << o.sub_case << " is not in 0.." << plan.size() - 1 << "\n";
     return kBadInput;
   }
-  if (!make_directory(a.out_dir)) return kBadInput;
+  if (o.car < 1 || o.car > run.cars) {
+    std::cerr << "railquake: error: car " << o.car << " is not in 1.." << run.cars << "\n";
+    return kBadInput;
+  }
+  if (!make_directory(dir)) return kBadInput;
   const GroundMotion base = load_motion(m->spec);
   const IntensityMeasures im = intensity_measures(base);
-  const double pga = a.pga_gal > 0.0 ? a.pga_gal / 100.0 : im.pga;
+  const double pga = o.pga > 0.0 ? o.pga : im.pga;
   const GroundMotion g = scale(base, pga / im.pga);
-  const SubCase& sc = plan[static_cast<std::size_t>(a.sub_case)];
+  const SubCase& sc = plan[static_cast<std::size_t>(o.sub_case)];
   CoupledCase cc;
   cc.line = &st.line;
   cc.ground = &g;
   cc.dominance_time = dominance_time_of(m->spec, base);
   cc.x_front_at_dominance = sc.x_front_at_dominance;
-  if (a.car < 1 || a.car > st.run.cars) {
-    std::cerr << "railquake: error: --car " << a.car << " is not in 1.." << st.run.cars << "\n";
-    return kBadInput;
-  }
-  cc.series_car = a.car - 1;  // one car's series keeps the file small; every car's verdict is written
-  const CoupledRunResult r = run_coupled(cc, st.run);
+  cc.series_car = o.car - 1;  // one car's series keeps the file small; every car's verdict is written
+  const CoupledRunResult r = run_coupled(cc, run);
   std::printf("sub case %d (units %d-%d), %s at %.0f gal (PGV %.3f m/s), dominance time %.2f s, run %.2f-%.2f s, "
               "section %.0f-%.0f m, %d DOFs\n",
-              sc.index, sc.first_unit, sc.first_unit + st.run.cars - 1, m->name.c_str(), 100 * pga,
+              sc.index, sc.first_unit, sc.first_unit + run.cars - 1, m->name.c_str(), 100 * pga,
               im.pgv * pga / im.pga, cc.dominance_time, r.t_start, r.t_end, r.x_section_start, r.x_section_end, r.dofs);
   std::printf("%s: %s, %ld steps, wall %.2f s (structure before: %ld steps)\n", r.summary.integrator.c_str(),
               to_string(r.summary.reason), static_cast<long>(r.summary.steps), r.wall_seconds,
@@ -81,8 +100,7 @@ int coupled(const FragilityArguments& a) {
     for (double x : p.wheel_rise) s << "," << x;
     s << "\n";
   }
-  const std::filesystem::path out(a.out_dir);
-  const auto series = out / "coupled_series.csv";
+  const auto series = dir / (stem + "_series.csv");
   if (!write_text(series, s.str())) return kFailure;
   // The run's verdicts and counters (the figure marks the moments of derailment and of
   // hitting the guide from them).
@@ -90,10 +108,10 @@ int coupled(const FragilityArguments& a) {
   j.precision(10);
   auto t_or_null = [](bool b, double t) { return b ? std::to_string(t) : std::string("null"); };
   j << "{\n  \"railquake\": \"" << kVersion << "\",\n  \"study\": \"" << json_escape(st.file)
-    << "\",\n  \"motion\": \"" << json_escape(m->name) << "\",\n  \"sub_case\": " << sc.index
+    << "\",\n  \"variant\": \"" << json_escape(v->name) << "\",\n  \"motion\": \"" << json_escape(m->name) << "\",\n  \"sub_case\": " << sc.index
     << ",\n  \"pga_gal\": " << 100 * pga << ",\n  \"pgv_m_s\": " << im.pgv * pga / im.pga
     << ",\n  \"dominance_time_s\": " << cc.dominance_time << ",\n  \"t_start_s\": " << r.t_start
-    << ",\n  \"t_end_s\": " << r.t_end << ",\n  \"dofs\": " << r.dofs << ",\n  \"series_car\": " << a.car
+    << ",\n  \"t_end_s\": " << r.t_end << ",\n  \"dofs\": " << r.dofs << ",\n  \"series_car\": " << o.car
     << ",\n  \"summary\": " << r.summary.to_json() << ",\n  \"wall_s\": " << r.wall_seconds << ",\n  \"cars\": [";
   for (std::size_t k = 0; k < r.cars.size(); ++k) {
     const CarVerdict& v = r.cars[k];
@@ -106,20 +124,20 @@ int coupled(const FragilityArguments& a) {
       << ", \"max_rail_force_n\": " << v.max_rail_force << "}";
   }
   j << "\n  ]\n}\n";
-  const auto json = out / "coupled.json";
+  const auto json = dir / (stem + ".json");
   if (!write_text(json, j.str())) return kFailure;
-  std::cout << "series (car " << a.car << "): " << series.string() << "; verdicts: " << json.string() << "\n";
-  if (a.plot && run_figure_script("plot_coupled.py", {series.string(), json.string(), (out / "coupled").string()}))
-    std::cout << "figure: " << (out / "coupled").string() << ".png, .svg\n";
+  std::cout << "series (car " << o.car << "): " << series.string() << "; verdicts: " << json.string() << "\n";
+  if (plot && run_figure_script("plot_coupled.py", {series.string(), json.string(), (dir / stem).string()}))
+    std::cout << "figure: " << (dir / stem).string() << ".png, .svg\n";
   return r.summary.ok() ? kOk : kFailure;
 }
 
-}  // namespace
 
 void add_fragility_commands(CLI::App& app, FragilityArguments& a) {
   CLI::App* c = app.add_subcommand("coupled", "One coupled run of a fragility study's sub case, with time series");
   c->add_option("STUDY", a.study, "Study file (YAML)")->required();
   c->add_option("--motion", a.motion, "Motion name in the study")->required();
+  c->add_option("--variant", a.variant, "Variant name in the study (default: the base model)");
   c->add_option("--sub-case", a.sub_case, "Sub case index")->capture_default_str();
   c->add_option("--pga-gal", a.pga_gal, "PGA to scale the motion to [gal] (default: as loaded)")
       ->check(CLI::PositiveNumber);

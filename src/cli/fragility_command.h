@@ -2,7 +2,10 @@
 // (railquake fragility / study: study_command.h).
 #pragma once
 
+#include <filesystem>
 #include <string>
+
+#include "railquake/study/fragility_study.h"
 
 namespace CLI {
 class App;
@@ -17,13 +20,18 @@ struct FragilityArguments {
   int jobs = 0;
   bool plot = true;
   // coupled: one run
-  std::string motion;
+  std::string motion, variant;
   int sub_case = 0;
   double pga_gal = 0.0;
   int car = 1;  // whose time series (1-based, front car first)
 };
 
 void add_fragility_commands(CLI::App& app, FragilityArguments& args);
+// One coupled run of a study with its time series and verdicts: DIR/<stem>_series.csv,
+// DIR/<stem>.json and the figure DIR/<stem>.png/.svg. 0 ok, 1 solver or writing failure,
+// 2 a name or index not in the study.
+int write_coupled_output(const FragilityStudy& st, const SeriesOutput& o, const std::filesystem::path& dir,
+                         const std::string& stem, bool plot);
 // 0 ok, 1 failure (a solver failure, writing), 2 bad input.
 int run_fragility_command(const FragilityArguments& args);
 

@@ -169,8 +169,9 @@ int run(const StudyArguments& a) {
   store.set_meta("last_run_jobs", std::to_string(o.jobs));
   std::printf("ran %d case(s) in %.1f s on %d thread(s), %d from the store, %d failed\n", sum.computed, sum.wall_seconds,
               o.jobs, sum.reused, sum.failed);
+  const int series = write_series_outputs(st, store, out, a.plot);
   const int rc = write_study_report(st, store, out, a.plot);
-  return rc != kOk ? rc : (sum.failed > 0 ? kFailure : kOk);
+  return rc != kOk ? rc : (sum.failed > 0 || series != kOk ? kFailure : kOk);
 }
 
 int report(const StudyArguments& a) {

@@ -127,8 +127,9 @@ int writer(const FragilityStudy& st, const StudyArguments& a, int size) {
   for (const CaseStatusRow& r : study_status(st, store)) all_failed += r.state == CaseState::failed ? 1 : 0;
   std::printf("ran %d case(s) in %.1f s on %d MPI worker rank(s), %zu from the store, %d failed\n", computed, wall,
               size - 1, plan.size() - work.size(), all_failed);
+  const int series = write_series_outputs(st, store, out, a.plot);
   const int rc = write_study_report(st, store, out, a.plot);
-  return rc != 0 ? rc : (all_failed > 0 ? 1 : 0);
+  return rc != 0 ? rc : (all_failed > 0 || series != 0 ? 1 : 0);
 }
 
 int worker(const FragilityStudy& st, int rank) {

@@ -1,6 +1,7 @@
 #include "study_report.h"
 
 #include "cli_support.h"
+#include "fragility_command.h"
 
 #include <cstdio>
 #include <iostream>
@@ -42,11 +43,38 @@ int write_study_report(const FragilityStudy& st, const StudyStore& store, const 
   for (std::size_t k = 0; k < c.missing.size() && k < 10; ++k) std::printf("  missing: %s\n", c.missing[k].c_str());
   std::cout << "results: " << units.string() << ", " << counts.string() << ", " << runs.string() << ", "
             << json.string() << "\n";
-  if (plot && run_figure_script("plot_fragility.py", {units.string(), counts.string(), json.string(),
+  if (plot && st.figures && run_figure_script("plot_fragility.py", {units.string(), counts.string(), json.string(),
                                                         (out / "fragility").string()}))
     std::cout << "figures: " << (out / "fragility").string() << ".png, .svg, " << (out / "fragility").string()
               << "_pga_l.png, .svg" << (st.variants.size() > 1 ? ", _variants.png, .svg" : "") << "\n";
   return failed == 0 && c.missing.empty() ? 0 : 1;
+}
+
+int write_series_outputs(const FragilityStudy& st, StudyStore& store, const std::filesystem::path& out, bool plot) {
+  int rc = 0;
+  const auto variants = st.effective_variants();
+  for (const SeriesOutput& o : st.series) {
+    std::string variant_text, motion_text;
+    for (const auto& v : variants)
+      if (v.name == o.variant) variant_text = v.input_text;
+    for (const auto& m : st.motions)
+      if (m.name == o.motion) motion_text = m.input_text;
+    const std::string stem = o.stem();
+    const std::string hash = hash_hex(fnv1a64(railquake_code_identity() + "\nstudy:" + st.input_text + "\nvariant:" +
+                                              variant_text + "\nmotion:" + motion_text + "\nseries:" + stem));
+    const auto dir = out / "series";
+    if (store.meta("series:" + stem) == hash && std::filesystem::exists(dir / (stem + ".json"))) {
+      std::cout << "series " << stem << ": from the store\n";
+      continue;
+    }
+    std::cout << "series " << stem << ":\n" << std::flush;
+    const int r = write_coupled_output(st, o, dir, stem, plot && st.figures);
+    if (r == 0)
+      store.set_meta("series:" + stem, hash);
+    else
+      rc = 1;
+  }
+  return rc;
 }
 
 }  // namespace railquake::cli

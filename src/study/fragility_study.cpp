@@ -45,6 +45,18 @@ bool FragilityStudy::IsValid(std::string* error) const {
   return true;
 }
 
+std::string SeriesOutput::stem() const {
+  std::ostringstream s;
+  if (!variant.empty()) s << variant << "_";
+  s << motion << "_sc" << sub_case << "_";
+  if (pga > 0.0)
+    s << std::lround(pga * 100.0) << "gal";
+  else
+    s << "asloaded";
+  s << "_car" << car;
+  return s.str();
+}
+
 std::vector<StudyVariant> FragilityStudy::effective_variants() const {
   if (!variants.empty()) return variants;
   return {StudyVariant{"", run, ""}};
@@ -300,7 +312,7 @@ FragilityStudy parse_fragility_study(const std::string& text, const std::string&
   const YAML::Node doc = io_detail::load_single_document(ctx, text, "study file");
   const MapReader top(ctx, doc, "the study file",
                       {"study", "name", "description", "line", "motions", "train", "structure", "wave", "rails",
-                       "post_derailment", "run", "search", "sub_cases", "fit", "variants"});
+                       "post_derailment", "run", "search", "sub_cases", "fit", "variants", "outputs"});
   top.choice("study", {"fragility"});
   FragilityStudy st;
   st.file = file;
@@ -431,6 +443,31 @@ FragilityStudy parse_fragility_study(const std::string& text, const std::string&
     f.integer_into("seed", seed, 0, 9007199254740991LL);
     st.seed = static_cast<std::uint64_t>(seed);
     f.number_into("expected_running_cars", st.expected_running_cars, Bound::positive);
+  }
+  if (top.has("outputs")) {
+    const MapReader o = top.open("outputs", "the outputs section", {"figures", "series"});
+    o.boolean_into("figures", st.figures);
+    const std::vector<YAML::Node> items = o.sequence("series");
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string what = "outputs.series[" + std::to_string(i) + "]";
+      const MapReader r(ctx, items[i], what, {"variant", "motion", "sub_case", "pga_gal", "car"},
+                        o.item_location("series", items[i]));
+      SeriesOutput so;
+      so.variant = r.string_or("variant", "");
+      const auto vs = st.effective_variants();
+      const auto v = std::find_if(vs.begin(), vs.end(), [&](const StudyVariant& x) { return x.name == so.variant; });
+      if (v == vs.end()) r.fail(r.has("variant") ? "variant" : "motion", "no variant '" + so.variant + "' in the study", "reference");
+      so.motion = r.string("motion");
+      if (std::none_of(st.motions.begin(), st.motions.end(), [&](const FragilityMotion& m) { return m.name == so.motion; }))
+        r.fail("motion", "no motion '" + so.motion + "' in the study", "reference");
+      const int n = static_cast<int>(plan_sub_cases(st.line, v->run.vehicle.car_length, v->run.cars, v->run.heading).size());
+      so.sub_case = static_cast<int>(r.integer("sub_case", 0, n - 1));
+      double gal = 0.0;
+      r.number_into("pga_gal", gal, Bound::positive);
+      so.pga = gal / 100.0;
+      r.integer_into("car", so.car, 1, v->run.cars);
+      st.series.push_back(so);
+    }
   }
   for (const char* key : {"train", "structure", "wave", "rails", "post_derailment", "run", "search"})
     if (top.has(key)) st.input_text += std::string(key) + ": " + YAML::Dump(top.node()[key]) + "\n";

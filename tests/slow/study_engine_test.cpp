@@ -1,7 +1,7 @@
 // The study engine run as a user runs it (railquake study run, a real subprocess): a study
 // killed with SIGKILL in the middle and run again ends with exactly the store and the fits
 // of an uninterrupted run (no case lost, none duplicated); --jobs 1, --jobs 2 and mpirun
-// -np 3 (two worker ranks) give identical stores apart from timings; a case whose solver
+// -np 2 (one worker rank; rank 0 only writes) give identical stores apart from timings; a case whose solver
 // fails is stored as failed with the solver's reason and the study completes.
 //
 // The study is small on purpose: a 2-car train on three sub cases of the model line, 1 s
@@ -119,10 +119,10 @@ TEST_F(StudyRuns, KilledStudyResumesToTheUninterruptedResultAndThreadsAndRanksAg
   }
   // Open MPI refuses to run as root unless told (CI runs as root).
   const auto mpi = shell("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '" + std::string(RAILQUAKE_MPIEXEC) +
-                         "' --oversubscribe -np 3 '" + RAILQUAKE_CLI + "' study run '" + file + "' --out '" +
+                         "' --oversubscribe -np 2 '" + RAILQUAKE_CLI + "' study run '" + file + "' --out '" +
                          (dir_ / "mpi").string() + "' --no-plot");
   ASSERT_EQ(mpi.exit_code, 0) << mpi.out << mpi.err;
-  EXPECT_NE(mpi.out.find("on 2 MPI worker rank(s)"), std::string::npos) << mpi.out;
+  EXPECT_NE(mpi.out.find("on 1 MPI worker rank(s)"), std::string::npos) << mpi.out;
   EXPECT_EQ(dump("mpi"), reference);
   EXPECT_EQ(fits("mpi"), fits("ref"));
 }

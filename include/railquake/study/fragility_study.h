@@ -42,6 +42,17 @@ struct StudyVariant {
   std::string input_text;  // its YAML (what it overrides)
 };
 
+// One run of the study written with its time series (studies.md "time series", paper
+// Fig. 8): the files go beside the store (OUT/series/).
+struct SeriesOutput {
+  std::string variant;  // "" = the base model (or the only one)
+  std::string motion;
+  int sub_case = 0;
+  double pga = 0.0;     // m/s^2; 0 = the motion as loaded
+  int car = 1;          // whose series (1 = front)
+  std::string stem() const;  // "<variant>_<motion>_sc<k>_<pga gal>gal_car<c>" (no variant: no prefix)
+};
+
 struct FragilityStudy {
   std::string name = "fragility";
   std::string file;
@@ -56,6 +67,8 @@ struct FragilityStudy {
   int bootstrap_samples = 200;
   std::uint64_t seed = 1;
   double expected_running_cars = 3.674;  // parameters.md "Operation" [P]
+  bool figures = true;                   // outputs: figures
+  std::vector<SeriesOutput> series;      // outputs: series
   // What every case depends on besides its variant and motion, as text: the YAML of the
   // line, train, structure, wave, rails, post_derailment, run and search sections and a hash
   // of the line and vehicle files' bytes (a change to any of them changes every case's hash).
@@ -132,6 +145,8 @@ FragilityCounts count_limits(const std::vector<UnitLimit>& units, const std::vec
 //               post_derailment?: {...}, run?: {...}}]?   (each section as above, applied on
 //               top of the base model: only the keys it names change; names unique, [A-Za-z0-9_-])
 //   fit: {bootstrap?: 200, seed?: 1, expected_running_cars?: 3.674}
+//   outputs: {figures?: true, series?: [{variant?: <name>, motion: <name>, sub_case: <k>,
+//             pga_gal?: <as loaded>, car?: 1}]}
 FragilityStudy load_fragility_study(const std::string& path);
 FragilityStudy parse_fragility_study(const std::string& text, const std::string& file);
 
