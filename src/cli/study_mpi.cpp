@@ -103,16 +103,8 @@ int writer(const FragilityStudy& st, const StudyArguments& a, int size) {
                   << work.size() << ")\n";
     }
     if (next < work.size()) {
-      StoredCase started;
       const StudyCase& c = work[next];
-      started.key = c.key;
-      started.variant = st.effective_variants()[c.variant].name;
-      started.motion = st.motions[c.motion].name;
-      started.sub_case = c.sub_case;
-      started.input_hash = c.input_hash;
-      started.code_version = railquake_code_identity();
-      started.worker = "rank " + std::to_string(s.MPI_SOURCE);
-      store.mark_running(started);
+      store.mark_running(started_case(st, c, "rank " + std::to_string(s.MPI_SOURCE)));
       send_text(std::to_string(index.at(c.key)), s.MPI_SOURCE, kWork);
       ++next;
     } else {

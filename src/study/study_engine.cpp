@@ -109,15 +109,7 @@ StoredCase run_case(const FragilityStudy& st, const StudyCase& c, const LoadedMo
   const StudyVariant& v = variants.at(c.variant);
   const std::vector<SubCase> plan = plan_sub_cases(st.line, v.run.vehicle.car_length, v.run.cars, v.run.heading);
   const SubCase& sc = plan.at(static_cast<std::size_t>(c.sub_case));
-  StoredCase out;
-  out.key = c.key;
-  out.variant = v.name;
-  out.motion = st.motions.at(c.motion).name;
-  out.sub_case = c.sub_case;
-  out.input_hash = c.input_hash;
-  out.code_version = railquake_code_identity();
-  out.seed = st.motions.at(c.motion).spec.synthesis.empty() ? 0 : st.motions.at(c.motion).spec.seed;
-  out.worker = worker;
+  StoredCase out = started_case(st, c, worker);
   const auto t0 = std::chrono::steady_clock::now();
   try {
     out.result = search_pga_limit(st.line, m.ground, m.info.dominance_time, sc, v.run, st.search, on_run);
@@ -140,6 +132,20 @@ StoredCase run_case(const FragilityStudy& st, const StudyCase& c, const LoadedMo
   return out;
 }
 
+StoredCase started_case(const FragilityStudy& st, const StudyCase& c, const std::string& worker) {
+  StoredCase s;
+  s.key = c.key;
+  s.variant = st.effective_variants().at(c.variant).name;
+  s.motion = st.motions.at(c.motion).name;
+  s.sub_case = c.sub_case;
+  s.input_hash = c.input_hash;
+  s.code_version = railquake_code_identity();
+  s.seed = st.motions.at(c.motion).spec.synthesis.empty() ? 0 : st.motions.at(c.motion).spec.seed;
+  s.worker = worker;
+  s.status = CaseStatus::running;
+  return s;
+}
+
 StudyRunSummary run_study(const FragilityStudy& st, StudyStore& store, const StudyRunOptions& o,
                           const std::function<void(const FragilityProgress&)>& progress) {
   std::string why;
@@ -151,7 +157,6 @@ StudyRunSummary run_study(const FragilityStudy& st, StudyStore& store, const Stu
   store.set_meta("study_file", st.file);
   const std::vector<StudyCase> plan = plan_study(st);
   const std::vector<StudyCase> work = pending_cases(st, store, o.retry_failed);
-  const std::vector<StudyVariant> variants = st.effective_variants();
 
   // Motions: loaded when a pending case needs them, or when the store lacks their measures.
   std::vector<std::optional<LoadedMotion>> motions(st.motions.size());
@@ -178,14 +183,7 @@ StudyRunSummary run_study(const FragilityStudy& st, StudyStore& store, const Stu
   auto worker = [&](int id) {
     for (std::size_t i = next++; i < work.size(); i = next++) {
       const StudyCase& c = work[i];
-      StoredCase started;
-      started.key = c.key;
-      started.variant = variants[c.variant].name;
-      started.motion = st.motions[c.motion].name;
-      started.sub_case = c.sub_case;
-      started.input_hash = c.input_hash;
-      started.code_version = railquake_code_identity();
-      started.worker = "thread " + std::to_string(id);
+      const StoredCase started = started_case(st, c, "thread " + std::to_string(id));
       {
         std::lock_guard<std::mutex> g(lock);
         store.mark_running(started);

@@ -59,6 +59,9 @@ LoadedMotion load_study_motion(const FragilityStudy& st, std::size_t motion);
 StoredCase run_case(const FragilityStudy& st, const StudyCase& c, const LoadedMotion& m, const std::string& worker,
                     const std::function<void(const SearchRun&)>& on_run = {});
 
+// The row that marks case `c` running on `worker` (StudyStore::mark_running).
+StoredCase started_case(const FragilityStudy& st, const StudyCase& c, const std::string& worker);
+
 struct StudyRunOptions {
   int jobs = 1;               // threads, >= 1
   bool retry_failed = false;  // run failed cases again
