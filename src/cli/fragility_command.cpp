@@ -2,12 +2,10 @@
 
 #include "cli_support.h"
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
-#include <thread>
 
 #include <CLI/CLI.hpp>
 
