@@ -11,3 +11,9 @@ foreach(name bench_linear_solver bench_work_precision bench_train bench_motion b
     RAILQUAKE_SUNDIALS_BUILD="${RAILQUAKE_SUNDIALS_BUILD}"
     RAILQUAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# Work-precision and scaling driver (its own CSV; no Google Benchmark): bench_integrators.cpp.
+add_executable(bench_integrators bench_integrators.cpp)
+target_link_libraries(bench_integrators PRIVATE railquake)
+target_compile_options(bench_integrators PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_definitions(bench_integrators PRIVATE RAILQUAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

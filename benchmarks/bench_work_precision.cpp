@@ -32,11 +32,13 @@
 //              span, one timed run each). An error near this floor says nothing more about
 //              the integrator: read err_vs_fe there.
 //   Settings   IDA rtol in {1e-3, ..., 1e-8}, atol = 1e-3 rtol v0 (relative above 0.1 % of
-//              the peak), KLU, three variants:
+//              the peak), KLU, five variants:
 //                ida_all_o5 : every component of y in the error test, max order 5 (defaults);
 //                ida_q_o5   : displacements_only error test, max order 5;
+//                ida_q_o3   : displacements_only error test, max order 3;
 //                ida_q_o2   : displacements_only error test, max order 2 (numerics.md's
-//                             setting for the train model).
+//                             setting for the train model; the IdaOptions defaults now);
+//                ida_q_o1   : displacements_only error test, max order 1 (backward Euler).
 //              Newmark average acceleration (beta 1/4, gamma 1/2), full Newton, force
 //              tolerance 1e-6 N (library defaults), KLU, fixed step T_1 / k, k = 20 ... 2560.
 //   Timing     wall time of the integrator's run() only (RunSummary::wall_seconds; model and
@@ -121,12 +123,14 @@ double reference_peak() {
   return peak;
 }
 
-enum class Method { ida_all_o5, ida_q_o5, ida_q_o2, newmark };
+enum class Method { ida_all_o5, ida_q_o5, ida_q_o3, ida_q_o2, ida_q_o1, newmark };
 const char* method_name(Method m) {
   switch (m) {
     case Method::ida_all_o5: return "ida_all_o5";
     case Method::ida_q_o5: return "ida_q_o5";
+    case Method::ida_q_o3: return "ida_q_o3";
     case Method::ida_q_o2: return "ida_q_o2";
+    case Method::ida_q_o1: return "ida_q_o1";
     case Method::newmark: return "newmark";
   }
   return "?";
@@ -168,7 +172,7 @@ RunSummary run_once(Method method, double value, Model& m, Recorder& rec, int id
   o.atol = 1e-3 * value * f.v0();
   o.error_test = method == Method::ida_all_o5 ? ErrorTestScope::all
                                               : ErrorTestScope::displacements_only;
-  o.max_order = method == Method::ida_q_o2 ? 2 : 5;
+  o.max_order = method == Method::ida_q_o1 ? 1 : method == Method::ida_q_o2 ? 2 : method == Method::ida_q_o3 ? 3 : 5;
   return IdaIntegrator(o).run(a, y, yp, &rec);
 }
 
@@ -302,7 +306,7 @@ void add(const std::string& prefix, Method m, double value, int elements,
 }
 
 void register_all() {
-  for (Method m : {Method::ida_all_o5, Method::ida_q_o5, Method::ida_q_o2})
+  for (Method m : {Method::ida_all_o5, Method::ida_q_o5, Method::ida_q_o3, Method::ida_q_o2, Method::ida_q_o1})
     for (int e = 3; e <= 8; ++e) {
       const double rtol = std::pow(10.0, -e);
       add(method_name(m), m, rtol, kElements, format_rtol(rtol), true, 0);

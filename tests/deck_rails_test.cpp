@@ -4,6 +4,8 @@
 // differences, action = -reaction, and the piece change on accepted steps.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <memory>
 #include <random>
@@ -83,6 +85,34 @@ TEST(DeckRails, NoTransitionIsTheDeckEverywhere) {
   Deck d(false, 0.0);
   for (double x = 0.5; x < d.viaduct->line().x_end(); x += 1.7)
     EXPECT_NEAR(d.rails->displacement(d.q, x), d.viaduct->deck_lateral(d.q, x), 1e-15);
+}
+
+TEST(DeckRails, FollowerKeepsThePieceThatPieceAtGives) {
+  // DeckFollower::update skips the lookup while x stays in the piece's [x_lo, x_hi): along
+  // the line forwards and backwards, in 1 cm steps and in steps that land on every joint and
+  // transition end exactly, the follower's piece is always piece_at(x)'s (id and DOFs).
+  for (bool girders : {true, false})
+    for (double l : {3.4, 0.0}) {
+      Deck d(girders, l, 5);
+      const Line& line = d.viaduct->line();
+      std::vector<double> xs;
+      for (double x = line.x_start(); x < line.x_end(); x += 0.01) xs.push_back(x);
+      for (std::size_t j = 1; j < line.blocks.size(); ++j)
+        for (double e : {0.0, -0.5 * l, 0.5 * l}) xs.push_back(line.blocks[j].x_start + e);
+      std::sort(xs.begin(), xs.end());
+      for (int pass = 0; pass < 2; ++pass) {
+        DeckFollower f(d.rails.get(), xs.front());
+        for (double x : xs) {
+          f.update(x);
+          const DeckRails::Piece p = d.rails->piece_at(x);
+          ASSERT_EQ(f.piece().id, p.id) << "x = " << x << " girders " << girders << " l " << l;
+          ASSERT_TRUE(std::equal(p.dofs.begin(), p.dofs.begin() + p.count, f.piece().dofs.begin())) << "x = " << x;
+          ASSERT_LE(p.x_lo, x);
+          ASSERT_TRUE(x < p.x_hi || x == line.x_end()) << "x = " << x;
+        }
+        std::reverse(xs.begin(), xs.end());
+      }
+    }
 }
 
 TEST(DeckRails, RejectsATransitionLongerThanARow) {

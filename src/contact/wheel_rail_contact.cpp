@@ -225,7 +225,10 @@ EvalStatus WheelRailContact::evaluate(double t, const T* q, const T* v, std::arr
   // outputs, root functions) still reports the state as it is.
   if (!out && value_of(dn) > p_.max_compression) return EvalStatus::recoverable;
   const bool contact = value_of(dn) > 0.0;
-  const T N = contact ? T(pow(dn / p_.hertz_G, 1.5)) : constant<T>(0.0);
+  // N = (dn / G)^1.5 as x sqrt(x), and below (N / N_ref)^(2/3) = x / N_ref^(2/3): the same
+  // values without pow (the Hertz law and the creep scaling are the contact's hot path).
+  const T xg = dn / p_.hertz_G;
+  const T N = contact ? T(xg * sqrt(xg)) : constant<T>(0.0);
 
   const T h = -d;
   const T h_pos = value_of(h) > 0.0 ? h : constant<T>(0.0);
@@ -246,7 +249,7 @@ EvalStatus WheelRailContact::evaluate(double t, const T* q, const T* v, std::arr
   const double Ve = std::max(V, p_.creep_speed_floor);
   T Fx = constant<T>(0.0), Fy = constant<T>(0.0), u = constant<T>(0.0);
   if (contact) {
-    const T scale = pow(N / p_.reference_load, 2.0 / 3.0);
+    const T scale = xg * (1.0 / std::cbrt(p_.reference_load * p_.reference_load));
     const T Fx_lin = -p_.f11 * scale * wx / Ve;
     // The lateral creep is withdrawn as the flange comes on: over the first
     // flange_creep_fade of overlap (smoothstep, C1) and, near the tip, with the flange

@@ -77,6 +77,7 @@ void add_counters(void* mem, RunSummary& s) {
   IDAGetNumLinSolvSetups(mem, &v); s.linear_setups += v;
   IDAGetNumNonlinSolvIters(mem, &v); s.nonlinear_iterations += v;
   IDAGetNumNonlinSolvConvFails(mem, &v); s.nonlinear_failures += v;
+  IDAGetNumStepSolveFails(mem, &v); s.step_solve_failures += v;
   IDAGetNumErrTestFails(mem, &v); s.error_test_failures += v;
 }
 
@@ -102,11 +103,12 @@ bool IdaOptions::IsValid(std::string* error) const {
 RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<double> yp_io,
                               Observer* observer) const {
   const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0 = thread_cpu_seconds();
   RunSummary sum;
   sum.integrator = "ida";
   sum.t_start = sum.t_final = options_.t_start;
   const auto res0 = a.residual_evaluations(), jac0 = a.jacobian_evaluations(),
-             pat0 = a.pattern_rebuilds();
+             pat0 = a.pattern_rebuilds(), cc0 = a.coupling_changes();
   auto finish = [&](TerminationReason r, int flag, std::string msg) {
     sum.reason = r;
     sum.solver_flag = flag;
@@ -114,8 +116,10 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
     sum.residual_evaluations = a.residual_evaluations() - res0;
     sum.jacobian_evaluations = a.jacobian_evaluations() - jac0;
     sum.pattern_rebuilds = a.pattern_rebuilds() - pat0;
+    sum.coupling_changes = a.coupling_changes() - cc0;
     sum.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    sum.cpu_seconds = thread_cpu_seconds() - cpu0;
     return sum;
   };
   std::string why;
@@ -263,7 +267,9 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
       }
       continue;
     }
-    if (flag == IDA_ROOT_RETURN) {
+    if (flag == IDA_ROOT_RETURN && !options_.restart_at_events) {
+      ++sum.root_stops;
+    } else if (flag == IDA_ROOT_RETURN) {
       // Restart at the event so that BDF does not carry its history across the kink.
       ++sum.root_stops;
       add_counters(m, sum);

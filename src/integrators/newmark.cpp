@@ -210,19 +210,22 @@ const char* describe(StepResult r) {
 RunSummary NewmarkIntegrator::run(Assembler& a, std::span<double> y_io, std::span<double> yp_io,
                                   Observer* observer) const {
   const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0 = thread_cpu_seconds();
   RunSummary sum;
   sum.integrator = options_.hht_alpha != 0.0 ? "newmark-hht" : "newmark";
   sum.t_start = sum.t_final = options_.t_start;
   const auto res0 = a.residual_evaluations(), jac0 = a.jacobian_evaluations(),
-             pat0 = a.pattern_rebuilds();
+             pat0 = a.pattern_rebuilds(), cc0 = a.coupling_changes();
   auto finish = [&](TerminationReason r, std::string msg) {
     sum.reason = r;
     sum.message = std::move(msg);
     sum.residual_evaluations = a.residual_evaluations() - res0;
     sum.jacobian_evaluations = a.jacobian_evaluations() - jac0;
     sum.pattern_rebuilds = a.pattern_rebuilds() - pat0;
+    sum.coupling_changes = a.coupling_changes() - cc0;
     sum.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    sum.cpu_seconds = thread_cpu_seconds() - cpu0;
     return sum;
   };
   std::string why;

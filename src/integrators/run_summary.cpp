@@ -1,5 +1,7 @@
 #include "railquake/integrators/run_summary.h"
 
+#include <time.h>
+
 #include <cstdio>
 #include <sstream>
 
@@ -36,12 +38,19 @@ std::string RunSummary::report() const {
     << "\n  Jacobian evals  " << jacobian_evaluations
     << "\n  linear setups   " << linear_setups
     << "\n  Newton iters    " << nonlinear_iterations << ", failures " << nonlinear_failures
+    << " (" << step_solve_failures << " cut the step)"
     << "\n  error-test fails " << error_test_failures
     << "\n  root stops      " << root_stops << ", restarts " << restarts
-    << "\n  pattern rebuilds " << pattern_rebuilds
+    << "\n  pattern rebuilds " << pattern_rebuilds << " (coupling changes " << coupling_changes << ")"
     << "\n  step halvings   " << step_halvings
-    << "\n  wall time       " << wall_seconds << " s\n";
+    << "\n  wall time       " << wall_seconds << " s (CPU " << cpu_seconds << " s)\n";
   return s.str();
+}
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 std::string json_escape(const std::string& in) {
@@ -68,10 +77,12 @@ std::string RunSummary::to_json() const {
     << ",\"linear_setups\":" << linear_setups
     << ",\"nonlinear_iterations\":" << nonlinear_iterations
     << ",\"nonlinear_failures\":" << nonlinear_failures
+    << ",\"step_solve_failures\":" << step_solve_failures
     << ",\"error_test_failures\":" << error_test_failures << ",\"root_stops\":" << root_stops
     << ",\"restarts\":" << restarts << ",\"pattern_rebuilds\":" << pattern_rebuilds
+    << ",\"coupling_changes\":" << coupling_changes
     << ",\"step_halvings\":" << step_halvings << ",\"last_step\":" << last_step
-    << ",\"wall_seconds\":" << wall_seconds << "}";
+    << ",\"wall_seconds\":" << wall_seconds << ",\"cpu_seconds\":" << cpu_seconds << "}";
   return s.str();
 }
 

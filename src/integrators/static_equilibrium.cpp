@@ -94,6 +94,7 @@ struct KinMemDeleter { void operator()(void* m) const { if (m) KINFree(&m); } };
 RunSummary solve_static_equilibrium(Assembler& a, const StaticOptions& o, std::span<double> y_io,
                                     std::span<double> yp_io) {
   const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0 = thread_cpu_seconds();
   RunSummary sum;
   sum.integrator = "kinsol";
   sum.t_start = sum.t_final = o.time;
@@ -105,6 +106,7 @@ RunSummary solve_static_equilibrium(Assembler& a, const StaticOptions& o, std::s
     sum.residual_evaluations = a.residual_evaluations() - res0;
     sum.jacobian_evaluations = a.jacobian_evaluations() - jac0;
     sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    sum.cpu_seconds = thread_cpu_seconds() - cpu0;
     return sum;
   };
   std::string why;

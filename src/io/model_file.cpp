@@ -784,7 +784,8 @@ void ModelBuilder::read_integrator(const MapReader& top) {
   if (s.has("ida")) {
     const std::vector<std::string> keys = {"rtol", "atol", "max_order", "max_step",
                                            "initial_step", "min_step", "max_steps",
-                                           "event_location", "error_test", "linear_solver"};
+                                           "event_location", "restart_at_events", "error_test",
+                                           "linear_solver"};
     const MapReader o = s.open("ida", "the ida section", keys);
     IdaOptions& ida = model_.ida;
     o.number_into("rtol", ida.rtol, Bound::positive);
@@ -795,6 +796,7 @@ void ModelBuilder::read_integrator(const MapReader& top) {
     o.number_into("min_step", ida.min_step, Bound::non_negative);
     o.integer_into("max_steps", ida.max_steps, 1, kMaxCount * 100);
     o.boolean_into("event_location", ida.event_location);
+    o.boolean_into("restart_at_events", ida.restart_at_events);
     if (o.has("error_test")) {
       ida.error_test = o.choice("error_test", {"all", "displacements_only"}) == "all"
                            ? ErrorTestScope::all

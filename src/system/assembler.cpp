@@ -54,26 +54,39 @@ void Assembler::build_slot(int c) {
 }
 
 void Assembler::build_pattern() {
-  // (col, row) pairs of every structural entry, then CSC.
-  std::vector<std::pair<Index, Index>> entries;
-  std::size_t count = 2 * static_cast<std::size_t>(num_dofs_);
-  for (const Slot& s : slots_) count += s.structure.size();
-  entries.reserve(count);
+  // CSC by a counting pass over columns (no global sort): count the entries of each column
+  // (duplicates included), place them, then sort and deduplicate each short column.
+  const auto n = static_cast<std::size_t>(size_);
+  std::vector<Index>& count = scratch_count_;
+  count.assign(n + 1, 0);
   for (DofId d = 0; d < num_dofs_; ++d) {
-    entries.emplace_back(q_index(d), q_index(d));  // dF_q/dq' = cj
-    entries.emplace_back(v_index(d), q_index(d));  // dF_q/dv = -1
+    ++count[static_cast<std::size_t>(q_index(d)) + 1];  // dF_q/dq' = cj
+    ++count[static_cast<std::size_t>(v_index(d)) + 1];  // dF_q/dv = -1
   }
   for (const Slot& s : slots_)
-    for (auto [r, c] : s.structure) entries.emplace_back(s.gather[c], s.rows[r]);
-  std::sort(entries.begin(), entries.end());
-  entries.erase(std::unique(entries.begin(), entries.end()), entries.end());
-
-  std::vector<Index> col_ptr(size_ + 1, 0), row_index(entries.size());
-  for (std::size_t k = 0; k < entries.size(); ++k) {
-    ++col_ptr[entries[k].first + 1];
-    row_index[k] = entries[k].second;
+    for (auto [r, c] : s.structure) ++count[static_cast<std::size_t>(s.gather[c]) + 1];
+  for (std::size_t j = 0; j < n; ++j) count[j + 1] += count[j];
+  std::vector<Index>& rows = scratch_rows_;
+  rows.resize(static_cast<std::size_t>(count[n]));
+  std::vector<Index>& fill = scratch_fill_;
+  fill.assign(count.begin(), count.end() - 1);
+  for (DofId d = 0; d < num_dofs_; ++d) {
+    rows[static_cast<std::size_t>(fill[static_cast<std::size_t>(q_index(d))]++)] = q_index(d);
+    rows[static_cast<std::size_t>(fill[static_cast<std::size_t>(v_index(d))]++)] = q_index(d);
   }
-  for (Index j = 0; j < size_; ++j) col_ptr[j + 1] += col_ptr[j];
+  for (const Slot& s : slots_)
+    for (auto [r, c] : s.structure)
+      rows[static_cast<std::size_t>(fill[static_cast<std::size_t>(s.gather[c])]++)] = s.rows[r];
+
+  std::vector<Index> col_ptr(n + 1, 0), row_index;
+  row_index.reserve(rows.size());
+  for (std::size_t j = 0; j < n; ++j) {
+    auto first = rows.begin() + count[j], last = rows.begin() + count[j + 1];
+    std::sort(first, last);
+    last = std::unique(first, last);
+    row_index.insert(row_index.end(), first, last);
+    col_ptr[j + 1] = static_cast<Index>(row_index.size());
+  }
 
   const bool changed = col_ptr != col_ptr_ || row_index != row_index_;
   if (changed) {
@@ -82,26 +95,31 @@ void Assembler::build_pattern() {
     ++pattern_generation_;
     if (pattern_generation_ > 1) ++pattern_rebuilds_;
   }
-
-  auto position = [this](Index row, Index col) -> Index {
-    auto first = row_index_.begin() + col_ptr_[col];
-    auto last = row_index_.begin() + col_ptr_[col + 1];
-    auto it = std::lower_bound(first, last, row);
-    return static_cast<Index>(it - row_index_.begin());
-  };
   fq_pos_q_.resize(num_dofs_);
   fq_pos_v_.resize(num_dofs_);
   for (DofId d = 0; d < num_dofs_; ++d) {
     fq_pos_q_[d] = position(q_index(d), q_index(d));
     fq_pos_v_[d] = position(q_index(d), v_index(d));
   }
-  for (Slot& s : slots_) {
-    s.jac_pos.resize(s.structure.size());
-    for (std::size_t e = 0; e < s.structure.size(); ++e) {
-      auto [r, c] = s.structure[e];
-      s.jac_pos[e] = position(s.rows[r], s.gather[c]);
-    }
+  for (Slot& s : slots_) place_slot(s);
+}
+
+Assembler::Index Assembler::position(Index row, Index col) const {
+  auto first = row_index_.begin() + col_ptr_[col];
+  auto last = row_index_.begin() + col_ptr_[col + 1];
+  auto it = std::lower_bound(first, last, row);
+  if (it == last || *it != row) return -1;
+  return static_cast<Index>(it - row_index_.begin());
+}
+
+bool Assembler::place_slot(Slot& s) {
+  s.jac_pos.resize(s.structure.size());
+  for (std::size_t e = 0; e < s.structure.size(); ++e) {
+    auto [r, c] = s.structure[e];
+    s.jac_pos[e] = position(s.rows[r], s.gather[c]);
+    if (s.jac_pos[e] < 0) return false;
   }
+  return true;
 }
 
 LocalState Assembler::gather(Slot& s, double t, std::span<const double> y,
@@ -214,6 +232,7 @@ void Assembler::roots(double t, std::span<const double> y, std::span<const doubl
 
 bool Assembler::accept_step(double t, std::span<const double> y, std::span<const double> yp) {
   for (Slot& s : slots_) {
+    if (!s.component->has_step_hook()) continue;
     s.component->accept_step(gather(s, t, y, yp));
     if (s.component->take_restart_request()) restart_requested_ = true;
   }
@@ -226,14 +245,23 @@ bool Assembler::reset_to_time(double t) {
 }
 
 bool Assembler::update_coupling() {
-  bool any = false;
+  // A changed component whose new entries all lie in the current pattern is placed in it
+  // (the pattern then holds entries no one writes: explicit zeros). Only when some entry is
+  // missing is the pattern rebuilt, exactly, from every component's current structure; so a
+  // contact that moves back into couplings the pattern still has (a wheel leaving a deck
+  // transition for the row beyond it) costs neither a rebuild nor a new symbolic
+  // factorisation.
+  bool any = false, fits = true;
   for (std::size_t c = 0; c < slots_.size(); ++c) {
     if (slots_[c].version != slots_[c].component->coupling_version()) {
       build_slot(static_cast<int>(c));
       any = true;
+      if (fits && !place_slot(slots_[c])) fits = false;
     }
   }
   if (!any) return false;
+  ++coupling_changes_;
+  if (fits) return false;
   const auto before = pattern_generation_;
   build_pattern();
   return pattern_generation_ != before;

@@ -76,6 +76,17 @@ DeckRails::Piece DeckRails::piece_at(double x) const {
     p.dofs[static_cast<std::size_t>(p.count)] = d;
     return p.count++;
   };
+  const StructureBlock& blk = line.blocks[static_cast<std::size_t>(row)];
+  if (joint < 0) {
+    p.x_lo = (half > 0.0 && row > 0) ? blk.x_start + half : blk.x_start;
+    // block_at gives the next row from its x_start on (consecutive rows may overlap by the
+    // line's 1e-6 m contiguity tolerance).
+    p.x_hi = row < last ? line.blocks[static_cast<std::size_t>(row + 1)].x_start : blk.x_end();
+    if (half > 0.0 && row < last) p.x_hi = std::min(p.x_hi, blk.x_end() - half);
+  } else {
+    p.x_lo = line.blocks[static_cast<std::size_t>(joint)].x_end() - half;
+    p.x_hi = line.blocks[static_cast<std::size_t>(joint + 1)].x_start + half;
+  }
   if (joint < 0) {
     p.id = 2 * row;
     row_line(row, a);
@@ -153,6 +164,7 @@ DeckFollower::DeckFollower(const DeckRails* rails, double x) : rails_(rails) {
 
 bool DeckFollower::update(double x) {
   if (!rails_) return false;
+  if (x >= piece_.x_lo && x < piece_.x_hi) return false;
   DeckRails::Piece p;
   try {
     p = rails_->piece_at(x);

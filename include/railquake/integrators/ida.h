@@ -46,6 +46,11 @@ struct IdaOptions {
   // stoppers, damper knees) and every stop restarts BDF at order 1. Verification cases of
   // single impacts turn it on (tests/impact_test.cpp).
   bool event_location = false;
+  // With event location: restart BDF at every root stop (IDAReInit: order 1, a small step;
+  // the history is not carried across the kink), or keep going at the current order and
+  // step (IDA's error test then handles the kink). A component that switches its law
+  // (Component::request_restart) is restarted either way.
+  bool restart_at_events = true;
   // Displacements only by default: velocities of high rail modes otherwise dominate the
   // error test (numerics.md, prototype: about 15x fewer steps).
   ErrorTestScope error_test = ErrorTestScope::displacements_only;

@@ -15,6 +15,9 @@ enum class TerminationReason {
 };
 const char* to_string(TerminationReason r);
 
+// CPU time consumed by the calling thread so far [s] (CLOCK_THREAD_CPUTIME_ID).
+double thread_cpu_seconds();
+
 // A string as a JSON string's contents (quotes, backslashes and control characters escaped).
 std::string json_escape(const std::string& s);
 
@@ -30,14 +33,19 @@ struct RunSummary {
   std::int64_t jacobian_evaluations = 0;
   std::int64_t linear_setups = 0;              // factorisations
   std::int64_t nonlinear_iterations = 0;
-  std::int64_t nonlinear_failures = 0;         // convergence failures
+  // Newton convergence failures, those that the nonlinear solver recovered from by a fresh
+  // Jacobian at the same step included (SUNDIALS' count).
+  std::int64_t nonlinear_failures = 0;
+  std::int64_t step_solve_failures = 0;        // IDA: failures that cut the step (IDAGetNumStepSolveFails)
   std::int64_t error_test_failures = 0;        // IDA only
   std::int64_t root_stops = 0;                 // event stops (IDA with event location)
   std::int64_t restarts = 0;                   // IDAReInit after events
   std::int64_t pattern_rebuilds = 0;           // sparsity pattern changes
+  std::int64_t coupling_changes = 0;           // accepted steps on which a component's coupling changed
   std::int64_t step_halvings = 0;              // Newmark only
   double last_step = 0.0;
   double wall_seconds = 0.0;
+  double cpu_seconds = 0.0;  // CPU time of the calling thread over the run
 
   bool ok() const {
     return reason == TerminationReason::completed ||

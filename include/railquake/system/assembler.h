@@ -4,9 +4,11 @@
 //   F_q = q' - v,   F_v = sum of component rows,   F_z = component rate laws,
 // and its Jacobian J = dF/dy + cj dF/dy' in compressed sparse column form.
 //
-// The CSC pattern and every scatter map are built once and rebuilt only when a component's
-// coupling changes (coupling_version(), checked in update_coupling()); residual and
-// Jacobian evaluation then do no allocation and no search.
+// The CSC pattern and every scatter map are built once. When a component's coupling changes
+// (coupling_version(), checked in update_coupling()) its maps are rebuilt; the pattern is
+// rebuilt only when the new coupling has an entry the pattern lacks (otherwise the pattern
+// keeps explicit zeros, and the sparse factorisation its symbolic analysis). Residual and
+// Jacobian evaluation do no allocation and no search.
 #pragma once
 
 #include <cstdint>
@@ -81,6 +83,8 @@ class Assembler {
   std::int64_t residual_evaluations() const { return residual_evaluations_; }
   std::int64_t jacobian_evaluations() const { return jacobian_evaluations_; }
   std::int64_t pattern_rebuilds() const { return pattern_rebuilds_; }
+  // Accepted steps on which some component's coupling changed (a pattern rebuild or not).
+  std::int64_t coupling_changes() const { return coupling_changes_; }
 
  private:
   bool restart_requested_ = false;
@@ -98,6 +102,10 @@ class Assembler {
 
   void build_slot(int c);
   void build_pattern();
+  // Position of (row, col) in the current pattern, -1 when absent.
+  Index position(Index row, Index col) const;
+  // The slot's jac_pos in the current pattern; false when an entry is missing.
+  bool place_slot(Slot& s);
   LocalState gather(Slot& s, double t, std::span<const double> y, std::span<const double> yp);
 
   System& system_;
@@ -111,6 +119,8 @@ class Assembler {
   std::vector<Index> fq_pos_q_, fq_pos_v_;  // positions of the F_q entries (cj and -1)
   std::uint64_t pattern_generation_ = 0;
   std::int64_t residual_evaluations_ = 0, jacobian_evaluations_ = 0, pattern_rebuilds_ = 0;
+  std::int64_t coupling_changes_ = 0;
+  std::vector<Index> scratch_count_, scratch_rows_, scratch_fill_;  // build_pattern's buffers
 };
 
 }  // namespace railquake

@@ -83,7 +83,12 @@ class Component {
   // Called once after every accepted step (never inside the residual): the only place
   // where history may change. A component whose coupling changes here (a moving contact
   // entering another element) calls set_dofs(), which bumps coupling_version().
-  virtual void accept_step(const LocalState& /*s*/) {}
+  // (An override must not call this default: it marks the component as one without step
+  // history, see has_step_hook.)
+  virtual void accept_step(const LocalState& /*s*/) { step_hook_ = false; }
+  // False once the default accept_step has run: the component keeps no step history, and
+  // the assembler stops gathering its state after accepted steps.
+  bool has_step_hook() const { return step_hook_; }
   // Called by assembly before a run and whenever time jumps (e.g. on restart) so that a
   // moving component can re-anchor to time t. Default: nothing.
   virtual void reset_to_time(double /*t*/) {}
@@ -116,6 +121,7 @@ class Component {
 
  private:
   bool restart_requested_ = false;
+  bool step_hook_ = true;
   std::vector<DofId> dofs_;
   int num_internal_ = 0;
   std::uint64_t coupling_version_ = 0;

@@ -51,6 +51,8 @@ class DeckRails {
     // a0[k] + a1[k] x, b0[k] + b1[k] x (b unused for a row piece).
     std::array<double, kMaxTerms> a0{}, a1{}, b0{}, b1{};
     double x_joint = 0.0;
+    // The x range in which piece_at returns this piece: [x_lo, x_hi).
+    double x_lo = 0.0, x_hi = 0.0;
   };
 
   // The viaduct must outlive this. std::invalid_argument for invalid options (also when the
@@ -77,7 +79,7 @@ class DeckRails {
 };
 
 // A moving point's current piece, kept by a contact: update(x) on accepted steps (true when
-// the DOFs changed).
+// the DOFs changed; O(1) while x stays in the piece's range).
 class DeckFollower {
  public:
   DeckFollower() = default;

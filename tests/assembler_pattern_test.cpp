@@ -1,0 +1,145 @@
+// The assembler's sparsity pattern when a component's coupling changes
+// (Assembler::update_coupling): a change whose entries the current pattern already holds is
+// placed in it (no new pattern, so no new symbolic factorisation), any other change rebuilds
+// the pattern exactly. Either way residual and Jacobian must equal those of an assembler
+// built afresh on the same system: compared entry by entry (exactly: the same sums in the
+// same order per entry, explicit zeros aside).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "railquake/elements/point_mass.h"
+#include "railquake/elements/spring_damper.h"
+#include "railquake/system/assembler.h"
+#include "railquake/system/component.h"
+#include "railquake/system/system.h"
+
+namespace railquake {
+namespace {
+
+// A spring-damper from DOF `a` to a DOF that can be moved (like a contact that moves along
+// a structure): F = k (q_a - q_b) + c (v_a - v_b) on a, minus that on b.
+class Hopper final : public Component {
+ public:
+  Hopper(DofId a, DofId b, double k, double c) : Component({a, b}, 0), k_(k), c_(c) {}
+  std::string_view type_name() const override { return "hopper"; }
+  void hop(DofId b) { set_dofs({dofs()[0], b}); }
+
+ private:
+  EvalStatus DoResidual(const LocalState& s, LocalVector r) const override {
+    const double f = k_ * (s.q[0] - s.q[1]) + c_ * (s.v[0] - s.v[1]);
+    r[0] = f;
+    r[1] = -f;
+    return EvalStatus::ok;
+  }
+  EvalStatus DoJacobian(const LocalState&, double, LocalMatrix J) const override {
+    // Columns: q_a, q_b, v_a, v_b.
+    J(0, 0) = k_; J(0, 1) = -k_; J(0, 2) = c_; J(0, 3) = -c_;
+    J(1, 0) = -k_; J(1, 1) = k_; J(1, 2) = -c_; J(1, 3) = c_;
+    return EvalStatus::ok;
+  }
+  double k_, c_;
+};
+
+struct Chain {
+  System s;
+  Hopper* hopper = nullptr;
+  Chain() {
+    std::vector<DofId> d;
+    for (int i = 0; i < 5; ++i) {
+      d.push_back(s.add_dof("x" + std::to_string(i)));
+      s.add<PointMass>(d.back(), 10.0 + i);
+    }
+    for (int i = 0; i + 1 < 5; ++i) s.add<SpringDamper>(EndPoint::at(d[i]), EndPoint::at(d[i + 1]), 100.0 * (i + 1), 1.0 + i);
+    s.add<SpringDamper>(EndPoint::at(d[0]), EndPoint::fixed(), 50.0, 0.5);
+    hopper = &s.add<Hopper>(d[0], d[1], 7.0, 0.3);
+  }
+};
+
+// y, y' with distinct entries so that every coupling shows in the residual.
+void fill(const Assembler& a, std::vector<double>& y, std::vector<double>& yp) {
+  y.resize(static_cast<std::size_t>(a.size()));
+  yp.resize(y.size());
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    y[i] = 0.01 * static_cast<double>(i + 1) * (i % 2 ? 1.0 : -1.0);
+    yp[i] = 0.003 * static_cast<double>(i * i + 1);
+  }
+}
+
+void expect_same_as_fresh(Assembler& a, System& s) {
+  Assembler fresh(s);
+  std::vector<double> y, yp;
+  fill(a, y, yp);
+  std::vector<double> F(y.size()), G(y.size());
+  ASSERT_EQ(a.residual(0.1, y, yp, F), EvalStatus::ok);
+  ASSERT_EQ(fresh.residual(0.1, y, yp, G), EvalStatus::ok);
+  EXPECT_EQ(F, G);
+  Eigen::MatrixXd J, K;
+  ASSERT_EQ(a.jacobian_dense(0.1, y, yp, 3.0, J), EvalStatus::ok);
+  ASSERT_EQ(fresh.jacobian_dense(0.1, y, yp, 3.0, K), EvalStatus::ok);
+  EXPECT_EQ((J - K).cwiseAbs().maxCoeff(), 0.0);
+  // The pattern holds the fresh one's entries (it may hold more: explicit zeros).
+  EXPECT_GE(a.nnz(), fresh.nnz());
+  for (Assembler::Index j = 0; j < fresh.size(); ++j)
+    for (auto k = fresh.col_ptr()[j]; k < fresh.col_ptr()[j + 1]; ++k) {
+      const auto first = a.row_index().begin() + a.col_ptr()[j], last = a.row_index().begin() + a.col_ptr()[j + 1];
+      EXPECT_TRUE(std::binary_search(first, last, fresh.row_index()[k])) << "column " << j << " row " << fresh.row_index()[k];
+    }
+  // Every column of the CSC pattern is sorted and free of duplicates.
+  for (Assembler::Index j = 0; j < a.size(); ++j) {
+    const auto first = a.row_index().begin() + a.col_ptr()[j], last = a.row_index().begin() + a.col_ptr()[j + 1];
+    EXPECT_TRUE(std::adjacent_find(first, last, [](auto x, auto y2) { return x >= y2; }) == last) << "column " << j;
+  }
+}
+
+TEST(AssemblerPattern, ChangesInsideThePatternKeepItAndOthersRebuildIt) {
+  Chain c;
+  Assembler a(c.s);
+  const auto g0 = a.pattern_generation();
+  const auto nnz0 = a.nnz();
+  expect_same_as_fresh(a, c.s);
+
+  // 0-1 is also a spring of the chain: moving 0-1 -> 0-2 adds entries (rows 0/2, columns 2/0).
+  c.hopper->hop(2);
+  EXPECT_TRUE(a.update_coupling());
+  EXPECT_EQ(a.pattern_generation(), g0 + 1);
+  EXPECT_EQ(a.pattern_rebuilds(), 1);
+  EXPECT_GT(a.nnz(), nnz0);
+  expect_same_as_fresh(a, c.s);
+
+  // Back to 0-1: every entry is in the pattern; kept, 0-2 stays as explicit zeros.
+  const auto nnz2 = a.nnz();
+  c.hopper->hop(1);
+  EXPECT_FALSE(a.update_coupling());
+  EXPECT_EQ(a.pattern_generation(), g0 + 1);
+  EXPECT_EQ(a.nnz(), nnz2);
+  expect_same_as_fresh(a, c.s);
+
+  // To 0-2 again: still held.
+  c.hopper->hop(2);
+  EXPECT_FALSE(a.update_coupling());
+  EXPECT_EQ(a.pattern_generation(), g0 + 1);
+  expect_same_as_fresh(a, c.s);
+
+  // To 0-4: new entries, an exact rebuild (0-2 is dropped: nnz is 4 more than at the start,
+  // rows F_v0 and F_v4 in the columns q and v of DOFs 4 and 0).
+  c.hopper->hop(4);
+  EXPECT_TRUE(a.update_coupling());
+  EXPECT_EQ(a.pattern_generation(), g0 + 2);
+  EXPECT_EQ(a.pattern_rebuilds(), 2);
+  EXPECT_EQ(a.nnz(), nnz0 + 4);
+  EXPECT_EQ(a.coupling_changes(), 4);
+  expect_same_as_fresh(a, c.s);
+}
+
+TEST(AssemblerPattern, NoChangeIsNotACouplingChange) {
+  Chain c;
+  Assembler a(c.s);
+  EXPECT_FALSE(a.update_coupling());
+  EXPECT_EQ(a.coupling_changes(), 0);
+  EXPECT_EQ(a.pattern_rebuilds(), 0);
+}
+
+}  // namespace
+}  // namespace railquake
