@@ -3,7 +3,8 @@
 
 usage: benchmarks/plot_integrators.py [RESULTS_DIR]   (default benchmarks/results)
 
-Reads integrators.csv (work precision) and, when present, scaling.csv; writes
+Reads integrators*.csv (work precision; bench_integrators writes one per problem) and, when
+present, scaling.csv; writes
 work_precision_<problem>.png/.svg (CPU time against the error of the maximum, left, and
 against the history error, right; one line per setting family, failures left out and
 listed in the title) and scaling.png/.svg. Needs matplotlib (Debian: python3-matplotlib).
@@ -34,7 +35,10 @@ def load(path):
         return [r for r in csv.DictReader(line for line in f if not line.startswith("#"))]
 
 
-rows = load(os.path.join(results, "integrators.csv"))
+rows = []
+for name in sorted(os.listdir(results)):
+    if name.startswith("integrators") and name.endswith(".csv"):
+        rows += load(os.path.join(results, name))
 problems = []
 for r in rows:
     if r["problem"] not in problems:
@@ -95,3 +99,25 @@ if os.path.exists(scaling_path):
     for ext in ("png", "svg"):
         fig.savefig(os.path.join(results, f"scaling.{ext}"), dpi=120)
     plt.close(fig)
+
+# Equal accuracy: for each problem, error measure and level, the cheapest passing setting of
+# each kind (error <= level) and the ratio of the best IDA to the best Newmark-type setting.
+levels = (1.0, 0.1, 0.01)
+lines = ["| problem | error measure | <= [mm] | cheapest IDA (CPU s) | cheapest Newmark/HHT (CPU s) | IDA / Newmark |",
+         "|---|---|---|---|---|---|"]
+for problem in problems:
+    mine = [r for r in rows if r["problem"] == problem and r["method"] not in ("reference", "reference_check")
+            and r["status"] == "ok"]
+    for column in ("err_peak_mm", "err_hist_mm"):
+        for level in levels:
+            def best(pred):
+                cands = [r for r in mine if pred(r["method"]) and number(r[column]) <= level]
+                return min(cands, key=lambda r: number(r["cpu_s"])) if cands else None
+            i = best(lambda m: m.startswith("ida"))
+            n = best(lambda m: m.startswith(("newmark", "hht")))
+            fmt = lambda r: f"{r['method']} {r['setting']} ({number(r['cpu_s']):.3g})" if r else "none"
+            ratio = f"{number(i['cpu_s']) / number(n['cpu_s']):.2f}" if i and n else "-"
+            lines.append(f"| {problem} | {column[:-3]} | {level:g} | {fmt(i)} | {fmt(n)} | {ratio} |")
+with open(os.path.join(results, "integrators_summary.md"), "w") as f:
+    f.write("\n".join(lines) + "\n")
+print("\n".join(lines))
