@@ -14,6 +14,9 @@
 #include "railquake/track/beam_line.h"
 #include "railquake/track/moving_load.h"
 #include "railquake/structure/trilinear.h"
+#include "railquake/structure/viaduct.h"
+#include "railquake/track/deck_rails.h"
+#include "structure_support.h"
 #include "test_support.h"
 
 namespace {
@@ -78,6 +81,26 @@ TEST(Allocation, ResidualJacobianRootsAndAcceptAllocateNothing) {
   }
   EXPECT_EQ(count, 0);
   EXPECT_EQ(a.pattern_rebuilds(), 0);
+}
+
+// A wheel on rails that follow the deck asks its DeckFollower for the piece at every
+// accepted step; inside the piece that is a range check (before, piece_at built the rows'
+// deck lines in vectors at every step: about 1.7 million allocations in a 5 s run of 8 cars).
+TEST(Allocation, DeckFollowerInsideItsPieceAllocatesNothing) {
+  System sys;
+  Viaduct v(sys, testing::uniform_line(3, true), ViaductOptions{}, nullptr);
+  DeckRails rails(v);
+  DeckFollower f(&rails, 5.0);  // in RF0 [0, 24], its row piece 0 .. 22.3 m
+  long count = 0;
+  bool changed = false;
+  {
+    CountAllocations guard;
+    for (int i = 0; i < 1000; ++i) changed = f.update(5.0 + 0.015 * i) || changed;  // to 20 m
+    count = guard.count();
+  }
+  EXPECT_EQ(count, 0);
+  EXPECT_FALSE(changed);
+  EXPECT_TRUE(f.update(23.0));  // into the transition at the joint RF0 / AG1
 }
 
 TEST(Allocation, TheCounterWorks) {

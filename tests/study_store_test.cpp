@@ -346,9 +346,9 @@ TEST(StudyEngine, EstimateUsesTheStoresMeasuredRunsWhenItHasThem) {
   EXPECT_EQ(e0.cases, 2);
   EXPECT_EQ(e0.pending, 2);
   EXPECT_FALSE(e0.measured);
-  // 10 levels, bracketing: 1 + 2.5 log2(10) = 9.30 runs; 1.6 s x 5 s x 8/8 cars per run.
+  // 10 levels, bracketing: 1 + 2.5 log2(10) = 9.30 runs; 1.2 s x 5 s x 8/8 cars per run.
   EXPECT_NEAR(e0.runs_per_case, 1.0 + 2.5 * std::log2(10.0), 1e-12);
-  EXPECT_NEAR(e0.core_seconds, 2 * e0.runs_per_case * 8.0, 1e-9);
+  EXPECT_NEAR(e0.core_seconds, 2 * e0.runs_per_case * 6.0, 1e-9);
   StudyStore store(":memory:");
   StoredCase c = sample_case(plan_study(st)[0].key, 0);
   c.input_hash = plan_study(st)[0].input_hash;

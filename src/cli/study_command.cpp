@@ -73,7 +73,7 @@ int plan(const StudyArguments& a) {
   std::printf("%d case(s), %d to run; about %.1f coupled runs per case at %.1f s each (%s): %.2f core-hours, "
               "about %s wall on %d thread(s)\n",
               e.cases, e.pending, e.runs_per_case, e.seconds_per_run,
-              e.measured ? "measured in this store" : "estimated: 1.6 s per simulated second of 8 cars, Release",
+              e.measured ? "measured in this store" : "estimated: 1.2 s per simulated second of 8 cars, Release",
               e.core_seconds / 3600.0, hms(e.core_seconds / std::min(jobs, std::max(1, e.pending))).c_str(), jobs);
   return kOk;
 }

@@ -19,7 +19,7 @@ CoupledRunOptions::CoupledRunOptions() {
   // event location gives the maxima of wheel lateral displacement to 0.1 %.
   ida.rtol = 1e-4;
   ida.atol = 1e-7;
-  // A 5 s window of the 8-car train normally takes 15 000-22 000 steps; a run that needs
+  // A 5 s window of the 8-car train normally takes 11 000-22 000 steps; a run that needs
   // 150 000 has a wheel chattering in a non-smooth contact state (the step falls to 1e-8 s)
   // and is better run with Newmark (study/pga_limit.h runs it again so).
   ida.max_steps = 150'000;

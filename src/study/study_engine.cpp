@@ -291,7 +291,7 @@ StudyEstimate estimate_study(const FragilityStudy& st, const StudyStore* store) 
   const std::vector<StudyVariant> variants = st.effective_variants();
   for (const StudyCase& c : pending) {
     const CoupledRunOptions& run = variants[c.variant].run;
-    const double per_run = e.measured ? e.seconds_per_run : 1.6 * (run.lead_time + run.tail_time) * run.cars / 8.0;
+    const double per_run = e.measured ? e.seconds_per_run : 1.2 * (run.lead_time + run.tail_time) * run.cars / 8.0;
     e.core_seconds += e.runs_per_case * per_run;
   }
   if (!e.measured && !pending.empty()) e.seconds_per_run = e.core_seconds / (e.runs_per_case * e.pending);

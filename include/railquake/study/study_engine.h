@@ -93,8 +93,10 @@ ComposedStudy compose_study(const FragilityStudy& st, const StudyStore& store);
 // A cost estimate before running (railquake study plan): runs per case (bracketing:
 // min(levels, 1 + 2.5 log2(levels)), 11.3 measured per case on the model line at 15 levels;
 // stepwise: levels, an upper bound) times the seconds per run: the store's measured mean
-// per run when it holds finished runs, else 1.6 s of one core (Release, 2-core machine of
-// the README) per simulated second of an 8-car train, in proportion to the cars.
+// per run when it holds finished runs, else 1.2 s of one core (Release, 2-core machine of
+// the README; measured on the fragility study after issue 8: 4218 s of case time on 2
+// threads for 724 runs of 5 s) per simulated second of an 8-car train, in proportion to
+// the cars.
 struct StudyEstimate {
   int cases = 0, pending = 0;
   double runs_per_case = 0.0;
