@@ -18,11 +18,11 @@
 //             second of the coupled window).
 #include <benchmark/benchmark.h>
 
+#include "bench_model.h"
+
 #include <algorithm>
 #include <string>
 
-#include "railquake/io/line_file.h"
-#include "railquake/io/synthesis_file.h"
 #include "railquake/seismic/dominance.h"
 #include "railquake/seismic/motion_processing.h"
 #include "railquake/study/pga_limit.h"
@@ -31,17 +31,11 @@ namespace {
 
 using namespace railquake;
 
-const Line& model_line() {
-  static const Line l = load_line(std::string(RAILQUAKE_SOURCE_DIR) + "/models/line_6300.csv");
-  return l;
-}
+using bench::model_line;
 
+// Spectrum II at 400 gal.
 const GroundMotion& wave() {
-  static const GroundMotion g = [] {
-    SynthesisFile f = load_synthesis_file(std::string(RAILQUAKE_SOURCE_DIR) + "/models/motions/l2_spectrum_II_g2.yaml");
-    f.options.seed = 1;
-    return scale_to_pga(baseline_correct(synthesise(f.target, f.options).motion), 4.0);
-  }();
+  static const GroundMotion g = scale_to_pga(bench::spectrum_ii_wave(), 4.0);
   return g;
 }
 

@@ -59,13 +59,12 @@
 #include <string>
 #include <vector>
 
+#include "bench_model.h"
 #include "railquake/contact/wheel_rail_contact.h"
 #include "railquake/elements/point_mass.h"
 #include "railquake/integrators/ida.h"
 #include "railquake/integrators/newmark.h"
-#include "railquake/io/line_file.h"
 #include "railquake/io/record_reader.h"
-#include "railquake/io/synthesis_file.h"
 #include "railquake/seismic/dominance.h"
 #include "railquake/seismic/motion_processing.h"
 #include "railquake/seismic/time_function.h"
@@ -172,6 +171,16 @@ RunSummary integrate(const Setting& s, Assembler& a, std::vector<double>& y, std
   return NewmarkIntegrator(o).run(a, y, yp, obs);
 }
 
+// Integrates [0, out.simulated] with outputs every 2 ms into `out`: summary, CPU time, the
+// recorded channels and their peak.
+void run_recorded(const Setting& s, Assembler& a, std::vector<double>& y, std::vector<double>& yp,
+                  ChannelRecorder& rec, int channels, Outcome& out) {
+  out.summary = integrate(s, a, y, yp, 0.0, out.simulated, 2e-3, &rec);
+  out.cpu = out.summary.cpu_seconds;
+  out.trace = std::move(rec.trace);
+  out.trace.peaks = {group_peak(out.trace, 0, channels)};
+}
+
 // --- problem: one car on the shaken track ---------------------------------------------
 Outcome run_car(const Setting& s) {
   const double f = 1.5, cycles = 10.0;
@@ -192,10 +201,7 @@ Outcome run_car(const Setting& s) {
     for (const WheelRailContact* w : wheels) v.push_back(w->state(a.local_state(*w, t, yy, yyp)).lateral_displacement);
   });
   out.simulated = cycles / f + 1.0;
-  out.summary = integrate(s, a, y, yp, 0.0, out.simulated, 2e-3, &rec);
-  out.cpu = out.summary.cpu_seconds;
-  out.trace = std::move(rec.trace);
-  out.trace.peaks = {group_peak(out.trace, 0, 8)};
+  run_recorded(s, a, y, yp, rec, 8, out);
   return out;
 }
 
@@ -229,27 +235,17 @@ Outcome run_block(const Setting& s) {
   Outcome out;
   out.dofs = a.num_dofs();
   out.simulated = g.duration();
-  out.summary = integrate(s, a, y, yp, 0.0, out.simulated, 2e-3, &rec);
-  out.cpu = out.summary.cpu_seconds;
-  out.trace = std::move(rec.trace);
-  out.trace.peaks = {group_peak(out.trace, 0, 1)};
+  run_recorded(s, a, y, yp, rec, 1, out);
   return out;
 }
 
 // --- problem: one coupled sub case ------------------------------------------------------
-const Line& model_line() {
-  static const Line l = load_line(std::string(RAILQUAKE_SOURCE_DIR) + "/models/line_6300.csv");
-  return l;
-}
+using bench::model_line;
 
 double g_pga_gal = 300.0;
 
 const GroundMotion& spectrum_ii() {
-  static const GroundMotion g = [] {
-    SynthesisFile f = load_synthesis_file(std::string(RAILQUAKE_SOURCE_DIR) + "/models/motions/l2_spectrum_II_g2.yaml");
-    f.options.seed = 1;
-    return scale_to_pga(baseline_correct(synthesise(f.target, f.options).motion), g_pga_gal / 100.0);
-  }();
+  static const GroundMotion g = scale_to_pga(bench::spectrum_ii_wave(), g_pga_gal / 100.0);
   return g;
 }
 

@@ -12,11 +12,11 @@
 //             realtime_x (simulated seconds per wall second).
 #include <benchmark/benchmark.h>
 
+#include "bench_model.h"
+
 #include <string>
 
 #include "railquake/integrators/ida.h"
-#include "railquake/io/line_file.h"
-#include "railquake/io/synthesis_file.h"
 #include "railquake/seismic/motion_processing.h"
 #include "railquake/study/section_analysis.h"
 #include "railquake/structure/viaduct.h"
@@ -26,17 +26,11 @@ namespace {
 
 using namespace railquake;
 
-const Line& model_line() {
-  static const Line l = load_line(std::string(RAILQUAKE_SOURCE_DIR) + "/models/line_6300.csv");
-  return l;
-}
+using bench::model_line;
 
+// Spectrum II at 800 gal.
 const GroundMotion& wave() {
-  static const GroundMotion g = [] {
-    SynthesisFile f = load_synthesis_file(std::string(RAILQUAKE_SOURCE_DIR) + "/models/motions/l2_spectrum_II_g2.yaml");
-    f.options.seed = 1;
-    return baseline_correct(scale_to_pga(synthesise(f.target, f.options).motion, 8.0));
-  }();
+  static const GroundMotion g = scale_to_pga(bench::spectrum_ii_wave(), 8.0);
   return g;
 }
 
