@@ -23,15 +23,12 @@
 #include <algorithm>
 #include <string>
 
-#include "railquake/seismic/dominance.h"
 #include "railquake/seismic/motion_processing.h"
-#include "railquake/study/pga_limit.h"
 
 namespace {
 
 using namespace railquake;
 
-using bench::model_line;
 
 // Spectrum II at 400 gal.
 const GroundMotion& wave() {
@@ -40,13 +37,7 @@ const GroundMotion& wave() {
 }
 
 void run(benchmark::State& state, RailModel rails, CoupledIntegrator integrator, double half_window) {
-  const GroundMotion& g = wave();
-  const std::vector<SubCase> plan = plan_sub_cases(model_line(), 25.0, 8, 1);
-  CoupledCase c;
-  c.line = &model_line();
-  c.ground = &g;
-  c.dominance_time = dominance_time(g).time;
-  c.x_front_at_dominance = plan[11].x_front_at_dominance;
+  const CoupledCase c = bench::sub_case_11(wave());
   CoupledRunOptions o;
   o.rails = rails;
   o.integrator = integrator;

@@ -65,13 +65,11 @@
 #include "railquake/integrators/ida.h"
 #include "railquake/integrators/newmark.h"
 #include "railquake/io/record_reader.h"
-#include "railquake/seismic/dominance.h"
 #include "railquake/seismic/motion_processing.h"
 #include "railquake/seismic/time_function.h"
 #include "railquake/structure/block_support.h"
 #include "railquake/structure/trilinear.h"
 #include "railquake/study/coupled_run.h"
-#include "railquake/study/pga_limit.h"
 #include "railquake/system/constants.h"
 #include "railquake/vehicle/car.h"
 
@@ -240,7 +238,6 @@ Outcome run_block(const Setting& s) {
 }
 
 // --- problem: one coupled sub case ------------------------------------------------------
-using bench::model_line;
 
 double g_pga_gal = 300.0;
 
@@ -255,13 +252,7 @@ struct CoupledShape {
 };
 
 Outcome run_coupled_setting(const Setting& s, CoupledShape shape = {}) {
-  const GroundMotion& g = spectrum_ii();
-  const std::vector<SubCase> plan = plan_sub_cases(model_line(), 25.0, 8, 1);
-  CoupledCase c;
-  c.line = &model_line();
-  c.ground = &g;
-  c.dominance_time = dominance_time(g).time;
-  c.x_front_at_dominance = plan.at(11).x_front_at_dominance;
+  CoupledCase c = bench::sub_case_11(spectrum_ii());
   c.series_car = 0;
   c.series_interval = 0.01;
   CoupledRunOptions o;
