@@ -473,11 +473,13 @@ TEST(Risk, StudyFileReadsTheFragilityStudysJson) {
   EXPECT_EQ(st.curves[0].motion, "spectrum_I");
   EXPECT_EQ(st.curves[0].variant, "");
   EXPECT_EQ(st.curves[0].fit, "joint");
-  // studies/results/fragility/fragility.json: joint_gal medians 710.0861263 and 2116.635529 gal,
-  // common zeta 0.3213343103.
-  EXPECT_NEAR(st.curves[0].derailment.theta, 7.100861263, 1e-9);
+  // studies/results/fragility/fragility.json (the 2026-12-16 run): joint_gal medians
+  // 712.7743788 and 2144.904301 gal, common zeta 0.325697787; the JSON's 10 significant
+  // digits bound the comparison.
+  EXPECT_NEAR(st.curves[0].derailment.theta, 7.127743788, 1e-9);
   ASSERT_TRUE(st.curves[0].deviation.has_value());
-  EXPECT_NEAR(st.curves[0].deviation->theta, 21.16635529, 1e-8);
+  EXPECT_NEAR(st.curves[0].deviation->theta, 21.44904301, 1e-8);
+  EXPECT_NEAR(st.curves[0].derailment.beta, 0.325697787, 1e-9);
   EXPECT_EQ(st.curves[0].derailment.beta, st.curves[0].deviation->beta);
   EXPECT_EQ(st.units.size(), 502u);
   EXPECT_DOUBLE_EQ(st.options.costs.deviation, 10.0);
