@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "railquake/elements/point_mass.h"
+#include "railquake/integrators/newmark.h"
 #include "railquake/elements/spring_damper.h"
 #include "railquake/system/assembler.h"
 #include "railquake/system/component.h"
@@ -25,6 +26,14 @@ class Hopper final : public Component {
   Hopper(DofId a, DofId b, double k, double c) : Component({a, b}, 0), k_(k), c_(c) {}
   std::string_view type_name() const override { return "hopper"; }
   void hop(DofId b) { set_dofs({dofs()[0], b}); }
+  // Hops to `b_at` at t >= t_hop (once), from accept_step, as a moving contact does.
+  void hop_at(double t_hop, DofId b_at) { t_hop_ = t_hop; b_at_ = b_at; }
+  void accept_step(const LocalState& s) override {
+    if (b_at_ >= 0 && s.t >= t_hop_) {
+      hop(b_at_);
+      b_at_ = -1;
+    }
+  }
 
  private:
   EvalStatus DoResidual(const LocalState& s, LocalVector r) const override {
@@ -40,6 +49,8 @@ class Hopper final : public Component {
     return EvalStatus::ok;
   }
   double k_, c_;
+  double t_hop_ = 0.0;
+  DofId b_at_ = -1;
 };
 
 struct Chain {
@@ -139,6 +150,44 @@ TEST(AssemblerPattern, NoChangeIsNotACouplingChange) {
   EXPECT_FALSE(a.update_coupling());
   EXPECT_EQ(a.coupling_changes(), 0);
   EXPECT_EQ(a.pattern_rebuilds(), 0);
+}
+
+// Newmark with modified Newton keeps its factorisation while it converges; a coupling change
+// inside the pattern must still make it factorise anew (the old matrix couples the wrong
+// DOFs). The chain is linear, so modified Newton never stalls. Two runs of 0.2 s each, with
+// two changes (0-1 -> 0-2 at 0.05 s: a rebuild; 0-2 -> 0-1 at the start of the second run:
+// inside the pattern), take exactly two more Jacobians than the same two runs without.
+TEST(AssemblerPattern, NewmarkRefactorsAfterEveryCouplingChange) {
+  auto run = [](bool hops) {
+    Chain c;
+    Assembler a(c.s);
+    std::vector<double> y(static_cast<std::size_t>(a.size()), 0.0), yp(y.size(), 0.0);
+    a.initial_state(y, yp);
+    y[static_cast<std::size_t>(a.q_index(0))] = 0.01;  // released from a displaced start
+    NewmarkOptions o;
+    o.t_end = 0.2;
+    o.step = 1e-3;
+    o.output_interval = 0.01;
+    o.modified_newton = true;
+    if (hops) c.hopper->hop_at(0.05, 2);
+    RunSummary first = NewmarkIntegrator(o).run(a, y, yp);
+    if (hops) c.hopper->hop_at(0.0, 1);  // back at the first accepted step of a second run
+    o.t_start = 0.2;
+    o.t_end = 0.4;
+    RunSummary second = NewmarkIntegrator(o).run(a, y, yp);
+    first.jacobian_evaluations += second.jacobian_evaluations;
+    first.coupling_changes += second.coupling_changes;
+    first.pattern_rebuilds += second.pattern_rebuilds;
+    return first;
+  };
+  const RunSummary still = run(false), moving = run(true);
+  ASSERT_TRUE(still.ok()) << still.report();
+  ASSERT_TRUE(moving.ok()) << moving.report();
+  EXPECT_EQ(moving.coupling_changes, 2);
+  EXPECT_EQ(moving.pattern_rebuilds, 1);  // the way back fits the pattern
+  EXPECT_EQ(still.coupling_changes, 0);
+  // The same two runs, and one refresh after each change.
+  EXPECT_EQ(moving.jacobian_evaluations, still.jacobian_evaluations + 2) << moving.report() << still.report();
 }
 
 }  // namespace

@@ -301,8 +301,11 @@ RunSummary NewmarkIntegrator::run(Assembler& a, std::span<double> y_io, std::spa
     yn.swap(y1);
     ypn.swap(yp1);
     t = t1;
+    const auto couplings_before = a.coupling_changes();
     if (a.accept_step(t, yn, ypn) || a.pattern_generation() != driver.reduced_generation())
       driver.pattern_changed();
+    else if (a.coupling_changes() != couplings_before)
+      driver.invalidate();  // same pattern, other couplings: the factorisation is stale
     if (a.take_restart_request()) {
       // A law switched (Component::request_restart): the stored acceleration belongs to the
       // old law; the predictor needs the new one, as at t_start.
