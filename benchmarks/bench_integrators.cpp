@@ -504,9 +504,37 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--problem") problem = value();
-    else if (a == "--repeats") repeats = std::stoi(value());
-    else if (a == "--pga") g_pga_gal = std::stod(value());
+    // A number option: the whole text must be a number in range, else one message and exit 2.
+    auto number = [&](double lo) {
+      const std::string text = value();
+      std::size_t used = 0;
+      double v = 0.0;
+      try {
+        v = std::stod(text, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != text.size() || !(v >= lo) || !std::isfinite(v)) {
+        std::cerr << "bench_integrators: " << a << " " << text << ": expected a number >= " << lo << "\n";
+        std::exit(2);
+      }
+      return v;
+    };
+    if (a == "--problem") {
+      problem = value();
+      if (problem != "all" && problem != "car" && problem != "block" && problem != "coupled") {
+        std::cerr << "bench_integrators: --problem " << problem << ": expected car, block, coupled or all\n";
+        return 2;
+      }
+    } else if (a == "--repeats") {
+      const double r = number(1.0);
+      if (r != std::floor(r) || r > 1000) {
+        std::cerr << "bench_integrators: --repeats " << r << ": expected a whole number in 1..1000\n";
+        return 2;
+      }
+      repeats = static_cast<int>(r);
+    }
+    else if (a == "--pga") g_pga_gal = number(1.0);
     else if (a == "--csv") csv_path = value();
     else if (a == "--scaling") scaling_path = value();
     else if (a == "--quick") quick = true;
