@@ -59,6 +59,7 @@ WheelRailContact::WheelRailContact(WheelsetDofs w, int side, WheelPath path,
                                    WheelRailParameters params,
                                    std::shared_ptr<const RailInput> rails)
     : Component({w.y, w.z, w.roll, w.yaw}, 0), side_(side), path_(path), p_(std::move(params)),
+      inv_reference_load_23_(1.0 / std::cbrt(p_.reference_load * p_.reference_load)),
       rails_(std::move(rails)) {
   if (side != 1 && side != -1) throw std::invalid_argument("wheel side must be +1 (left) or -1 (right)");
   if (w.y < 0 || w.z < 0 || w.roll < 0 || w.yaw < 0)
@@ -174,7 +175,6 @@ template <class T>
 EvalStatus WheelRailContact::evaluate(double t, const T* q, const T* v, std::array<T, 4>& Q,
                                       WheelRailState* out) const {
   using std::cos;
-  using std::pow;
   using std::sin;
   using std::sqrt;
   using std::tanh;
@@ -249,7 +249,7 @@ EvalStatus WheelRailContact::evaluate(double t, const T* q, const T* v, std::arr
   const double Ve = std::max(V, p_.creep_speed_floor);
   T Fx = constant<T>(0.0), Fy = constant<T>(0.0), u = constant<T>(0.0);
   if (contact) {
-    const T scale = xg * (1.0 / std::cbrt(p_.reference_load * p_.reference_load));
+    const T scale = xg * inv_reference_load_23_;
     const T Fx_lin = -p_.f11 * scale * wx / Ve;
     // The lateral creep is withdrawn as the flange comes on: over the first
     // flange_creep_fade of overlap (smoothstep, C1) and, near the tip, with the flange

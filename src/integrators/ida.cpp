@@ -267,11 +267,9 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
       }
       continue;
     }
-    if (flag == IDA_ROOT_RETURN && !options_.restart_at_events) {
-      ++sum.root_stops;
-    } else if (flag == IDA_ROOT_RETURN) {
+    if (flag == IDA_ROOT_RETURN) ++sum.root_stops;
+    if (flag == IDA_ROOT_RETURN && options_.restart_at_events) {
       // Restart at the event so that BDF does not carry its history across the kink.
-      ++sum.root_stops;
       add_counters(m, sum);
       flag = IDAReInit(m, tret, y.get(), yp.get());
       if (flag != IDA_SUCCESS) {

@@ -76,18 +76,13 @@ DeckRails::Piece DeckRails::piece_at(double x) const {
     p.dofs[static_cast<std::size_t>(p.count)] = d;
     return p.count++;
   };
-  const StructureBlock& blk = line.blocks[static_cast<std::size_t>(row)];
   if (joint < 0) {
+    const StructureBlock& blk = line.blocks[static_cast<std::size_t>(row)];
     p.x_lo = (half > 0.0 && row > 0) ? blk.x_start + half : blk.x_start;
     // block_at gives the next row from its x_start on (consecutive rows may overlap by the
     // line's 1e-6 m contiguity tolerance).
     p.x_hi = row < last ? line.blocks[static_cast<std::size_t>(row + 1)].x_start : blk.x_end();
     if (half > 0.0 && row < last) p.x_hi = std::min(p.x_hi, blk.x_end() - half);
-  } else {
-    p.x_lo = line.blocks[static_cast<std::size_t>(joint)].x_end() - half;
-    p.x_hi = line.blocks[static_cast<std::size_t>(joint + 1)].x_start + half;
-  }
-  if (joint < 0) {
     p.id = 2 * row;
     row_line(row, a);
     for (auto& [d, c] : a) {
@@ -98,6 +93,8 @@ DeckRails::Piece DeckRails::piece_at(double x) const {
   } else {
     p.id = 2 * joint + 1;
     p.x_joint = line.blocks[static_cast<std::size_t>(joint + 1)].x_start;
+    p.x_lo = line.blocks[static_cast<std::size_t>(joint)].x_end() - half;
+    p.x_hi = p.x_joint + half;
     row_line(joint, a);
     row_line(joint + 1, b);
     for (auto& [d, c] : a) {

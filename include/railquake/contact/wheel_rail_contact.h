@@ -209,6 +209,7 @@ class WheelRailContact final : public Component {
   int side_;
   WheelPath path_;
   WheelRailParameters p_;
+  double inv_reference_load_23_;  // N_ref^(-2/3): the creep scaling (N / N_ref)^(2/3)
   std::shared_ptr<const RailInput> rails_;
   const RailTrack* track_ = nullptr;
   int track_rail_ = -1;
