@@ -89,7 +89,7 @@ contact:
   flange_height: 0.030            # [P] 30 mm
   rail_lateral_stiffness: 3.0e7   # [E] estimate: k_p about 30 MN/m per fastener (5e7 N/m per m of rail)
   flange_slip_speed: 0.01         # [E] estimate: tanh regularisation of the flange-face friction [m/s]
-  flange_tip_rounding: 0.005      # [E] estimate: the flange force fades to zero over the last 5 mm of the flange [m]
+  flange_tip_rounding: 0.002      # [E] estimate: the flange tip's rounding, the blend width between the flange face and the tip on the crown [m]
   flange_creep_fade: 0.0005       # [E] numerical smoothing: the tread's lateral creep is withdrawn over the first 0.5 mm of flange overlap [m]
   max_compression: 0.005          # numerical guard, not a physical parameter (wheel_rail_contact.h): beyond it a step is refused as non-physical [m]
   tread:

@@ -1,5 +1,8 @@
 // The generic multibody parts of the vehicle (vehicle/body.h, rigid_body.h, connector.h,
-// connector_law.h), each against something independent:
+// connector_law.h), each against something independent. The bodies here use the
+// small-rotation kinematics (RotationKinematics::small), whose formulas these tests write
+// out by hand; the finite rotations (the default) are tested in finite_rotation_test.cpp,
+// which also checks that the small ones are their limit.
 // - kinematics against theta x r expanded by hand and against the exact rotation matrix;
 // - generalised forces against the moment r x F of the end loads written out by hand;
 // - every analytic Jacobian against central finite differences, in every regime of every
@@ -122,15 +125,15 @@ void expect_invalid(F&& make, const std::string& fragment) {
 // A car body and a truck frame, five DOFs each (model.md section 1).
 struct TwoBodies {
   System system;
-  BodyDofs body = add_body_dofs(system, "body", "y z roll pitch yaw");
-  BodyDofs truck = add_body_dofs(system, "truck1", "y z roll pitch yaw");
+  BodyDofs body = add_body_dofs(system, "body", "y z roll pitch yaw", RotationKinematics::small);
+  BodyDofs truck = add_body_dofs(system, "truck1", "y z roll pitch yaw", RotationKinematics::small);
 };
 
 // --- kinematics ---------------------------------------------------------------------------
 
 TEST(VehiclePartsBody, AddBodyDofsNamesInAxisOrder) {
   System s;
-  const BodyDofs w = add_body_dofs(s, "wheelset1", "yaw, z y  roll");
+  const BodyDofs w = add_body_dofs(s, "wheelset1", "yaw, z y  roll", RotationKinematics::small);
   EXPECT_EQ(w.count(), 4);
   EXPECT_FALSE(w.has(body_x));
   EXPECT_FALSE(w.has(body_pitch));
@@ -139,25 +142,25 @@ TEST(VehiclePartsBody, AddBodyDofsNamesInAxisOrder) {
   EXPECT_EQ(s.dof_name(w.dof[body_roll]), "wheelset1.roll");
   EXPECT_EQ(s.dof_name(w.dof[body_yaw]), "wheelset1.yaw");
   EXPECT_LT(w.dof[body_y], w.dof[body_yaw]);  // axis order, not mask order
-  const BodyDofs b = add_body_dofs(s, "b", "x y z roll pitch yaw");
+  const BodyDofs b = add_body_dofs(s, "b", "x y z roll pitch yaw", RotationKinematics::small);
   EXPECT_EQ(b.count(), 6);
   EXPECT_EQ(s.dof_name(b.dof[body_x]), "b.x");
 }
 
 TEST(VehiclePartsBody, AddBodyDofsRejectsBadMasks) {
   System s;
-  expect_invalid([&] { add_body_dofs(s, "b", "y z yawn"); }, "unknown DOF 'yawn'");
-  expect_invalid([&] { add_body_dofs(s, "b", "y z y"); }, "'y' appears twice");
-  expect_invalid([&] { add_body_dofs(s, "b", " , "); }, "empty DOF mask");
-  expect_invalid([&] { add_body_dofs(s, "", "y"); }, "needs a name");
+  expect_invalid([&] { add_body_dofs(s, "b", "y z yawn", RotationKinematics::small); }, "unknown DOF 'yawn'");
+  expect_invalid([&] { add_body_dofs(s, "b", "y z y", RotationKinematics::small); }, "'y' appears twice");
+  expect_invalid([&] { add_body_dofs(s, "b", " , ", RotationKinematics::small); }, "empty DOF mask");
+  expect_invalid([&] { add_body_dofs(s, "", "y", RotationKinematics::small); }, "needs a name");
   EXPECT_EQ(s.num_dofs(), 0);  // nothing added by a rejected mask
-  add_body_dofs(s, "b", "y");
-  expect_invalid([&] { add_body_dofs(s, "b", "y"); }, "duplicate DOF name 'b.y'");
+  add_body_dofs(s, "b", "y", RotationKinematics::small);
+  expect_invalid([&] { add_body_dofs(s, "b", "y", RotationKinematics::small); }, "duplicate DOF name 'b.y'");
 }
 
 TEST(VehiclePartsBody, KinematicRowEqualsThetaCrossRByHand) {
   System s;
-  const BodyDofs b = add_body_dofs(s, "b", "x y z roll pitch yaw");
+  const BodyDofs b = add_body_dofs(s, "b", "x y z roll pitch yaw", RotationKinematics::small);
   const std::array<double, 6> q = {0.011, -0.023, 0.005, 0.0031, -0.0017, 0.0042};  // x y z roll pitch yaw
   const auto [x, y, z, roll, pitch, yaw] = q;
   for (const Eigen::Vector3d& r : {Eigen::Vector3d(8.75, 1.23, -0.62), Eigen::Vector3d(-1.25, -1.0, 0.0),
@@ -179,7 +182,7 @@ TEST(VehiclePartsBody, KinematicRowEqualsThetaCrossRByHand) {
 
 TEST(VehiclePartsBody, KinematicRowDropsAbsentDofsAndZeros) {
   System s;
-  const BodyDofs w = add_body_dofs(s, "w", "y z roll yaw");
+  const BodyDofs w = add_body_dofs(s, "w", "y z roll yaw", RotationKinematics::small);
   const BodyPoint wheel = BodyPoint::on(w, Eigen::Vector3d(0.0, 0.745, -0.43));
   // Vertical at the wheel: z and roll (r x e_z = (ry, -rx, 0) = (0.745, 0, 0)).
   const auto vertical = kinematic_row(wheel, Eigen::Vector3d::UnitZ());
@@ -201,7 +204,7 @@ TEST(VehiclePartsBody, SmallRotationIsTheFirstOrderOfTheExactRotation) {
   // The sign conventions of theta x r against Eigen's rotation matrices: R r - r for
   // R = Rz(yaw) Ry(pitch) Rx(roll) differs from theta x r by O(|theta|^2 |r|).
   System s;
-  const BodyDofs b = add_body_dofs(s, "b", "roll pitch yaw");
+  const BodyDofs b = add_body_dofs(s, "b", "roll pitch yaw", RotationKinematics::small);
   const Eigen::Vector3d r(8.75, -1.35, 0.9);
   for (double scale : {1e-3, 1e-4}) {
     const double roll = 0.7 * scale, pitch = -0.4 * scale, yaw = 0.9 * scale;
@@ -253,7 +256,7 @@ RigidBodyProperties wheelset(double speed) {
 
 TEST(VehiclePartsRigidBody, ResidualRowsByHand) {
   System s;
-  const BodyDofs b = add_body_dofs(s, "body", "y z roll pitch yaw");
+  const BodyDofs b = add_body_dofs(s, "body", "y z roll pitch yaw", RotationKinematics::small);
   const RigidBody body(b, car_body());
   Eigen::VectorXd y = random_vector(10, 0.01, 2), yp = random_vector(10, 0.5, 3);
   Eigen::VectorXd r(5);
@@ -268,7 +271,7 @@ TEST(VehiclePartsRigidBody, ResidualRowsByHand) {
 
 TEST(VehiclePartsRigidBody, JacobianWithAndWithoutSpin) {
   System s;
-  const BodyDofs full = add_body_dofs(s, "full", "x y z roll pitch yaw");
+  const BodyDofs full = add_body_dofs(s, "full", "x y z roll pitch yaw", RotationKinematics::small);
   RigidBodyProperties p = car_body();
   RigidBody free_body(full, p);
   expect_jacobian_ok(free_body, random_vector(12, 0.01, 4), random_vector(12, 0.5, 5), "six-DOF body");
@@ -276,7 +279,7 @@ TEST(VehiclePartsRigidBody, JacobianWithAndWithoutSpin) {
   p.spin_rate = -120.0;  // running in reverse
   RigidBody spinning_full(full, p);
   expect_jacobian_ok(spinning_full, random_vector(12, 0.01, 6), random_vector(12, 0.5, 7), "six-DOF spinning");
-  const BodyDofs w = add_body_dofs(s, "wheelset1", "y z roll yaw");
+  const BodyDofs w = add_body_dofs(s, "wheelset1", "y z roll yaw", RotationKinematics::small);
   RigidBody ws(w, wheelset(75.0));
   expect_jacobian_ok(ws, random_vector(8, 0.01, 8), random_vector(8, 0.5, 9), "wheelset at 75 m/s");
   EXPECT_EQ(ws.jacobian_structure().size(), 6u);  // 4 inertias + 2 gyroscopic entries
@@ -284,7 +287,7 @@ TEST(VehiclePartsRigidBody, JacobianWithAndWithoutSpin) {
 
 TEST(VehiclePartsRigidBody, RejectsBadProperties) {
   System s;
-  const BodyDofs b = add_body_dofs(s, "b", "y z roll");
+  const BodyDofs b = add_body_dofs(s, "b", "y z roll", RotationKinematics::small);
   RigidBodyProperties p = car_body();
   auto make = [&] { const RigidBody body(b, p); };
   p.mass = 0.0;
@@ -316,7 +319,7 @@ TEST(VehiclePartsRigidBody, RollMomentMakesASpinningWheelsetPrecessInYaw) {
   // w = I_spin Omega / I0:
   //   yaw(t) = -M / (I_spin Omega) (t - sin(w t) / w),  roll(t) = M / (I_spin Omega) (1 - cos(w t)) / w.
   System s;
-  const BodyDofs w = add_body_dofs(s, "wheelset", "roll yaw");
+  const BodyDofs w = add_body_dofs(s, "wheelset", "roll yaw", RotationKinematics::small);
   const RigidBodyProperties p = wheelset(75.0);
   s.add<RigidBody>(w, p);
   const double moment = 1.0e3;  // N m about +x
@@ -605,7 +608,7 @@ TEST(VehiclePartsConnector, AssembledBodyTruckSystemJacobian) {
   // dampers, a stopper in contact, a spinning wheelset on the primary springs.
   TwoBodies tb;
   System& s = tb.system;
-  const BodyDofs ws = add_body_dofs(s, "wheelset1", "y z roll yaw");
+  const BodyDofs ws = add_body_dofs(s, "wheelset1", "y z roll yaw", RotationKinematics::small);
   s.add<RigidBody>(tb.body, car_body());
   RigidBodyProperties truck;
   truck.mass = 3.0e3;
@@ -650,7 +653,7 @@ TEST(VehiclePartsStatic, PitchPlaneBodyOnTwoSpringsTakesTheLeverRuleLoads) {
   // P2 = -W x1 / (x2 - x1) whatever the stiffnesses (statically determinate), and the
   // deflections u_i = -P_i / k_i give z and pitch through u_i = z - pitch x_i.
   System s;
-  const BodyDofs b = add_body_dofs(s, "body", "z pitch");
+  const BodyDofs b = add_body_dofs(s, "body", "z pitch", RotationKinematics::small);
   RigidBodyProperties p = car_body();
   s.add<RigidBody>(b, p);
   const double x1 = -6.0, x2 = 10.0, k1 = 1.2e6, k2 = 0.8e6;
@@ -711,7 +714,7 @@ struct MaxwellRun {
 
 MaxwellRun run_maxwell(double mass, const PiecewiseLinearCurve& damper, double x0, double t_end) {
   System s;
-  const BodyDofs b = add_body_dofs(s, "mass", "x");
+  const BodyDofs b = add_body_dofs(s, "mass", "x", RotationKinematics::small);
   s.set_initial(b.dof[body_x], x0, 0.0);
   RigidBodyProperties p;
   p.mass = mass;
@@ -835,7 +838,7 @@ TEST(VehiclePartsDynamics, TableStopperImpactsConserveEnergy) {
   // maximum stroke solves V(d_max) = 1/2 m v0^2.
   const double m = 3.0e3, v0 = 0.5;
   System s;
-  const BodyDofs b = add_body_dofs(s, "truck", "y");
+  const BodyDofs b = add_body_dofs(s, "truck", "y", RotationKinematics::small);
   s.set_initial(b.dof[body_y], 0.0, v0);
   RigidBodyProperties p;
   p.mass = m;

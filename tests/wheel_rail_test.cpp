@@ -171,16 +171,102 @@ TEST(WheelRail, FlangeFaceLiftsTheWheelAndFadesAtTheTip) {
   const double a = std::atan(1.0 / 40.0);
   EXPECT_NEAR(s.vertical_force - s.normal_force * std::cos(a),
               s.flange_force / std::tan(kParams.flange_angle), 1e-6);
-  // Axle 27.5 mm up at 30 mm lateral: rise h = 27.5 - 30/40 = 26.75 mm, inside the last
-  // 5 mm of the 30 mm flange: the force is k_p dy (30 - 26.75)/5 of its untapered value.
-  const WheelRailState t = evaluate(c, state(0.030, 0.0275, 0, 0));
-  ASSERT_TRUE(t.flange_contact);
-  const double h = 0.0275 - 0.030 / 40.0;
-  const double dy = 0.030 - 0.006 - h / std::tan(kParams.flange_angle);
-  EXPECT_NEAR(t.flange_force, kParams.rail_lateral_stiffness * dy * (0.030 - h) / 0.005, 1e-6);
-  // Past the tip: no flange force.
+  // Climbing the face with a lateral overlap dy = 1 mm held: at h = 20 mm the flange
+  // tip is 10 mm below the crown, far from the blend, so the force is the face's k_p dy
+  // (paper Eq. 6) exactly; it goes to zero continuously as the rise reaches the flange
+  // height (the tip passes the gauge corner) and stays zero beyond.
+  const double g = 1.0 / 40.0, ta = std::tan(kParams.flange_angle);
+  auto on_face = [&](double h, double dy) {  // axle position for rise h and overlap dy (roll 0)
+    const double eta = kParams.flange_clearance + h / ta + dy;
+    return state(eta, h + g * eta, 0, 0);
+  };
+  const WheelRailState f20 = evaluate(c, on_face(0.020, 0.001));
+  ASSERT_TRUE(f20.flange_contact);
+  EXPECT_NEAR(f20.flange_force, kParams.rail_lateral_stiffness * 0.001, 1e-6 * kParams.rail_lateral_stiffness * 0.001);
+  EXPECT_NEAR(f20.tip_on_crown_share, 0.0, 0.0);
+  double previous = f20.flange_normal_force, largest_step = 0.0;
+  for (double h = 0.020; h <= 0.031; h += 1e-5) {
+    const WheelRailState st = evaluate(c, on_face(h, 0.001));
+    largest_step = std::max(largest_step, std::abs(st.flange_normal_force - previous));
+    previous = st.flange_normal_force;
+  }
+  // Lipschitz bound of k pen with |d pen / dh| <= 1 over steps of 1e-5 m: k * 1e-5 (3.7 kN
+  // per step, against a force of 33 kN): a jump would show as the whole force at once.
+  const double k = kParams.rail_lateral_stiffness / std::pow(std::sin(kParams.flange_angle), 2);
+  EXPECT_LT(largest_step, 1.01 * k * 1e-5);
+  EXPECT_EQ(previous, 0.0);  // at h = 31 mm, past the tip: nothing
   EXPECT_FALSE(evaluate(c, state(0.040, 0.035, 0, 0)).flange_contact);
-  expect_jacobian(c, state(0.030, 0.0275, 0, 0, 0.01, 0.02), "flange tip");
+  expect_jacobian(c, on_face(0.020, 0.001), "flange face, high");
+  expect_jacobian(c, on_face(0.0295, 0.001), "face/tip blend");
+}
+
+TEST(WheelRail, RolledWheelsetShiftsItsContactPoint) {
+  // Roll 0.064 rad at y = 0: the contact points move by s b (cos phi - 1) + r0 sin phi, the
+  // two wheels' mean r0 sin(0.064) = 27.5 mm (r0 phi to 0.02 mm), each within b (1 - cos phi)
+  // = 1.5 mm of it. eta, the lateral displacement and the flange overlap all carry it.
+  const double roll = 0.064, b = kParams.contact_half_distance, r0 = kParams.nominal_radius;
+  double mean = 0.0;
+  for (int side : {1, -1}) {
+    const WheelRailContact c = make(side, 0.0);
+    const WheelRailState st = evaluate(c, state(0.0, 0.0, roll, 0.0));
+    const double shift = side * b * (std::cos(roll) - 1.0) + r0 * std::sin(roll);
+    // Sums of a few products of size 1: round-off 1e-16 m; bound 1e-12 m.
+    EXPECT_NEAR(st.lateral_displacement, shift, 1e-12) << "side " << side;
+    EXPECT_NEAR(st.eta, side * shift, 1e-12);
+    const double rise = st.rise;
+    EXPECT_NEAR(st.flange_overlap,
+                side * shift - (kParams.flange_clearance + std::max(rise, 0.0) / std::tan(kParams.flange_angle)), 1e-12);
+    EXPECT_NEAR(st.lateral_displacement, r0 * roll, b * (1.0 - std::cos(roll)) + 1e-4);
+    mean += 0.5 * st.lateral_displacement;
+  }
+  EXPECT_NEAR(mean, r0 * std::sin(roll), 1e-12);
+  EXPECT_NEAR(mean, 0.0275, 5e-5);
+  // The Jacobian at a large roll (0.3 rad), both wheels, in flange contact and on the tread.
+  expect_jacobian(make(1, kV), state(-0.1, -0.223 - kStatic, 0.3, 0.001, 0.02, 0.01, 0.1, 0.01), "rolled, left");
+  expect_jacobian(make(-1, kV), state(-0.13, 0.22, 0.3, 0.001, 0.02, 0.01, 0.1, 0.01), "rolled, right");
+}
+
+TEST(WheelRail, FlangeTipOverTheRailHeadIsNotPushedBack) {
+  // A wheel held laterally beyond the flange tip line (eta = eta_tip + delta) and lowered
+  // from 35 mm rise until its tip bears 4 mm into the crown: at rest (no sliding, friction
+  // tanh(0) = 0) no lateral flange force at all (the old law pushed it inwards with
+  // k_p (eta - u(h)), ~ 174 kN), a vertical force k pen from the crown once the tip is
+  // below the crown, continuous in h, and nothing beyond the rail head's field edge (the
+  // wheel falls outside, into the post-derailment contact).
+  const WheelRailContact c = make(1, 0.0);
+  const double g = 1.0 / 40.0, H = kParams.flange_height;
+  const double eta_tip = kParams.flange_clearance + H / std::tan(kParams.flange_angle);
+  const double k = kParams.rail_lateral_stiffness / std::pow(std::sin(kParams.flange_angle), 2);
+  for (double delta : {0.005, 0.010, 0.030}) {
+    const double eta = eta_tip + delta;
+    double previous = 0.0, largest_step = 0.0, largest = 0.0;
+    for (double h = 0.035; h >= H - 0.004; h -= 1e-5) {
+      const WheelRailState st = evaluate(c, state(eta, h + g * eta, 0, 0));
+      EXPECT_FALSE(st.in_contact);  // the tread is far above the rail
+      EXPECT_EQ(st.lateral_force, 0.0) << "delta " << delta << " h " << h;
+      if (h < H - 1e-9) {
+        ASSERT_TRUE(st.flange_contact);
+        EXPECT_NEAR(st.tip_on_crown_share, 1.0, 0.0);
+        // k (H - h) on the crown: the same numbers in another order, bound 1e-9 relative.
+        EXPECT_NEAR(st.vertical_force, k * (H - h), 1e-9 * k * H);
+      }
+      largest_step = std::max(largest_step, std::abs(st.vertical_force - previous));
+      largest = std::max(largest, st.vertical_force);
+      previous = st.vertical_force;
+    }
+    EXPECT_LT(largest_step, 1.01 * k * 1e-5) << "delta " << delta;
+    EXPECT_GT(largest, 0.9 * k * 0.004);
+    expect_jacobian(c, state(eta, H - 0.002 + g * eta, 0, 0, 0.01, -0.02), "tip on the crown");
+  }
+  // Beyond the field edge (delta > rail_head_width): no flange contact, whatever the rise.
+  for (double h : {0.010, 0.025, 0.029})
+    EXPECT_FALSE(evaluate(c, state(eta_tip + kParams.rail_head_width + 0.003, h, 0, 0)).flange_contact);
+  // At the edge the force fades out continuously (pen_e -> 0), pushing outwards (off).
+  const WheelRailState edge = evaluate(c, state(eta_tip + kParams.rail_head_width - 0.0005, H - 0.003, 0, 0));
+  ASSERT_TRUE(edge.flange_contact);
+  EXPECT_GE(edge.lateral_force, 0.0);
+  expect_jacobian(c, state(eta_tip + kParams.rail_head_width - 0.001, H - 0.003, 0, 0, 0.01, -0.02), "field edge");
+  expect_jacobian(c, state(eta_tip + kParams.rail_head_width + 0.01, 0.02, 0, 0, 0.01, -0.02), "off the rail");
 }
 
 TEST(WheelRail, IrregularityEntersWithItsConvectiveRate) {

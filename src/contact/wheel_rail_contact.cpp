@@ -22,6 +22,27 @@ ceres::Jet<double, N> lift(double f, double df, const ceres::Jet<double, N>& x) 
 template <class T>
 T constant(double c) { return T(c); }
 
+// C1 smooth minimum of a and b over a blend width eps (quadratic: (a + b)/2 -
+// ((a - b)^2 + eps^2) / (4 eps) while |a - b| < eps, the plain minimum beyond) and its
+// weights wa = d/da, wb = d/db (wa + wb = 1).
+template <class T>
+T smooth_min(const T& a, const T& b, double eps, T& wa, T& wb) {
+  const T x = a - b;
+  if (value_of(x) >= eps) {
+    wa = constant<T>(0.0);
+    wb = constant<T>(1.0);
+    return b;
+  }
+  if (value_of(x) <= -eps) {
+    wa = constant<T>(1.0);
+    wb = constant<T>(0.0);
+    return a;
+  }
+  wa = 0.5 - x / (2.0 * eps);
+  wb = 0.5 + x / (2.0 * eps);
+  return 0.5 * (a + b) - (x * x + eps * eps) / (4.0 * eps);
+}
+
 }  // namespace
 
 bool WheelRailParameters::IsValid(std::string* error) const {
@@ -44,6 +65,7 @@ bool WheelRailParameters::IsValid(std::string* error) const {
   if (!positive(max_compression)) return fail("max_compression must be > 0");
   if (!positive(flange_slip_speed)) return fail("flange_slip_speed must be > 0");
   if (!positive(flange_creep_fade)) return fail("flange_creep_fade must be > 0");
+  if (!positive(rail_head_width)) return fail("rail_head_width must be > 0");
   if (!positive(flange_tip_rounding) || !(flange_tip_rounding < flange_height))
     return fail("flange_tip_rounding must be in (0, flange_height)");
   if (!geometry) return fail("geometry is missing");
@@ -215,11 +237,22 @@ EvalStatus WheelRailContact::evaluate(double t, const T* q, const T* v, std::arr
   const T& roll = q[2];
   const T& yaw = q[3];
 
-  const T eta = s * (y - rm.y);
+  // The contact point of the rolled wheelset (header): r = (0, s b, -r0) turned by the
+  // exact roll, so eta, the rise, the flange overlap and the switch all see the same point.
+  const T c_roll = cos(roll), s_roll = sin(roll);
+  const T arm_y = s * b * c_roll + r0 * s_roll;           // lateral arm of the contact point
+  const T arm_z = s * b * s_roll - r0 * c_roll;           // its height below (-) the axle
+  const T y_c = y + arm_y - s * b;                         // lateral displacement of the point
+  const T z_c = z + arm_z + r0;                            // vertical displacement of the point
+  const T dy_c_droll = -s * b * s_roll + r0 * c_roll;      // d y_c / d roll = -arm_z
+  const T dz_c_droll = arm_y;                              // d z_c / d roll
+  const T vy_c = v[0] + dy_c_droll * v[2], vz_c = v[1] + dz_c_droll * v[2];
+
+  const T eta = s * (y_c - rm.y);
   const ContactPoint g = p_.geometry->at(value_of(eta));
   const T dr = lift(g.radius_change, g.radius_change_slope, eta);
   const T a = lift(g.angle, g.angle_slope, eta);
-  const T d = rm.z - (z + s * b * roll) + dr;  // compression, Eq. 2-3
+  const T d = rm.z - z_c + dr;  // compression, Eq. 2-3
   const T dn = d * cos(a);
   // Non-physical penetration: the integrator must retry. A state query (out != nullptr:
   // outputs, root functions) still reports the state as it is.
@@ -230,21 +263,51 @@ EvalStatus WheelRailContact::evaluate(double t, const T* q, const T* v, std::arr
   const T xg = dn / p_.hertz_G;
   const T N = contact ? T(xg * sqrt(xg)) : constant<T>(0.0);
 
+  // The flange against the rail head (header): penetrations of the three features, their
+  // smooth minimum, and the normal force k delta along minus its gradient in (eta, h).
   const T h = -d;
   const T h_pos = value_of(h) > 0.0 ? h : constant<T>(0.0);
-  const T dy = eta - (p_.flange_clearance + h_pos / std::tan(p_.flange_angle));
-  const bool flange = value_of(dy) >= 0.0 && value_of(h) < p_.flange_height;
-  // The flange tip is rounded: over the last flange_tip_rounding of the flange height the
-  // flange force fades linearly to zero, so a wheel at the tip does not chatter between a
-  // full flange force and none.
-  T tip = constant<T>(1.0);
-  if (flange && value_of(h) > p_.flange_height - p_.flange_tip_rounding)
-    tip = (p_.flange_height - h) / p_.flange_tip_rounding;
-  const T Qf = flange ? T(p_.rail_lateral_stiffness * dy * tip) : constant<T>(0.0);
+  const double af = p_.flange_angle, sa = std::sin(af), ca = std::cos(af);
+  const double tip_eta = p_.flange_clearance + p_.flange_height / std::tan(af);
+  const T dy = eta - (p_.flange_clearance + h_pos / std::tan(af));  // lateral overlap at the face
+  const T pen_face = dy * sa, pen_tip = p_.flange_height - h, pen_edge = (tip_eta + p_.rail_head_width) - eta;
+  const double eps = p_.flange_tip_rounding;
+  T w_face, w_tip, w_edge;
+  T pen = smooth_min(pen_face, pen_tip, eps, w_face, w_tip);
+  T w_first, w_second;
+  pen = smooth_min(pen, pen_edge, eps, w_first, w_second);
+  w_face = w_first * w_face;
+  w_tip = w_first * w_tip;
+  w_edge = w_second;
+  const bool flange = value_of(pen) > 0.0;
+  T Fy_flange = constant<T>(0.0), Fz_flange = constant<T>(0.0), Qf = constant<T>(0.0), Nf = constant<T>(0.0);
+  if (flange) {
+    const double k = p_.rail_lateral_stiffness / (sa * sa);  // k delta on the face: lateral k_p dy
+    const T grad_eta = w_face * sa - w_edge;
+    // The face's normal (sin af, -cos af) also below h = 0 (the wheel pressed into the
+    // rail by its Hertz compression, < 0.1 mm), where the gap u(h) is held at u(0).
+    const T grad_h = -w_face * ca - w_tip;
+    const T F_eta = -k * pen * grad_eta, F_h = -k * pen * grad_h;  // on the wheel, (eta, h)
+    const T gnorm = sqrt(grad_eta * grad_eta + grad_h * grad_h);
+    Nf = k * pen * gnorm;
+    T fric_eta = constant<T>(0.0), fric_h = constant<T>(0.0);
+    if (value_of(gnorm) > 1e-9 && p_.friction > 0.0) {
+      // Tangent t = (-grad_h, grad_eta) / |grad| (up the face, along the crown); Coulomb
+      // friction mu N_f against the sliding along t, regularised by tanh.
+      const T t_eta = -grad_h / gnorm, t_h = grad_eta / gnorm;
+      const T wt = s * (vy_c - rm.vy) * t_eta + (vz_c - rm.vz) * t_h;
+      const T mag = p_.friction * Nf * tanh(wt / p_.flange_slip_speed);
+      fric_eta = -mag * t_eta;
+      fric_h = -mag * t_h;
+    }
+    Fy_flange = s * (F_eta + fric_eta);
+    Fz_flange = F_h + fric_h;
+    Qf = -F_eta;  // the rail's lateral (tilting) spring force, towards the track centre on the wheel
+  }
 
   // Creep, with slip velocities (defined at V = 0 too).
   const T wx = -V * dr / r0 - s * b * v[3];
-  const T wy = v[0] + r0 * v[2] - rm.vy - V * yaw;
+  const T wy = vy_c - rm.vy - V * yaw;
   const T wsp = v[3] - s * (V / r0) * sin(a);
   const double Ve = std::max(V, p_.creep_speed_floor);
   T Fx = constant<T>(0.0), Fy = constant<T>(0.0), u = constant<T>(0.0);
@@ -252,48 +315,37 @@ EvalStatus WheelRailContact::evaluate(double t, const T* q, const T* v, std::arr
     const T scale = xg * inv_reference_load_23_;
     const T Fx_lin = -p_.f11 * scale * wx / Ve;
     // The lateral creep is withdrawn as the flange comes on: over the first
-    // flange_creep_fade of overlap (smoothstep, C1) and, near the tip, with the flange
-    // force's own fade, so the law has no jump at dy = 0 or at the flange height.
+    // flange_creep_fade of lateral overlap (smoothstep of pen / sin af, C1), and it returns
+    // as the flange force fades at the tip, so the law has no jump at either end.
     T creep_on = constant<T>(1.0);
     if (flange) {
-      const T xi = dy / p_.flange_creep_fade;
+      const T xi = pen / (sa * p_.flange_creep_fade);
       const T sm = value_of(xi) >= 1.0 ? constant<T>(1.0) : T(xi * xi * (3.0 - 2.0 * xi));
-      creep_on = 1.0 - sm * tip;
+      creep_on = 1.0 - sm;
     }
     const T Fy_lin = -(p_.f22 * wy + p_.f23 * wsp) * scale / Ve * creep_on;
     const T F2 = Fx_lin * Fx_lin + Fy_lin * Fy_lin;
-    T eps = constant<T>(1.0);
+    T eps_sat = constant<T>(1.0);
     if (value_of(F2) > 1e-24 && p_.friction > 0.0) {
       u = sqrt(F2) / (p_.friction * N);
-      eps = value_of(u) <= 3.0 ? T(1.0 - u / 3.0 + u * u / 27.0) : T(1.0 / u);
+      eps_sat = value_of(u) <= 3.0 ? T(1.0 - u / 3.0 + u * u / 27.0) : T(1.0 / u);
     } else if (p_.friction == 0.0) {
-      eps = constant<T>(0.0);
+      eps_sat = constant<T>(0.0);
     }
-    Fx = eps * Fx_lin;
-    Fy = eps * Fy_lin;
-  }
-  // Flange contact acts along the flange face's normal n = (-s sin af, cos af) in (y, z):
-  // its lateral part is the rail's spring force Q_f, so N_f = Q_f / sin af, and it also
-  // lifts the wheel by Q_f cot af. Coulomb friction mu N_f opposes sliding along the face
-  // t = (s cos af, sin af), regularised as tanh(w_t / flange_slip_speed).
-  T Fy_flange = constant<T>(0.0), Fz_flange = constant<T>(0.0);
-  if (flange) {
-    const double af = p_.flange_angle, sa = std::sin(af), ca = std::cos(af);
-    const T Nf = Qf / sa;
-    const T wt = s * (v[0] + r0 * v[2] - rm.vy) * ca + (v[1] + s * b * v[2] - rm.vz) * sa;
-    const T friction = p_.friction * Nf * tanh(wt / p_.flange_slip_speed);
-    Fy_flange = -s * Nf * sa - friction * s * ca;
-    Fz_flange = Nf * ca - friction * sa;
+    Fx = eps_sat * Fx_lin;
+    Fy = eps_sat * Fy_lin;
   }
   const T Fz = N * cos(a) + Fz_flange;
   const T Fy_total = Fy - s * N * sin(a) + Fy_flange;
+  // Generalised forces of (Fx, Fy_total, Fz) at the contact point: the virtual work with
+  // d y_c, d z_c (roll: their derivatives) and the yaw moment -arm_y Fx.
   Q[0] = Fy_total;
   Q[1] = Fz;
-  Q[2] = s * b * Fz + r0 * Fy_total;
-  Q[3] = -s * b * Fx;
+  Q[2] = dy_c_droll * Fy_total + dz_c_droll * Fz;
+  Q[3] = -arm_y * Fx;
   if (out) {
     out->x = x_at(t);
-    out->lateral_displacement = value_of(y) - value_of(rm.y);
+    out->lateral_displacement = value_of(y_c) - value_of(rm.y);
     out->eta = value_of(eta);
     out->rise = value_of(h);
     out->normal_force = value_of(N);
@@ -303,6 +355,9 @@ EvalStatus WheelRailContact::evaluate(double t, const T* q, const T* v, std::arr
     out->creep_longitudinal = value_of(Fx);
     out->creep_lateral = value_of(Fy);
     out->flange_force = value_of(Qf);
+    out->flange_normal_force = value_of(Nf);
+    out->flange_penetration = value_of(pen);
+    out->tip_on_crown_share = value_of(w_tip);
     out->saturation = value_of(u);
     out->normal_compression = value_of(dn);
     out->flange_overlap = value_of(dy);
@@ -402,7 +457,7 @@ void WheelRailContact::roots(const LocalState& s, std::span<double> g) const {
   }
   const WheelRailState st = state(s);
   g[0] = st.normal_compression;
-  g[1] = st.flange_overlap;
+  g[1] = st.flange_penetration;
   g[2] = p_.flange_height - st.rise;
 }
 

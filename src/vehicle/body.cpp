@@ -1,6 +1,7 @@
 #include "railquake/vehicle/body.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include <Eigen/Geometry>  // cross(): declared in Core, defined here
@@ -21,7 +22,8 @@ int BodyDofs::count() const {
   return static_cast<int>(std::count_if(dof.begin(), dof.end(), [](DofId d) { return d >= 0; }));
 }
 
-BodyDofs add_body_dofs(System& system, const std::string& name, std::string_view mask) {
+BodyDofs add_body_dofs(System& system, const std::string& name, std::string_view mask,
+                       RotationKinematics rotations) {
   if (name.empty()) throw std::invalid_argument("add_body_dofs: a body needs a name");
   std::array<bool, kBodyAxes> wanted{};
   bool any = false;
@@ -47,6 +49,7 @@ BodyDofs add_body_dofs(System& system, const std::string& name, std::string_view
   if (!any)
     throw std::invalid_argument("body '" + name + "': empty DOF mask (list some of x, y, z, roll, pitch, yaw)");
   BodyDofs b;
+  b.rotations = rotations;
   for (std::size_t a = 0; a < kBodyAxes; ++a)
     if (wanted[a]) b.dof[a] = system.add_dof(name + "." + std::string(kAxisNames[a]));
   return b;
@@ -81,14 +84,99 @@ std::vector<std::pair<DofId, double>> kinematic_row(const BodyPoint& p, const Ei
   return row;
 }
 
+namespace {
+
+// The elementary rotations and their first two derivatives in their angle.
+struct Elementary {
+  Eigen::Matrix3d R, dR, ddR;
+};
+
+Elementary rot_x(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Elementary e;
+  e.R << 1, 0, 0, 0, c, -s, 0, s, c;
+  e.dR << 0, 0, 0, 0, -s, -c, 0, c, -s;
+  e.ddR << 0, 0, 0, 0, -c, s, 0, -s, -c;
+  return e;
+}
+Elementary rot_y(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Elementary e;
+  e.R << c, 0, s, 0, 1, 0, -s, 0, c;
+  e.dR << -s, 0, c, 0, 0, 0, -c, 0, -s;
+  e.ddR << -c, 0, -s, 0, 0, 0, s, 0, -c;
+  return e;
+}
+Elementary rot_z(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Elementary e;
+  e.R << c, -s, 0, s, c, 0, 0, 0, 1;
+  e.dR << -s, -c, 0, c, -s, 0, 0, 0, 0;
+  e.ddR << -c, s, 0, -s, -c, 0, 0, 0, 0;
+  return e;
+}
+
+std::array<double, kBodyAxes> present_values(const BodyDofs& b, const std::array<double, kBodyAxes>& v) {
+  std::array<double, kBodyAxes> out{};
+  for (std::size_t a = 0; a < kBodyAxes; ++a) out[a] = b.dof[a] >= 0 ? v[a] : 0.0;
+  return out;
+}
+
+}  // namespace
+
+Eigen::Matrix3d bryant_rotation(double roll, double pitch, double yaw) {
+  return rot_x(roll).R * rot_y(pitch).R * rot_z(yaw).R;
+}
+
+Eigen::Matrix3d bryant_body_rate_matrix(double /*roll*/, double pitch, double yaw) {
+  const double ct = std::cos(pitch), st = std::sin(pitch), cp = std::cos(yaw), sp = std::sin(yaw);
+  Eigen::Matrix3d K;
+  K << ct * cp, sp, 0.0,  //
+      -ct * sp, cp, 0.0,  //
+      st, 0.0, 1.0;
+  return K;
+}
+
+PointKinematics point_kinematics(const BodyPoint& p, const std::array<double, kBodyAxes>& axis_values) {
+  PointKinematics k;
+  if (p.is_ground()) return k;
+  const std::array<double, kBodyAxes> q = present_values(p.body, axis_values);
+  const Eigen::Vector3d& r = p.offset;
+  for (int i = 0; i < 3; ++i)
+    if (p.body.has(i)) {
+      k.displacement[i] = q[static_cast<std::size_t>(i)];
+      k.jacobian(i, i) = 1.0;
+    }
+  if (p.body.rotations == RotationKinematics::small) {
+    const Eigen::Vector3d theta(q[3], q[4], q[5]);
+    k.displacement += theta.cross(r);
+    for (int a = 0; a < 3; ++a)
+      if (p.body.has(3 + a)) k.jacobian.col(3 + a) = Eigen::Vector3d::Unit(a).cross(r);
+    return k;
+  }
+  const Elementary X = rot_x(q[3]), Y = rot_y(q[4]), Z = rot_z(q[5]);
+  // R r and its derivatives, innermost first (R = Rx Ry Rz).
+  const Eigen::Vector3d z0 = Z.R * r, z1 = Z.dR * r, z2 = Z.ddR * r;
+  const Eigen::Vector3d yz = Y.R * z0, y1z = Y.dR * z0, y2z = Y.ddR * z0, yz1 = Y.R * z1, y1z1 = Y.dR * z1,
+                        yz2 = Y.R * z2;
+  k.displacement += X.R * yz - r;
+  const Eigen::Vector3d d_roll = X.dR * yz, d_pitch = X.R * y1z, d_yaw = X.R * yz1;
+  const bool has[3] = {p.body.has(body_roll), p.body.has(body_pitch), p.body.has(body_yaw)};
+  if (has[0]) k.jacobian.col(body_roll) = d_roll;
+  if (has[1]) k.jacobian.col(body_pitch) = d_pitch;
+  if (has[2]) k.jacobian.col(body_yaw) = d_yaw;
+  const Eigen::Vector3d h[3][3] = {{X.ddR * yz, X.dR * y1z, X.dR * yz1},
+                                   {X.dR * y1z, X.R * y2z, X.R * y1z1},
+                                   {X.dR * yz1, X.R * y1z1, X.R * yz2}};
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      k.hessian[static_cast<std::size_t>(3 * a + b)] = (has[a] && has[b]) ? h[a][b] : Eigen::Vector3d::Zero();
+  return k;
+}
+
 Eigen::Vector3d point_displacement(const BodyPoint& p, const std::array<double, kBodyAxes>& axis_values,
                                    double t) {
-  Eigen::Vector3d u_cg = Eigen::Vector3d::Zero(), theta = Eigen::Vector3d::Zero();
-  for (int i = 0; i < 3; ++i) {
-    if (p.body.has(i)) u_cg[i] = axis_values[static_cast<std::size_t>(i)];
-    if (p.body.has(i + 3)) theta[i] = axis_values[static_cast<std::size_t>(i + 3)];
-  }
-  return u_cg + theta.cross(p.offset) + p.ground_displacement(t);
+  return point_kinematics(p, axis_values).displacement + p.ground_displacement(t);
 }
 
 }  // namespace railquake

@@ -3,23 +3,45 @@
 // direction, y to the left, z up, roll positive lifting the left side, yaw positive turning
 // left). The wheel sits at lateral offset s*b (s = +1 left, -1 right) and r0 below the axle.
 //
-// Vertical (Eq. 2-3): compression  d = z_R - (z + s b roll) + dr(eta),  eta = s (y - y_R),
+// The contact point. The wheel's nominal contact point r = (0, s b, -r0) turns with the
+// wheelset's exact roll phi (the lowest point of the rolling circle; yaw's share is second
+// order and left out):
+//   y_c = y + s b (cos phi - 1) + r0 sin phi,   z_c = z + s b sin phi + r0 (1 - cos phi),
+// so the contact point moves laterally by about r0 phi (27.5 mm at 0.064 rad). eta, the
+// rise, the flange overlap, the lateral displacement (the derailment criterion) and the
+// post-derailment switch all use this one point.
+// Vertical (Eq. 2-3): compression  d = z_R - z_c + dr(eta),  eta = s (y_c - y_R),
 //   normal force N = ((d cos a) / G)^(3/2) along the contact normal (a the contact angle),
 //   0 when d <= 0 (the wheel lifts off). Its components: vertical N cos a, lateral
 //   -s N sin a (towards the track centre).
-// Lateral (Eq. 4-6): flange contact when  dy = eta - u(h) >= 0, with the flange gap
-//   u(h) = clearance + max(h, 0) / tan(flange angle) growing with the wheel rise h = -d,
-//   while h < flange height (fading linearly to zero over the last flange_tip_rounding: the
-//   tip is rounded): the rail's lateral (tilting) spring gives Q_f = k_p dy, the
-//   lateral part of a normal force N_f = Q_f / sin(af) on the flange face (angle af), whose
-//   vertical part Q_f cot(af) lifts the wheel, with Coulomb friction mu N_f opposing the
-//   sliding along the face (regularised by tanh(w_t / flange_slip_speed)): this is what
-//   makes a wheel climb when Q/P exceeds Nadal's limit (tan af - mu) / (1 + mu tan af). During
-//   flange contact the lateral creep force is not applied ("only the flange pressure
-//   acts", paper); the longitudinal creep (steering) is. The withdrawal is smoothed over the
-//   first flange_creep_fade (0.5 mm, where Q_f is 15 kN) of overlap, C1, and follows the
-//   tip fade: a jump there made Newton fail at every step while a wheel rode lightly on its
-//   flange (the step size fell to 1e-8 s in a 900 gal run).
+// Lateral (Eq. 4-6): the flange against the rail head, from the flange face over the flange
+//   tip to the rail head's field edge, as one penalty contact in the plane of the wheel's
+//   lateral and vertical position relative to the rail (eta, h), h = -d the rise. The
+//   flange/rail-head overlap region there is bounded by three features, with penetrations
+//     face: pen_f = dy sin(af),  dy = eta - u(h),  u(h) = clearance + max(h, 0) / tan(af)
+//           (the flange gap of Eq. 4-6, growing as the wheel climbs; af the flange angle)
+//     tip:  pen_t = flange_height - h          (the flange tip below the rail's crown)
+//     edge: pen_e = eta_tip + rail_head_width - eta   (the tip still over the rail head;
+//           eta_tip = u(flange_height) is where the tip passes the gauge corner)
+//   and the penetration is their C1 smooth minimum pen over a blend width
+//   flange_tip_rounding (the rounded tip: the contact normal turns from the face to the
+//   crown without a jump). The normal force is k pen along minus the gradient of pen,
+//   k = k_p / sin^2(af), so that on the face it is exactly the rail's lateral (tilting)
+//   spring Q_f = k_p dy of Eq. 6, with the vertical part Q_f cot(af) that lifts a climbing
+//   wheel; on the tip it holds the wheel up by the crown; past the field edge it lets it
+//   fall outside. A wheel whose tip is over the rail head is therefore never pushed back
+//   inwards by a flange spring, and the force goes to zero continuously as the tip passes
+//   the gauge corner (pen_t -> 0) or the field edge (pen_e -> 0). Coulomb friction
+//   mu N_f opposes the sliding along the contact tangent (regularised by
+//   tanh(w_t / flange_slip_speed)): on the face this is what makes a wheel climb when Q/P
+//   exceeds Nadal's limit (tan af - mu) / (1 + mu tan af). During flange contact the
+//   lateral creep force is not applied ("only the flange pressure acts", paper); the
+//   longitudinal creep (steering) is. The withdrawal is smoothed over the first
+//   flange_creep_fade (0.5 mm, where Q_f is 15 kN) of lateral overlap, C1, and follows the
+//   flange force back to zero at the tip: a jump there made Newton fail at every step while
+//   a wheel rode lightly on its flange (the step size fell to 1e-8 s in a 900 gal run).
+//   (The rise's own dependence on eta through dr(eta), a slope of gamma = 1/40, is left out
+//   of the flange force's direction.)
 // Creep (Kalker's linear theory, coefficients scaled by (N / N_ref)^(2/3)), written with
 //   slip velocities so that it holds at standstill too:
 //   longitudinal  w_x = -V dr / r0 - s b yaw'
@@ -31,7 +53,7 @@
 //   eps = 1 - u/3 + u^2/27 for u <= 3, 1/u beyond (C1 at u = 3). The spin moment is neglected.
 // Generalised forces on (y, z, roll, yaw) from the force (F_x, F_y, F_z) at the contact point
 //   r = (0, s b, -r0):  Q = (F_y, F_z, s b F_z + r0 F_y, -s b F_x).
-// Root functions (signed): d cos a (lift-off / landing), dy (flange contact on / off),
+// Root functions (signed): d cos a (lift-off / landing), pen (flange contact on / off),
 //   flange height - h (the flange tip passes the rail head).
 // The Jacobian is forward-mode automatic differentiation (ceres::Jet) of the same law.
 //
@@ -80,7 +102,8 @@ struct WheelRailParameters {
   double rail_lateral_stiffness = 3.0e7;  // k_p per wheel [N/m] [E] (~ one fastener's share)
   double max_compression = 0.005;         // beyond: non-physical, recoverable [m]
   double flange_slip_speed = 0.01;        // tanh regularisation of flange friction [m/s] [E]
-  double flange_tip_rounding = 0.005;     // flange force fades to 0 over the last 5 mm [m] [E]
+  double flange_tip_rounding = 0.002;     // blend width of the flange features (tip rounding) [m] [E]
+  double rail_head_width = 0.065;         // 60 kg rail (JIS E 1101) head width [m] [S]
   double flange_creep_fade = 0.0005;      // lateral creep withdrawn over this overlap [m] [E]
   std::shared_ptr<const ContactGeometry> geometry = make_conical_tread(1.0 / 40.0);  // [S]
 
@@ -105,7 +128,7 @@ struct WheelPath {
 // Everything the contact computes, for outputs and criteria.
 struct WheelRailState {
   double x = 0.0;                    // line position
-  double lateral_displacement = 0.0; // y - y_R (vehicle frame) [m]: derailment at > 70 mm
+  double lateral_displacement = 0.0; // y_c - y_R of the contact point (vehicle frame) [m]: derailment at > 70 mm
   double eta = 0.0;                  // towards the flange [m]
   double rise = 0.0;                 // h = -d [m] (negative while in contact)
   double normal_force = 0.0;         // N [N]
@@ -113,10 +136,13 @@ struct WheelRailState {
   double lateral_force = 0.0;        // total on the wheel along y (tread, creep, flange) [N]
   double lateral_force_outward = 0.0;  // s * lateral_force: > 0 pushes the wheel outwards
   double creep_longitudinal = 0.0, creep_lateral = 0.0;  // saturated creep forces [N]
-  double flange_force = 0.0;         // k_p dy >= 0 [N]
+  double flange_force = 0.0;         // lateral part of the flange normal force, towards the track centre on the wheel [N] (k_p dy on the face)
+  double flange_normal_force = 0.0;  // N_f = k pen [N]
+  double flange_penetration = 0.0;   // pen (smooth minimum of the features) [m]: > 0 in flange contact (root 1)
+  double tip_on_crown_share = 0.0;   // weight of the tip feature in pen: 1 = the flange tip rides on the crown
   double saturation = 0.0;           // u = |F_lin| / (mu N)
   double normal_compression = 0.0;   // d cos a [m]: > 0 in contact (root function 0)
-  double flange_overlap = 0.0;       // dy = eta - u(h) [m]: >= 0 at the flange (root 1)
+  double flange_overlap = 0.0;       // dy = eta - u(h): lateral overlap at the flange face [m]
   bool in_contact = false, flange_contact = false;
   // Derailment quotient Q / P: Q the lateral force the wheel puts on its rail, positive
   // outwards (the rail pushed away from the track centre, as by a climbing flange), P the

@@ -1,14 +1,28 @@
 // Rigid-body kinematics for the vehicle (model.md section 1): a body carries a chosen subset
-// of the six small-rotation DOFs of its centre of gravity, and a point at offset r from the
-// CG moves by
-//   u = u_cg + theta x r,   theta = (roll, pitch, yaw) about (x, y, z),
-// the first-order (small-rotation) term of the rotation R(theta) r - r. So the displacement
-// of a point along a unit direction e is linear in the body's DOFs,
-//   u . e = e . u_cg + theta . (r x e)          (scalar triple product),
-// one "kinematic row" that every connector uses both for its relative displacement and,
-// transposed, for the generalised forces of its end loads (virtual work).
+// of the six DOFs of its centre of gravity: the CG's displacement (x, y, z) and Bryant
+// angles (roll phi about x, then pitch theta about the once-rotated y, then yaw psi about the
+// twice-rotated z; the sequence multibody codes use for vehicles), so that the body's
+// orientation is
+//   R = Rx(phi) Ry(theta) Rz(psi)        (body frame -> line frame)
+// and a point at offset r from the CG (given in the reference, unrotated position) moves by
+//   u = u_cg + (R - I) r                                            (finite rotations)
+// Its angular velocity is  omega = phi' e_x + theta' Rx e_y + psi' Rx Ry e_z  (line frame),
+//   omega_body = R^T omega = (c_th c_ps phi' + s_ps th', -c_th s_ps phi' + c_ps th',
+//                             s_th phi' + psi').
+// Absent angles are held at zero. Rotations are exact: a body that leans carries its lever
+// arms with it (the overturning moment of a leaning car's weight, P-delta), and a car that
+// rolls over is seen to roll over.
+//
+// The small-rotation kinematics u = u_cg + theta x r, theta = (roll, pitch, yaw), are the
+// first-order term of R r - r and stay available (RotationKinematics::small) as the limit
+// that the finite model must reproduce at small amplitude (tests) and for comparisons.
+// There the displacement of a point along a unit direction e is linear in the DOFs,
+//   u . e = e . u_cg + theta . (r x e),
+// the "kinematic row" (kinematic_row below) that is also the finite rotations' row at zero
+// angles.
 // Axes: x along the line, y lateral, z up (model.md). Positive pitch turns +x towards -z
-// (nose down), positive yaw turns +x towards +y, positive roll turns +y towards +z.
+// (nose down), positive yaw turns +x towards +y, positive roll turns +y towards +z: each a
+// right-handed rotation about its axis.
 #pragma once
 
 #include <array>
@@ -31,9 +45,13 @@ inline constexpr int kBodyAxes = 6;
 // Mask tokens, in BodyAxis order ("x" ... "yaw").
 std::string_view body_axis_name(int axis);
 
+// How a body's attachment points follow its rotations.
+enum class RotationKinematics { finite, small };
+
 struct BodyDofs {
   // System DOF of each axis, -1 where the body lacks it (that motion is held at zero).
   std::array<DofId, kBodyAxes> dof{-1, -1, -1, -1, -1, -1};
+  RotationKinematics rotations = RotationKinematics::finite;
 
   bool has(int axis) const { return dof[static_cast<std::size_t>(axis)] >= 0; }
   int count() const;
@@ -45,7 +63,8 @@ struct BodyDofs {
 // the mask order, with zero initial displacement and velocity. std::invalid_argument on an
 // empty name, an empty mask, an unknown or repeated token (and on DOF names already taken,
 // from System::add_dof).
-BodyDofs add_body_dofs(System& system, const std::string& name, std::string_view mask);
+BodyDofs add_body_dofs(System& system, const std::string& name, std::string_view mask,
+                       RotationKinematics rotations = RotationKinematics::finite);
 
 // An attachment point: at `offset` r from the CG of `body`, or, when the body has no DOF, a
 // point of the ground that is fixed or moves with a prescribed displacement (x, y, z time
@@ -69,16 +88,36 @@ struct BodyPoint {
   Eigen::Vector3d ground_velocity(double t) const;
 };
 
-// The kinematic row of point p along unit direction e: pairs (DOF, coefficient) with
+// The kinematic row of point p along unit direction e at zero angles (for small rotations:
+// at every state): pairs (DOF, coefficient) with
 // u . e = sum coefficient * q (prescribed ground motion excluded). Coefficients e_i for the
 // translations and (r x e)_i for the rotations; absent DOFs and exact zeros are dropped, in
 // BodyAxis order.
 std::vector<std::pair<DofId, double>> kinematic_row(const BodyPoint& p, const Eigen::Vector3d& e);
 
-// u = u_cg + theta x r of point p for the body coordinates `axis_values` (x, y, z, roll,
-// pitch, yaw; entries of absent DOFs are ignored and taken as zero), plus the prescribed
-// ground displacement at t for a ground point.
+// R = Rx(roll) Ry(pitch) Rz(yaw).
+Eigen::Matrix3d bryant_rotation(double roll, double pitch, double yaw);
+
+// The displacement of point p for the body coordinates `axis_values` (x, y, z, roll, pitch,
+// yaw; entries of absent DOFs are ignored and taken as zero): u_cg + (R - I) r for finite
+// rotations, u_cg + theta x r for small ones, plus the prescribed ground displacement at t
+// for a ground point.
 Eigen::Vector3d point_displacement(const BodyPoint& p, const std::array<double, kBodyAxes>& axis_values,
                                    double t = 0.0);
+
+// The point's displacement with its first and second derivatives in the body's axes:
+//   jacobian.col(a)        = du/dq_a          (a in BodyAxis order; zero for absent axes)
+//   hessian[3 (a-3) + (b-3)] = d2u/dq_a dq_b   (rotations a, b; zero for small rotations)
+// (translations enter linearly). Ground motion is not included.
+struct PointKinematics {
+  Eigen::Vector3d displacement = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 3, kBodyAxes> jacobian = Eigen::Matrix<double, 3, kBodyAxes>::Zero();
+  std::array<Eigen::Vector3d, 9> hessian{};
+};
+PointKinematics point_kinematics(const BodyPoint& p, const std::array<double, kBodyAxes>& axis_values);
+
+// omega_body = K(angles) angles' for R = Rx Ry Rz (header): the columns of K belong to roll,
+// pitch, yaw. And the line-frame matrix K_line = R K (omega = K_line angles').
+Eigen::Matrix3d bryant_body_rate_matrix(double roll, double pitch, double yaw);
 
 }  // namespace railquake

@@ -3,21 +3,26 @@
 // and point b (on another body, or the ground with optional prescribed motion) along a
 // fixed unit direction e.
 //
-// Kinematics (vehicle/body.h): the elongation along e is linear in the DOFs of both bodies,
-//   d  = (u_a - u_b) . e = sum_k G_k q_k + e . (u_ground,a(t) - u_ground,b(t)),
-//   d' = sum_k G_k v_k   + e . (v_ground,a(t) - v_ground,b(t)),
-// with G = kinematic_row(a, e) - kinematic_row(b, e) merged over the DOFs of both bodies.
-// Loads: the law's tension f(d, d', z) acts as +f e on b and -f e on a. Its virtual work
-// f e . (du_b - du_a) = -f dd = -f sum G_k dq_k gives the generalised force -f G_k on DOF
-// k, so the residual rows are (F_v = M v' + f_int - f_ext)
+// Kinematics (vehicle/body.h): the elongation along e is
+//   d  = (u_a(q) - u_b(q)) . e + e . (u_ground,a(t) - u_ground,b(t)),
+//   d' = sum_k G_k v_k + e . (v_ground,a(t) - v_ground,b(t)),   G_k = dd/dq_k,
+// with u = u_cg + (R - I) r for finite rotations (then G depends on the state, and
+// H_kj = d2d/dq_k dq_j is non-zero between the rotations of one body) or u = u_cg + theta x r
+// for small ones (G constant: kinematic_row(a, e) - kinematic_row(b, e), H = 0).
+// Loads: the law's tension f(d, d', z) acts as +f e on b and -f e on a, at the points where
+// they are now. Its virtual work f e . (du_b - du_a) = -f dd = -f sum G_k dq_k gives the
+// generalised force -f G_k on DOF k, so the residual rows are (F_v = M v' + f_int - f_ext)
 //   F_v,k += G_k f,       F_z = the law's rate laws,
-// and the Jacobian, by the chain rule on d and d',
-//   dF_v,k/dq_j = G_k f_d G_j,  dF_v,k/dv_j = G_k f_d' G_j,  dF_v,k/dz = G_k f_z,
-//   dF_z/dq_j = F_z,d G_j,      dF_z/dv_j = F_z,d' G_j,       dF_z/dz (+ cj dF_z/dz').
-// The linearisation in the rotations is the connector's only approximation (small
-// rotations: e stays fixed in space, the attachment points move by theta x r).
+// and the Jacobian, by the chain rule on d and d' (dd'/dq_j = sum_m H_mj v_m),
+//   dF_v,k/dq_j = G_k (f_d G_j + f_d' sum_m H_mj v_m) + f H_kj   (the last: geometric stiffness)
+//   dF_v,k/dv_j = G_k f_d' G_j,  dF_v,k/dz = G_k f_z,
+//   dF_z/dq_j = F_z,d G_j + F_z,d' sum_m H_mj v_m,  dF_z/dv_j = F_z,d' G_j,  dF_z/dz (+ cj dF_z/dz').
+// The direction e stays fixed in the line frame: the connector's one approximation (its
+// ends' relative rotation turns a real spring's axis by the bodies' relative roll, a few
+// degrees between body and truck where the body's own roll is tens of degrees).
 #pragma once
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -43,9 +48,14 @@ class Connector final : public Component {
   const BodyPoint& point_a() const { return a_; }
   const BodyPoint& point_b() const { return b_; }
   const Eigen::Vector3d& direction() const { return e_; }
-  // G_k per local DOF. dofs(): those of a's kinematic row, then b's not already listed,
-  // each in BodyAxis order, without DOFs whose merged coefficient is exactly zero.
+  // G_k per local DOF at zero angles. dofs(): a's, then b's not already listed, each in
+  // BodyAxis order: the translations along which e has a component, and the rotations that
+  // can move the point along e (for small rotations those with (r x e)_a != 0; for finite
+  // ones every rotation of a body point off the CG), without DOFs whose merged coefficient
+  // is exactly zero for small rotations.
   const std::vector<double>& coefficients() const { return coefficient_; }
+  // True when an end lies on a body with finite rotations (G and H follow the state).
+  bool finite_rotations() const { return finite_; }
 
   double relative_displacement(const LocalState& s) const;  // d
   double relative_rate(const LocalState& s) const;          // d'
@@ -61,7 +71,23 @@ class Connector final : public Component {
   EvalStatus DoJacobian(const LocalState& s, double cj, LocalMatrix J) const override;
 
  private:
-  ConnectorMotion motion(const LocalState& s) const;
+  static constexpr int kMaxDofs = 2 * kBodyAxes;
+  // The state-dependent kinematics: G (num_dofs) and H (num_dofs^2, row-major).
+  struct Kinematics {
+    // Not initialised: kinematics() fills the first num_dofs() (squared) entries; H only
+    // with finite rotations and with_hessian.
+    std::array<double, kMaxDofs> G;
+    std::array<double, kMaxDofs * kMaxDofs> H;
+    double d = 0.0, rate = 0.0;
+  };
+  void kinematics(const LocalState& s, Kinematics& k, bool with_hessian) const;
+  ConnectorMotion motion(const LocalState& s, const Kinematics& k) const;
+  // (local DOF, body axis) of each end's DOFs.
+  struct Term {
+    int local = -1, axis = -1;
+  };
+  std::vector<Term> terms_a_, terms_b_;
+  bool finite_ = false;
   BodyPoint a_, b_;
   Eigen::Vector3d e_;
   std::shared_ptr<const ConnectorLaw> law_;

@@ -1,26 +1,37 @@
-// A rigid body on small rotations (model.md section 1): mass on its translational DOFs,
-// principal moments of inertia Ix, Iy, Iz at the CG on its rotations, gravity along -z,
-// and optionally the gyroscopic coupling of a wheelset spinning about its axle.
+// A rigid body (model.md section 1): mass on its translational DOFs, principal moments of
+// inertia Ix, Iy, Iz at the CG, gravity along -z, and optionally the gyroscopic coupling of
+// a wheelset spinning about its axle.
 //
-// Residual rows (F_v = M v' + f_int - f_ext, component.h):
-//   x, y : m v'          z : m (v' + g)         roll, pitch, yaw : I v'
-//   roll : - I_spin Omega yaw'                   yaw : + I_spin Omega roll'
-// Gravity acts through the z DOF only: a body without z has its vertical motion held, and
-// its weight goes to whatever holds it.
+// Finite rotations (BodyDofs::rotations = finite, the default; Bryant angles q = (roll,
+// pitch, yaw), vehicle/body.h): with the body-frame angular velocity omega = K(q) q' and
+// Euler's moment about the CG
+//   M = I omega' + omega x (I omega + h),   omega' = K q'' + K' q',   I = diag(Ix, Iy, Iz),
+// (h = I_spin Omega e_y, the spin momentum of a wheelset rolling at Omega about its axle,
+// body frame), the rotation rows are the generalised inertia forces K^T M (Lagrange's
+// equations with T = 1/2 omega . I omega: the virtual rotation is K dq). Absent angles are
+// held at zero (their reaction is the holder's). The Jacobian of these rows is forward-mode
+// AD (ceres::Jet) of the same function.
+//
+// Small rotations (RotationKinematics::small): the linearisation at rest,
+//   roll, pitch, yaw : I v'     roll : - I_spin Omega yaw'      yaw : + I_spin Omega roll'
+// the finite rows' first-order terms (K = I, omega x I omega dropped).
+//
+// Translation rows (both): x, y : m v';  z : m (v' + g). Gravity acts on the CG through the
+// z DOF only, and so exactly: a leaning body's weight still acts at its CG, and the lever
+// arms of what holds it (connectors, contacts) turn with the body. A body without z has its
+// vertical motion held, and its weight goes to whatever holds it.
 //
 // Gyroscopic terms. A wheelset rolling at speed V on radius r0 spins about its axle (body y)
 // at Omega = V / r0 (rolling without slip: the contact point has zero velocity,
-// V e_x + Omega e_y x (-r0 e_z) = (V - Omega r0) e_x = 0). Its spin angular momentum is
-// H = I_spin Omega e_y', with the axle direction rotated by the small rotations theta:
-//   e_y' = e_y + theta x e_y = (-yaw, 1, roll),   so   H = I_spin Omega (-yaw, 1, roll).
-// Euler's law for the body (moments about the CG) is M_ext = dH/dt + (the Ix, Iz terms), so
-// the moment needed to turn the spinning axle, dH/dt = I_spin Omega (-yaw', 0, roll'), sits
-// beside the inertia on the left: + (-I_spin Omega yaw') on the roll row and
-// + (I_spin Omega roll') on the yaw row: the linearised wheelset gyroscopic coupling
-// (the I_wy V / r0 terms of the textbook wheelset equations, e.g. Wickens, Fundamentals of
-// Rail Vehicle Dynamics, 2003), derived here so that its signs follow our axes. The two
-// terms are workless: roll' (-I Omega yaw') + yaw' (I Omega roll') = 0.
+// V e_x + Omega e_y x (-r0 e_z) = (V - Omega r0) e_x = 0). Its spin angular momentum
+// h = I_spin Omega e_y (body frame) adds omega x h to M. For a wheelset (roll, yaw; no
+// pitch) K^T (omega x h) = I_spin Omega (-cos(yaw) yaw', 0, cos(yaw) roll'): at small yaw the
+// linearised wheelset gyroscopic coupling (the I_wy V / r0 terms of the textbook wheelset
+// equations, e.g. Wickens, Fundamentals of Rail Vehicle Dynamics, 2003). The terms are
+// workless: roll' (-I Omega c yaw') + yaw' (I Omega c roll') = 0.
 #pragma once
+
+#include <array>
 
 #include "railquake/system/constants.h"
 
@@ -68,6 +79,9 @@ class RigidBody final : public Component {
   RigidBodyProperties properties_;
   std::vector<double> inertia_;  // per local DOF
   int local_z_ = -1, local_roll_ = -1, local_yaw_ = -1;
+  std::array<int, 3> local_rotation_{-1, -1, -1};  // local index of roll, pitch, yaw
+  bool finite_ = false;  // finite rotations with at least one rotation DOF
+  std::array<double, 3> rotational_inertia_{};
   double gyro_ = 0.0;            // I_spin Omega
 };
 
