@@ -19,6 +19,33 @@ void require(bool ok, std::string_view where, std::string_view field, double val
   if (!ok) throw std::invalid_argument(describe(where, field, value, rule));
 }
 
+// The contact curve of a force table against |d| beyond a gap (StopperLaw::table,
+// StrokeStop::table): penetrations d_i - gap, the forces, the last segment's slope beyond.
+PiecewiseLinearCurve table_curve(std::string_view where, double gap, const std::vector<double>& displacements,
+                                 const std::vector<double>& forces) {
+  if (displacements.empty() || displacements.size() != forces.size())
+    throw std::invalid_argument(std::string(where) + ": needs as many forces as displacements, at least one (got " +
+                                std::to_string(displacements.size()) + " displacements, " +
+                                std::to_string(forces.size()) + " forces)");
+  std::vector<double> penetration;
+  double d_prev = gap, f_prev = 0.0;
+  for (std::size_t i = 0; i < displacements.size(); ++i) {
+    require(std::isfinite(displacements[i]) && displacements[i] > d_prev, where,
+            "displacements[" + std::to_string(i) + "]", displacements[i],
+            i == 0 ? "must be finite and beyond the gap" : "must be finite and beyond the displacement before");
+    require(std::isfinite(forces[i]) && forces[i] > f_prev, where, "forces[" + std::to_string(i) + "]", forces[i],
+            i == 0 ? "must be finite and > 0" : "must be finite and greater than the force before");
+    penetration.push_back(displacements[i] - gap);
+    d_prev = displacements[i];
+    f_prev = forces[i];
+  }
+  // Beyond the table: the last segment's slope (from the gap when there is one point).
+  const std::size_t n = displacements.size();
+  const double d0 = n == 1 ? gap : displacements[n - 2], f0 = n == 1 ? 0.0 : forces[n - 2];
+  const double tail = (forces[n - 1] - f0) / (displacements[n - 1] - d0);
+  return PiecewiseLinearCurve(std::move(penetration), forces, tail);
+}
+
 double sign_of(double x) { return x < 0.0 ? -1.0 : 1.0; }
 
 }  // namespace
@@ -199,27 +226,7 @@ StopperLaw StopperLaw::table(double gap, const std::vector<double>& displacement
                              GapSide side, double free_stiffness) {
   constexpr std::string_view where = "stopper table";
   require(std::isfinite(gap) && gap >= 0.0, where, "gap", gap, "must be >= 0 and finite");
-  if (displacements.empty() || displacements.size() != forces.size())
-    throw std::invalid_argument("stopper table: needs as many forces as displacements, at least one (got " +
-                                std::to_string(displacements.size()) + " displacements, " +
-                                std::to_string(forces.size()) + " forces)");
-  std::vector<double> penetration;
-  double d_prev = gap, f_prev = 0.0;
-  for (std::size_t i = 0; i < displacements.size(); ++i) {
-    require(std::isfinite(displacements[i]) && displacements[i] > d_prev, where,
-            "displacements[" + std::to_string(i) + "]", displacements[i],
-            i == 0 ? "must be finite and beyond the gap" : "must be finite and beyond the displacement before");
-    require(std::isfinite(forces[i]) && forces[i] > f_prev, where, "forces[" + std::to_string(i) + "]", forces[i],
-            i == 0 ? "must be finite and > 0" : "must be finite and greater than the force before");
-    penetration.push_back(displacements[i] - gap);
-    d_prev = displacements[i];
-    f_prev = forces[i];
-  }
-  // Beyond the table: the last segment's slope (from the gap when there is one point).
-  const std::size_t n = displacements.size();
-  const double d0 = n == 1 ? gap : displacements[n - 2], f0 = n == 1 ? 0.0 : forces[n - 2];
-  const double tail = (forces[n - 1] - f0) / (displacements[n - 1] - d0);
-  return StopperLaw(gap, PiecewiseLinearCurve(std::move(penetration), forces, tail), side, free_stiffness);
+  return StopperLaw(gap, table_curve(where, gap, displacements, forces), side, free_stiffness);
 }
 
 double StopperLaw::force(const ConnectorMotion& m) const {
@@ -252,6 +259,69 @@ void StopperLaw::roots(const ConnectorMotion& m, std::span<double> g) const {
   if (negative_side()) {
     g[j++] = d + gap_;
     for (double p : contact_.knots()) g[j++] = d + (gap_ + p);
+  }
+}
+
+// --- StrokeStopLaw ------------------------------------------------------------------------
+
+StrokeStop StrokeStop::table(double gap, const std::vector<double>& strokes, const std::vector<double>& forces) {
+  constexpr std::string_view where = "stroke stop table";
+  require(std::isfinite(gap) && gap >= 0.0, where, "gap", gap, "must be >= 0 and finite");
+  return StrokeStop{gap, table_curve(where, gap, strokes, forces)};
+}
+
+StrokeStop StrokeStop::bilinear(double gap, double stiffness) {
+  constexpr std::string_view where = "stroke stop";
+  require(std::isfinite(gap) && gap >= 0.0, where, "gap", gap, "must be >= 0 and finite");
+  require(std::isfinite(stiffness) && stiffness > 0.0, where, "stiffness", stiffness, "must be > 0 and finite");
+  return StrokeStop{gap, PiecewiseLinearCurve::linear(stiffness)};
+}
+
+StrokeStopLaw::StrokeStopLaw(double reference, std::optional<StrokeStop> bump, std::optional<StrokeStop> rebound)
+    : reference_(reference), bump_(std::move(bump)), rebound_(std::move(rebound)) {
+  constexpr std::string_view where = "stroke_stop";
+  require(std::isfinite(reference), where, "reference", reference, "must be finite");
+  if (!bump_ && !rebound_) throw std::invalid_argument("stroke_stop: neither a bump nor a rebound stop (the law would do nothing)");
+  for (const auto* side : {&bump_, &rebound_}) {
+    if (!*side) continue;
+    const char* name = side == &bump_ ? "bump gap" : "rebound gap";
+    require(std::isfinite((*side)->gap) && (*side)->gap >= 0.0, where, name, (*side)->gap, "must be >= 0 and finite");
+    if ((*side)->contact.identically_zero())
+      throw std::invalid_argument(std::string("stroke_stop: the ") + (side == &bump_ ? "bump" : "rebound") +
+                                  " contact curve is identically zero (the stop would never act)");
+  }
+}
+
+double StrokeStopLaw::force(const ConnectorMotion& m) const {
+  const double s = m.displacement - reference_;
+  if (rebound_ && s > rebound_->gap) return rebound_->contact.value(s - rebound_->gap);
+  if (bump_ && s < -bump_->gap) return bump_->contact.value(s + bump_->gap);  // c is odd: -C(-s - g_b)
+  return 0.0;
+}
+
+void StrokeStopLaw::partials(const ConnectorMotion& m, double, ConnectorLawPartials& p) const {
+  const double s = m.displacement - reference_;
+  if (rebound_ && s > rebound_->gap) p.force_displacement = rebound_->contact.slope(s - rebound_->gap);
+  else if (bump_ && s < -bump_->gap) p.force_displacement = bump_->contact.slope(s + bump_->gap);
+}
+
+int StrokeStopLaw::num_roots() const {
+  int n = 0;
+  for (const auto* side : {&bump_, &rebound_})
+    if (*side) n += 1 + static_cast<int>((*side)->contact.knots().size());
+  return n;
+}
+
+void StrokeStopLaw::roots(const ConnectorMotion& m, std::span<double> g) const {
+  const double s = m.displacement - reference_;
+  std::size_t j = 0;
+  if (rebound_) {
+    g[j++] = s - rebound_->gap;
+    for (double p : rebound_->contact.knots()) g[j++] = s - (rebound_->gap + p);
+  }
+  if (bump_) {
+    g[j++] = s + bump_->gap;
+    for (double p : bump_->contact.knots()) g[j++] = s + (bump_->gap + p);
   }
 }
 

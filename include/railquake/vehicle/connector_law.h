@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -194,6 +195,53 @@ class StopperLaw final : public ConnectorLaw {
   PiecewiseLinearCurve contact_;
   GapSide side_;
   double k_free_;
+};
+
+// One side of a stroke stop: a free clearance `gap` [m] (>= 0) from the reference, then a
+// contact curve C of the penetration beyond it (force [N] against metres past the gap).
+struct StrokeStop {
+  double gap = 0.0;
+  PiecewiseLinearCurve contact = PiecewiseLinearCurve::linear(0.0);
+  // A force table against the stroke |s| from the reference (not the penetration):
+  // forces[i] at strokes[i] (> gap, strictly increasing; forces > 0, strictly increasing),
+  // zero at the gap, linear in between and beyond the last point with the last segment's
+  // slope (one point: a second stiffness forces[0] / (strokes[0] - gap)), as
+  // StopperLaw::table. std::invalid_argument naming the entry otherwise.
+  static StrokeStop table(double gap, const std::vector<double>& strokes, const std::vector<double>& forces);
+  // A second stiffness k > 0 beyond the gap.
+  static StrokeStop bilinear(double gap, double stiffness);
+};
+
+// Stroke stops of an air spring (model.md section 1: "air-spring stroke stops"): a bump
+// stop (compression) and a rebound stop (extension) in parallel with the vertical air
+// spring, acting on the stroke measured from a reference elongation d_ref:
+//   s = d - d_ref
+//   f = + C_r(s - g_r)      for s >  g_r    (rebound: the body lifts off the truck)
+//     = - C_b(-s - g_b)     for s < -g_b    (bump: the body comes down onto the truck)
+//     = 0                   otherwise       (free stroke; the air spring itself is separate)
+// with d = (u_body - u_truck) . e_z for the air spring (compression d < 0). d_ref is the
+// static, levelled elongation: an air spring's levelling valve restores the static height
+// under any static load, so the stops' clearances are fixed relative to that height, not to
+// the unloaded spring (build_train sets d_ref = -(body weight / 4) / k_z). Gaps may differ
+// (g_b != g_r); either side may be absent (nullopt), not both. Roots, per present side:
+// s -+ g and s -+ (g + p_i) at each knot p_i of its curve (bump side: the minus signs).
+class StrokeStopLaw final : public ConnectorLaw {
+ public:
+  // reference finite; bump / rebound as given (at least one present).
+  StrokeStopLaw(double reference, std::optional<StrokeStop> bump, std::optional<StrokeStop> rebound);
+
+  std::string_view type_name() const override { return "stroke_stop"; }
+  double reference() const { return reference_; }
+  const std::optional<StrokeStop>& bump() const { return bump_; }
+  const std::optional<StrokeStop>& rebound() const { return rebound_; }
+  double force(const ConnectorMotion& m) const override;
+  void partials(const ConnectorMotion& m, double cj, ConnectorLawPartials& p) const override;
+  int num_roots() const override;
+  void roots(const ConnectorMotion& m, std::span<double> g) const override;
+
+ private:
+  double reference_;
+  std::optional<StrokeStop> bump_, rebound_;
 };
 
 }  // namespace railquake
