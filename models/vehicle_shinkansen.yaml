@@ -60,6 +60,23 @@ stopper_gap: 0.020                # [P] free gap 20 mm (the paper varies 20-30 m
 stopper_displacement: [0.026, 0.032, 0.038, 0.044, 0.048]  # [S] force table, displacement [m]
 stopper_force: [2.0e3, 5.0e3, 11.0e3, 25.5e3, 49.0e3]      # [S] force table, force [N]
 
+# --- air-spring stroke stops, per air spring, beside its vertical spring (no row in parameters.md) ---
+# Strokes are measured from the static, levelled height (the levelling valve holds it), i.e.
+# from the static elongation -(body_mass g / 4) / air_spring_vertical = -0.392 m, not from the
+# unloaded spring. Each table: force [N] against |stroke| [m], zero at the gap, last slope
+# beyond; one point = a second stiffness. air_spring_stops: false removes them.
+air_spring_stops: true
+air_spring_bump_gap: 0.040        # [E] estimate: bump (compression) clearance 40 mm, of the order of a Shinkansen-type air spring's emergency-stop clearance
+air_spring_bump_stroke: [0.045, 0.050, 0.055, 0.060]  # [E] estimate: progressive rubber bump stop, stroke [m] ...
+air_spring_bump_force: [2.5e3, 7.5e3, 15.0e3, 25.0e3] # [E] ... force [N]: 0.5 / 1 / 1.5 / 2 MN/m per 5 mm, 2 MN/m beyond
+air_spring_rebound_gap: 0.060     # [E] estimate: rebound (extension) clearance 60 mm to the restraint
+air_spring_rebound_stroke: [0.065]  # [E] estimate: restraint cable/stop, a second stiffness ...
+air_spring_rebound_force: [50.0e3]  # [E] ... of 10 MN/m (50 kN 5 mm past the gap): a stiff limit
+
+# --- anti-roll bar, one per truck (no row in parameters.md) ---
+anti_roll_bar_stiffness: 2.0e6    # [E] estimate: 2.0 MN m/rad per truck, mid-range of the 1-3 MN m/rad of published high-speed sets; 0 (with damping 0) = no bar
+anti_roll_bar_damping: 0.0        # [E] estimate: none [N m s/rad]
+
 # --- primary suspension, per axle box (half side of one wheelset) ---
 axle_spring_vertical: 1.2e6       # [P] 1200 kN/m
 axle_damping_vertical: 4.0e4      # [P] 40 kN s/m

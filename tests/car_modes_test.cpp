@@ -50,9 +50,11 @@ TEST(CarModes, LowerAndUpperCentreRollingInTheirBands) {
   ASSERT_NE(lower, nullptr);
   ASSERT_NE(upper, nullptr);
   // parameters.md [D]: lower sway/roll 0.5-0.6 Hz, upper roll near 1 Hz or above. Measured
-  // 0.54 Hz and 0.92 Hz. Bands: lower 0.4-0.7 Hz (the paper's "below about 0.7 Hz"), upper
-  // 0.8-1.6 Hz. The paper puts upper-centre rolling above about 1.3 Hz; this car has no
-  // anti-roll bar (none is given in parameters.md), which would raise it.
+  // 0.54 Hz and 0.92 Hz without an anti-roll bar; with the default bar (issue 15, 2 MN m/rad
+  // per truck [E]) 0.69 Hz and 1.22 Hz (suspension_limits_test.cpp compares the two). Bands:
+  // lower 0.4-0.7 Hz (the paper's "below about 0.7 Hz"), upper 0.8-1.6 Hz. The paper puts
+  // upper-centre rolling above about 1.3 Hz; a bar of 3 MN m/rad would reach it (1.31 Hz)
+  // but lift the lower-centre roll to 0.70 Hz.
   EXPECT_GT(lower->frequency, 0.4);
   EXPECT_LT(lower->frequency, 0.7);
   EXPECT_GT(upper->frequency, 0.8);

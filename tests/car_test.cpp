@@ -39,8 +39,9 @@ TEST(Car, HasThirtyOneDofs) {
   OneCar c;
   EXPECT_EQ(c.s.num_dofs(), 31);
   // 7 bodies, 8 contacts, 2 x (6 air spring + 2 yaw damper + lateral damper + stopper)
-  // + 4 x 6 primary connectors = 59 components.
-  EXPECT_EQ(c.s.components().size(), 7u + 8u + 20u + 24u);
+  // + 4 x 6 primary connectors = 59 components; since issue 15 also per truck 2 air-spring
+  // stroke stops and 1 anti-roll bar: 65.
+  EXPECT_EQ(c.s.components().size(), 7u + 8u + 20u + 24u + 2u * 3u);
 }
 
 TEST(Car, StaticWheelLoadsSumToTheWeight) {

@@ -16,6 +16,23 @@ namespace {
 // A tapered sine burst (cycles at f, Hann window), baseline-corrected: the ground.
 using testing::burst;
 
+// The car these cases were calibrated on: the default car without the air-spring stroke
+// stops and the anti-roll bar of issue 15. With both, the default car's roll is stiffer and
+// limited: the 800 gal, 2 Hz burst below no longer derails it (28 mm at most; at 900 gal it
+// derails at 2.225 s, the guide holds at 216 mm with 1664 kN on it, and without the guide it
+// deviates; at 950 gal it is thrown over the guide), and on the 300 gal, 1.5 Hz burst the stops
+// engage, so that the maxima depend on the start beyond 1.5 mm (car 1: 9.9 / 18.5 / 19.1 /
+// 18.8 mm for leads 2 / 3 / 4 / 4.5 s; car 2: 12.3 / 14.1 / 11.5 / 11.4 mm). These tests are
+// about the coupled run's mechanics (the post-derailment switch, the start), so they keep
+// the car they were measured on.
+VehicleParameters limit_free_car() {
+  VehicleParameters p;
+  p.air_spring_stops = false;
+  p.anti_roll_bar_stiffness = 0.0;
+  p.anti_roll_bar_damping = 0.0;
+  return p;
+}
+
 CoupledRunOptions small_options(int cars) {
   CoupledRunOptions o;
   o.cars = cars;
@@ -76,6 +93,7 @@ TEST(CoupledRun, ADerailedWheelSwitchesAndTheGuideDecidesDeviation) {
     o.lead_time = 1.5;
     o.tail_time = 3.0;
     o.post.guide = k == 0 ? GuideDevice::external : GuideDevice::none;
+    o.vehicle = limit_free_car();
     r[k] = run_coupled(c, o);
     ASSERT_TRUE(r[k].summary.ok()) << r[k].summary.report();
     const CarVerdict& v = r[k].cars[0];
@@ -111,6 +129,7 @@ TEST(CoupledRun, StartingEarlierDoesNotChangeTheVerdicts) {
     CoupledRunOptions o = small_options(2);
     o.lead_time = k == 0 ? 2.0 : 4.0;
     o.tail_time = 1.5;
+    o.vehicle = limit_free_car();
     r[k] = run_coupled(c, o);
     ASSERT_TRUE(r[k].summary.ok()) << r[k].summary.report();
   }

@@ -47,7 +47,8 @@ std::string read_text(const fs::path& path) { return testing::read_file(path); }
   X(lateral_damping) X(yaw_damping_low) X(yaw_damping_knee) X(yaw_damping_high)               \
   X(yaw_damper_series_stiffness) X(stopper_gap) X(axle_spring_vertical)                       \
   X(axle_damping_vertical) X(axle_box_longitudinal) X(axle_box_lateral) X(coupler_height)     \
-  X(coupler_lateral) X(coupler_vertical) X(intercar_yaw_damping) X(intercar_damper_half_span)
+  X(coupler_lateral) X(coupler_vertical) X(intercar_yaw_damping) X(intercar_damper_half_span)    \
+  X(air_spring_bump_gap) X(air_spring_rebound_gap) X(anti_roll_bar_stiffness) X(anti_roll_bar_damping)
 #define RQ_CONTACT_DOUBLES(X)                                                                 \
   X(nominal_radius) X(contact_half_distance) X(hertz_G) X(reference_load) X(f11) X(f22)      \
   X(f23) X(friction) X(creep_speed_floor) X(flange_clearance) X(flange_height)               \
@@ -65,6 +66,11 @@ void expect_same_vehicle(const VehicleParameters& got, const VehicleParameters& 
   EXPECT_EQ(got.contact.flange_angle, want.contact.flange_angle);
   EXPECT_EQ(got.stopper_displacement, want.stopper_displacement);
   EXPECT_EQ(got.stopper_force, want.stopper_force);
+  EXPECT_EQ(got.air_spring_stops, want.air_spring_stops);
+  EXPECT_EQ(got.air_spring_bump_stroke, want.air_spring_bump_stroke);
+  EXPECT_EQ(got.air_spring_bump_force, want.air_spring_bump_force);
+  EXPECT_EQ(got.air_spring_rebound_stroke, want.air_spring_rebound_stroke);
+  EXPECT_EQ(got.air_spring_rebound_force, want.air_spring_rebound_force);
   ASSERT_TRUE(got.contact.geometry && want.contact.geometry);
   for (double eta = -0.02; eta <= 0.02; eta += 0.0025) {
     const ContactPoint a = got.contact.geometry->at(eta), b = want.contact.geometry->at(eta);
@@ -130,6 +136,7 @@ TEST(TrainModelVehicle, EveryKeyReachesItsOwnField) {
   std::string text;
   int k = 1;
   char buf[64];
+  want.anti_roll_bar_damping = 1.0e4;  // default 0: a multiple of it would test nothing
 #define RQ_SET(f)                                                              \
   want.f = std::strtod((std::snprintf(buf, sizeof buf, "%.17g",                \
                                       want.f * (1.0 + k++ * 1e-3)), buf), nullptr); \
@@ -146,6 +153,14 @@ TEST(TrainModelVehicle, EveryKeyReachesItsOwnField) {
 #undef RQ_SET_CONTACT
   text += "  flange_angle_deg: 70\n  tread: {conical: 0.0625}\n";
   text += "stopper_displacement: [0.03, 0.05]\nstopper_force: [1000, 3000]\n";
+  // The stroke-stop tables (anti_roll_bar_damping, whose default 0 no factor changes, got
+  // a non-zero base above).
+  text += "air_spring_bump_stroke: [0.046, 0.07]\nair_spring_bump_force: [1000, 4000]\n";
+  text += "air_spring_rebound_stroke: [0.066, 0.08]\nair_spring_rebound_force: [3000, 9000]\n";
+  want.air_spring_bump_stroke = {0.046, 0.07};
+  want.air_spring_bump_force = {1000, 4000};
+  want.air_spring_rebound_stroke = {0.066, 0.08};
+  want.air_spring_rebound_force = {3000, 9000};
   want.contact.flange_angle = 70.0 * (std::numbers::pi / 180.0);  // the reader's conversion
   want.contact.geometry = make_conical_tread(0.0625);
   want.stopper_displacement = {0.03, 0.05};

@@ -68,6 +68,10 @@ const std::vector<NumberField<VP>>& vehicle_numbers() {
       {"yaw_damping_high", &VP::yaw_damping_high, Bound::non_negative},
       {"yaw_damper_series_stiffness", &VP::yaw_damper_series_stiffness, Bound::positive},
       {"stopper_gap", &VP::stopper_gap, Bound::non_negative},
+      {"air_spring_bump_gap", &VP::air_spring_bump_gap, Bound::non_negative},
+      {"air_spring_rebound_gap", &VP::air_spring_rebound_gap, Bound::non_negative},
+      {"anti_roll_bar_stiffness", &VP::anti_roll_bar_stiffness, Bound::non_negative},
+      {"anti_roll_bar_damping", &VP::anti_roll_bar_damping, Bound::non_negative},
       {"axle_spring_vertical", &VP::axle_spring_vertical, Bound::positive},
       {"axle_damping_vertical", &VP::axle_damping_vertical, Bound::non_negative},
       {"axle_box_longitudinal", &VP::axle_box_longitudinal, Bound::non_negative},
@@ -243,6 +247,68 @@ void read_stopper_table(const MapReader& m, VehicleParameters& p) {
   }
 }
 
+// One side of the air-spring stroke stops: `<side>_stroke` and `<side>_force` lists
+// (side "air_spring_bump" or "air_spring_rebound"), checked point by point where the file
+// wrote them, so that a bad point is reported at its own line; what the file left out is
+// the default's, and the cross-field rules it then breaks are IsValid's.
+void read_stroke_stop_table(const MapReader& m, const std::string& side, double gap,
+                            std::vector<double>& strokes, std::vector<double>& forces) {
+  const SchemaContext& ctx = m.context();
+  const std::string stroke_key = side + "_stroke", force_key = side + "_force";
+  if (m.has(stroke_key)) strokes = m.number_list(stroke_key, Bound::positive);
+  if (m.has(force_key)) forces = m.number_list(force_key, Bound::positive);
+  if (!m.has(stroke_key) && !m.has(force_key)) return;
+  const std::string named = m.has(stroke_key) ? stroke_key : force_key;
+  if (strokes.empty()) {
+    m.fail(named, "'" + stroke_key + "' in " + m.what() + " needs at least 1 point", "table");
+  }
+  if (strokes.size() != forces.size()) {
+    m.fail(named,
+           "'" + force_key + "' in " + m.what() + " has " + std::to_string(forces.size()) +
+               " items but '" + stroke_key + "' has " + std::to_string(strokes.size()) +
+               (m.has(stroke_key) && m.has(force_key) ? ""
+                                                      : " (the other list is the default's: give both)"),
+           "table");
+  }
+  if (m.has(stroke_key)) {
+    const auto items = m.sequence(stroke_key);
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const SourceLocation at = m.item_location(stroke_key, items[i]);
+      const std::string item = stroke_key + "[" + std::to_string(i) + "] = " + items[i].Scalar();
+      if (i > 0 && !(strokes[i] > strokes[i - 1])) {
+        ctx.fail(at, "'" + stroke_key + "' in " + m.what() + " must be strictly increasing: " + item +
+                         " after " + items[i - 1].Scalar(),
+                 "table");
+      }
+      if (!(strokes[i] > gap)) {
+        char g[32];
+        std::snprintf(g, sizeof g, "%.6g", gap);
+        ctx.fail(at, "'" + stroke_key + "' in " + m.what() + " must exceed " + side + "_gap (" + g +
+                         "): " + item,
+                 "table");
+      }
+    }
+  }
+  if (m.has(force_key)) {
+    const auto items = m.sequence(force_key);
+    for (std::size_t i = 1; i < items.size(); ++i) {
+      if (!(forces[i] > forces[i - 1])) {
+        ctx.fail(m.item_location(force_key, items[i]),
+                 "'" + force_key + "' in " + m.what() + " must be strictly increasing: " + force_key +
+                     "[" + std::to_string(i) + "] = " + items[i].Scalar() + " after " +
+                     items[i - 1].Scalar(),
+                 "table");
+      }
+    }
+  }
+}
+
+const std::vector<std::string>& stroke_stop_lists() {
+  static const std::vector<std::string> keys = {"air_spring_bump_stroke", "air_spring_bump_force",
+                                                "air_spring_rebound_stroke", "air_spring_rebound_force"};
+  return keys;
+}
+
 }  // namespace
 
 namespace io_detail {
@@ -251,7 +317,9 @@ VehicleParameters read_vehicle(const SchemaContext& ctx, const YAML::Node& node,
                                SourceLocation at) {
   std::vector<std::string> keys = {"name", "description"};
   for (const auto& k : keys_of(vehicle_numbers())) keys.push_back(k);
-  for (const char* k : {"stopper_displacement", "stopper_force", "contact"}) keys.emplace_back(k);
+  for (const char* k : {"stopper_displacement", "stopper_force", "air_spring_stops"}) keys.emplace_back(k);
+  for (const auto& k : stroke_stop_lists()) keys.push_back(k);
+  keys.emplace_back("contact");
   const MapReader m(ctx, node, "the vehicle", keys, at);
 
   VehicleParameters p;
@@ -259,10 +327,16 @@ VehicleParameters read_vehicle(const SchemaContext& ctx, const YAML::Node& node,
   m.string_or("description", "");
   for (const auto& f : vehicle_numbers()) m.number_into(f.key, p.*f.member, f.bound);
   read_stopper_table(m, p);
+  m.boolean_into("air_spring_stops", p.air_spring_stops);
+  read_stroke_stop_table(m, "air_spring_bump", p.air_spring_bump_gap, p.air_spring_bump_stroke,
+                         p.air_spring_bump_force);
+  read_stroke_stop_table(m, "air_spring_rebound", p.air_spring_rebound_gap,
+                         p.air_spring_rebound_stroke, p.air_spring_rebound_force);
   KeyLocations written;
   if (m.has("contact")) read_contact(m, p.contact, written);
   add_written_keys(m, keys_of(vehicle_numbers()), written);
-  add_written_keys(m, {"stopper_displacement", "stopper_force"}, written);
+  add_written_keys(m, {"stopper_displacement", "stopper_force", "air_spring_stops"}, written);
+  add_written_keys(m, stroke_stop_lists(), written);
 
   // Cross-field rules (wheelbase within the car...) are IsValid's: point at the key its
   // message names first, else at the vehicle map.

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "railquake/vehicle/anti_roll_bar.h"
+
 namespace railquake {
 namespace {
 
@@ -67,6 +69,30 @@ bool VehicleParameters::IsValid(std::string* error) const {
       return fail("stopper_displacement must be strictly increasing");
     if (!(stopper_force[i] >= 0.0)) return fail("stopper_force entries must be >= 0");
   }
+  if (air_spring_stops) {
+    const struct {
+      const char* side;
+      double gap;
+      const std::vector<double>& stroke;
+      const std::vector<double>& force;
+    } stops[] = {{"bump", air_spring_bump_gap, air_spring_bump_stroke, air_spring_bump_force},
+                 {"rebound", air_spring_rebound_gap, air_spring_rebound_stroke, air_spring_rebound_force}};
+    for (const auto& st : stops) {
+      const std::string key = std::string("air_spring_") + st.side;
+      if (!nonneg(st.gap)) return fail(key + "_gap must be >= 0");
+      if (st.stroke.size() != st.force.size() || st.stroke.empty())
+        return fail(key + "_stroke and " + key + "_force must have the same, non-zero length");
+      for (std::size_t i = 0; i < st.stroke.size(); ++i) {
+        if (!(st.stroke[i] > st.gap) || !std::isfinite(st.stroke[i]))
+          return fail(key + "_stroke entries must exceed " + key + "_gap");
+        if (i > 0 && !(st.stroke[i] > st.stroke[i - 1])) return fail(key + "_stroke must be strictly increasing");
+        if (!(st.force[i] > (i > 0 ? st.force[i - 1] : 0.0)) || !std::isfinite(st.force[i]))
+          return fail(key + "_force entries must be > 0 and strictly increasing");
+      }
+    }
+  }
+  if (!nonneg(anti_roll_bar_stiffness)) return fail("anti_roll_bar_stiffness must be >= 0");
+  if (!nonneg(anti_roll_bar_damping)) return fail("anti_roll_bar_damping must be >= 0");
   std::string why;
   if (!contact.IsValid(&why)) return fail("contact: " + why);
   return true;
@@ -134,6 +160,15 @@ TrainHandles build_train(System& s, const VehicleParameters& p, const TrainSpec&
         PiecewiseLinearCurve::bilinear(p.yaw_damping_low, p.yaw_damping_knee, p.yaw_damping_high));
     auto stopper = std::make_shared<StopperLaw>(
         StopperLaw::table(p.stopper_gap, p.stopper_displacement, p.stopper_force));
+    // Stroke stops beside each vertical air spring, measured from the static, levelled
+    // elongation (car.h): the stops' clearances hold whatever the body's weight.
+    std::shared_ptr<const ConnectorLaw> stroke_stop;
+    if (p.air_spring_stops) {
+      stroke_stop = std::make_shared<StrokeStopLaw>(
+          p.air_spring_static_elongation(kStandardGravity),
+          StrokeStop::table(p.air_spring_bump_gap, p.air_spring_bump_stroke, p.air_spring_bump_force),
+          StrokeStop::table(p.air_spring_rebound_gap, p.air_spring_rebound_stroke, p.air_spring_rebound_force));
+    }
     for (int j = 0; j < 2; ++j) {
       const double xt = j == 0 ? L : -L;  // front truck first
       const BodyDofs& tr = car.trucks[j];
@@ -145,11 +180,16 @@ TrainHandles build_train(System& s, const VehicleParameters& p, const TrainSpec&
         const Vector3d rt(0, side * p.air_spring_half_span, p.air_spring_height - HT);
         connect(s, tn + ".air_spring_z." + sn, car.body, rb, tr, rt, kZ,
                 spring(p.air_spring_vertical, p.air_spring_vertical_damping));
+        if (stroke_stop) connect(s, tn + ".air_spring_stop." + sn, car.body, rb, tr, rt, kZ, stroke_stop);
         connect(s, tn + ".air_spring_y." + sn, car.body, rb, tr, rt, kY, spring(p.air_spring_lateral));
         connect(s, tn + ".air_spring_x." + sn, car.body, rb, tr, rt, kX, spring(p.air_spring_longitudinal));
         const Vector3d yb(xt, side * p.yaw_damper_half_span, p.yaw_damper_height - Hb);
         const Vector3d yt(0, side * p.yaw_damper_half_span, p.yaw_damper_height - HT);
         connect(s, tn + ".yaw_damper." + sn, car.body, yb, tr, yt, kX, yaw_damper);
+      }
+      if (p.anti_roll_bar_stiffness > 0.0 || p.anti_roll_bar_damping > 0.0) {
+        s.add<AntiRollBar>(car.body, tr, p.anti_roll_bar_stiffness, p.anti_roll_bar_damping)
+            .set_name(tn + ".anti_roll_bar");
       }
       const Vector3d lb(xt, 0, p.lateral_damper_height - Hb), lt(0, 0, p.lateral_damper_height - HT);
       connect(s, tn + ".lateral_damper", car.body, lb, tr, lt, kY, spring(0.0, p.lateral_damping));

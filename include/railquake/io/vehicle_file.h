@@ -11,6 +11,9 @@
 //   name?, description?: <string>       # informational
 //   <every double of VehicleParameters>?: <number>   # body_mass, ..., intercar_damper_half_span
 //   stopper_displacement?, stopper_force?: [<number>, ...]   # same length, >= 1
+//   air_spring_stops?: true | false                           # the air-spring stroke stops
+//   air_spring_bump_stroke?, air_spring_bump_force?,          # same length, >= 1, strokes
+//   air_spring_rebound_stroke?, air_spring_rebound_force?: [<number>, ...]  # > their _gap
 //   contact?:
 //     nominal_radius?, contact_half_distance?, hertz_G?, reference_load?, f11?, f22?, f23?,
 //     friction?, creep_speed_floor?, flange_clearance?, flange_height?,

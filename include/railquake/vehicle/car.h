@@ -1,7 +1,9 @@
 // A railway car as data (model.md section 1): seven rigid bodies (car body and two truck
 // frames with y, z, roll, pitch, yaw; four wheelsets with y, z, roll, yaw: 31 DOFs), the
 // primary and secondary suspension as Connectors between attachment points, and one
-// WheelRailContact per wheel (8). A train is N such cars joined by couplers and inter-car
+// WheelRailContact per wheel (8); per truck, bump/rebound stroke stops beside each vertical
+// air spring (named <truck>.air_spring_stop.<left|right>) and an anti-roll bar
+// (<truck>.anti_roll_bar). A train is N such cars joined by couplers and inter-car
 // yaw dampers.
 //
 // Vehicle frame: x in the running direction, y to the left, z up, origin at rail level under
@@ -59,6 +61,32 @@ struct VehicleParameters {
   double stopper_gap = 0.020;
   std::vector<double> stopper_displacement{0.026, 0.032, 0.038, 0.044, 0.048};
   std::vector<double> stopper_force{2.0e3, 5.0e3, 11.0e3, 25.5e3, 49.0e3};
+  // Air-spring stroke stops, per air spring, in parallel with its vertical spring (same
+  // points, z): the bump stop (compression) and the rebound stop (extension), each a free
+  // clearance then a force table against the stroke from the static, levelled height (the
+  // levelling valve holds that height, so build_train measures the stroke from the static
+  // elongation d_static = -(body_mass g / 4) / air_spring_vertical, not from the unloaded
+  // spring). A one-point table is a second stiffness. air_spring_stops = false: none.
+  //   bump [E]: a progressive rubber stop 40 mm below the static height, stiffening from
+  //   0.5 to 2 MN/m over 20 mm (0.5 / 1 / 1.5 / 2 MN/m per 5 mm segment, 2 MN/m beyond).
+  //   rebound [E]: 60 mm above it, a restraint cable/stop of 10 MN/m (50 kN at 65 mm).
+  bool air_spring_stops = true;
+  double air_spring_bump_gap = 0.040;                         // [E] m
+  std::vector<double> air_spring_bump_stroke{0.045, 0.050, 0.055, 0.060};    // [E] m
+  std::vector<double> air_spring_bump_force{2.5e3, 7.5e3, 15.0e3, 25.0e3};   // [E] N
+  double air_spring_rebound_gap = 0.060;                      // [E] m
+  std::vector<double> air_spring_rebound_stroke{0.065};       // [E] m
+  std::vector<double> air_spring_rebound_force{50.0e3};       // [E] N (10 MN/m)
+  // Anti-roll bar, one per truck (vehicle/anti_roll_bar.h): M = k (roll_body - roll_truck)
+  // + c (rates). [E] 2.0 MN m/rad: the middle of the 1-3 MN m/rad per truck of published
+  // high-speed sets; no damping. Both 0: no bar.
+  double anti_roll_bar_stiffness = 2.0e6;                     // [E] N m/rad per truck
+  double anti_roll_bar_damping = 0.0;                         // [E] N m s/rad per truck
+  // The static elongation of one air spring, d = (u_body - u_truck).z < 0, from which the
+  // stroke stops measure: -(body_mass g / 4) / air_spring_vertical (-0.392 m by default).
+  double air_spring_static_elongation(double g = kStandardGravity) const {
+    return -(body_mass * g / 4.0) / air_spring_vertical;
+  }
   // Primary suspension, per axle box (half side of one wheelset)
   double axle_spring_vertical = 1.2e6;                        // [P] N/m
   double axle_damping_vertical = 4.0e4;                       // [P] N s/m
