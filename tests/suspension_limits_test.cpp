@@ -8,6 +8,8 @@
 // - the assembled default car: the stops sit at zero stroke at the static equilibrium (the
 //   levelled height), the bar adds exactly its stiffness to the linearised K, and the body's
 //   roll stiffness on held trucks under a static roll moment is 4 k_z b2^2 + 2 k_bar;
+// - a quarter body bouncing into both stops under IDA with event location: energy
+//   conserved, turning points from the energy balance;
 // - a large static roll moment on the car: the bump stop engages and carries the table's
 //   force at its stroke, and the body rolls less than without stops;
 // - the rolling modes of the default car with and without the bar (modal.h);
@@ -25,12 +27,14 @@
 
 #include "railquake/analysis/modal.h"
 #include "railquake/elements/external_force.h"
+#include "railquake/integrators/ida.h"
 #include "railquake/io/model_file.h"
 #include "railquake/io/vehicle_file.h"
 #include "railquake/system/jacobian_check.h"
 #include "railquake/vehicle/anti_roll_bar.h"
 #include "railquake/vehicle/connector.h"
 #include "railquake/vehicle/connector_law.h"
+#include "railquake/vehicle/rigid_body.h"
 #include "test_support.h"
 #include "vehicle_support.h"
 
@@ -240,6 +244,97 @@ TEST(SuspensionLimitsJacobian, AntiRollBarWithAndWithoutDamping) {
   EXPECT_THROW(AntiRollBar(body, body, 1.0), std::invalid_argument);
   const BodyDofs no_roll = add_body_dofs(system, "slider", "y z");
   EXPECT_THROW(AntiRollBar(body, no_roll, 1.0), std::invalid_argument);
+}
+
+// --- dynamics ----------------------------------------------------------------------------
+
+// The potential of the default stops at stroke s, integrated here by hand: the trapezoids
+// of the table, then the tail's triangle and rectangle.
+double stop_energy(double s) {
+  auto side = [](double x, double gap, const std::vector<double>& stroke, const std::vector<double>& force,
+                 double tail) {
+    double e = 0.0, x0 = gap, f0 = 0.0;
+    for (std::size_t i = 0; i < stroke.size(); ++i) {
+      if (x <= x0) return e;
+      const double x1 = std::min(x, stroke[i]);
+      const double f1 = f0 + (force[i] - f0) * (x1 - x0) / (stroke[i] - x0);
+      e += 0.5 * (f0 + f1) * (x1 - x0);
+      if (x <= stroke[i]) return e;
+      x0 = stroke[i];
+      f0 = force[i];
+    }
+    return e + f0 * (x - x0) + 0.5 * tail * (x - x0) * (x - x0);
+  };
+  return s >= 0.0 ? side(s, kReboundGap, kReboundStroke, kReboundForce, 1.0e7)
+                  : side(-s, kBumpGap, kBumpStroke, kBumpForce, 2.0e6);
+}
+
+TEST(SuspensionLimitsDynamics, AQuarterBodyBouncesIntoBothStopsAndConservesEnergy) {
+  // A quarter of the car body (8 t) on one air spring (200 kN/m) and its stops, no gravity
+  // and no damping, so the reference is the spring's rest (0): started at 0.35 m/s down, it
+  // stores 490 J, which takes it past the bump gap into the table's fourth segment (the
+  // spring alone holds 302.5 J at 55 mm, the table 87.5 J up to 55 mm), then up past the
+  // 60 mm rebound gap into the 10 MN/m cable (360 J in the spring at 60 mm). IDA stops at
+  // every kink (event location), so each segment is integrated smoothly.
+  const double m = 8.0e3, k = 2.0e5, v0 = -0.35;
+  System sys;
+  const BodyDofs b = add_body_dofs(sys, "body", "z");
+  sys.set_initial(b.dof[body_z], 0.0, v0);
+  RigidBodyProperties p;
+  p.mass = m;
+  p.gravity = 0.0;
+  sys.add<RigidBody>(b, p);
+  const BodyPoint at = BodyPoint::on(b, Eigen::Vector3d::Zero());
+  sys.add<Connector>(at, BodyPoint::fixed(), Eigen::Vector3d::UnitZ(), std::make_shared<LinearSpringDamperLaw>(k, 0.0));
+  sys.add<Connector>(at, BodyPoint::fixed(), Eigen::Vector3d::UnitZ(), std::make_shared<StrokeStopLaw>(default_stops(0.0)));
+  Assembler a(sys);
+  testing::State st(a);
+  IdaOptions o;
+  o.t_end = 1.2;  // down into the bump stop, up into the rebound stop, down again
+  o.output_interval = 1e-4;
+  o.rtol = 1e-10;
+  o.atol = 1e-13;
+  o.max_order = 5;
+  o.event_location = true;
+  o.error_test = ErrorTestScope::all;
+  testing::Recorder rec({a.q_index(b.dof[body_z]), a.v_index(b.dof[body_z])});
+  const RunSummary sum = IdaIntegrator(o).run(a, st.y, st.yp, &rec);
+  ASSERT_TRUE(sum.ok()) << sum.report();
+  const double E0 = 0.5 * m * v0 * v0;
+  double drift = 0.0, z_max = 0.0, z_min = 0.0;
+  for (const auto& row : rec.values) {
+    drift = std::max(drift, std::abs(0.5 * m * row[1] * row[1] + 0.5 * k * row[0] * row[0] + stop_energy(row[0]) - E0));
+    z_max = std::max(z_max, row[0]);
+    z_min = std::min(z_min, row[0]);
+  }
+  // As VehiclePartsDynamics.TableStopperImpactsConserveEnergy: rtol 1e-10 per step,
+  // measured drift 9.4e-9 E0, bound 1e-7 E0; a wrong segment, slope or side
+  // shows at 1e-2 E0 or more (the smallest segment's energy, 6.25 J, is 1.3e-2 E0).
+  EXPECT_LT(drift, 1e-7 * E0) << sum.report();
+  // Turning points from the energy balance, solved by hand in their segments:
+  //   bump, segment 4 (55-60 mm, 2 MN/m from 15 kN):
+  //     1/2 k x^2 + 87.5 J + 15 kN (x - 55 mm) + 1/2 2e6 (x - 55 mm)^2 = E0
+  //   rebound, cable (10 MN/m from 60 mm): 1/2 k x^2 + 1/2 1e7 (x - 60 mm)^2 = E0.
+  auto root = [](double A, double B, double C) { return (-B + std::sqrt(B * B - 4 * A * C)) / (2 * A); };
+  const double u = root(0.5 * k + 1.0e6, k * 0.055 + 15.0e3, 0.5 * k * 0.055 * 0.055 + 87.5 - E0);
+  const double w = root(0.5 * k + 5.0e6, k * 0.060, 0.5 * k * 0.060 * 0.060 - E0);
+  EXPECT_NEAR(stop_energy(-0.055), 87.5, 1e-9);  // 6.25 + 25 + 56.25 J
+  ASSERT_GT(u, 0.0);
+  ASSERT_LT(u, 0.005);
+  ASSERT_GT(w, 0.0);
+  ASSERT_LT(w, 0.005);
+  // Sampled every 1e-4 s: at a turning point the sampling error is at most a dt^2 / 2,
+  // a <= (k x + stop force) / m ~ 35 m/s^2 (bump) and 7 m/s^2 (rebound): 2e-7 m (measured
+  // 1.8e-9 and 5.2e-9 m: 58.37 mm of bump, 64.01 mm of rebound); bound 5e-7 m.
+  EXPECT_NEAR(z_min, -(0.055 + u), 5e-7);
+  EXPECT_NEAR(z_max, 0.060 + w, 5e-7);
+  std::printf("drift %.2e E0, bump turning point %+.1e m, rebound %+.1e m, %ld root stops\n", drift / E0,
+              z_min + (0.055 + u), z_max - (0.060 + w), static_cast<long>(sum.root_stops));
+  RecordProperty("bump_max_stroke_m", std::to_string(-z_min));
+  RecordProperty("rebound_max_stroke_m", std::to_string(z_max));
+  // Events: the bump (gap and knots 45, 50, 55 mm, in and out) at least once, the rebound
+  // gap in and out at least once (measured 14: the second descent enters the bump again).
+  EXPECT_GE(sum.root_stops, 8 + 2) << sum.report();
 }
 
 // --- the assembled car --------------------------------------------------------------------
