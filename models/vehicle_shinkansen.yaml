@@ -66,6 +66,9 @@ stopper_force: [2.0e3, 5.0e3, 11.0e3, 25.5e3, 49.0e3]      # [S] force table, fo
 # unloaded spring. Each table: force [N] against |stroke| [m], zero at the gap, last slope
 # beyond; one point = a second stiffness. air_spring_stops: false removes them.
 air_spring_stops: true
+# Exact (Bryant-angle) rotations of every body; false gives the small-rotation car, the
+# finite one's limit at small amplitude, for comparisons only.
+finite_rotations: true
 air_spring_bump_gap: 0.040        # [E] estimate: bump (compression) clearance 40 mm, of the order of a Shinkansen-type air spring's emergency-stop clearance
 air_spring_bump_stroke: [0.045, 0.050, 0.055, 0.060]  # [E] estimate: progressive rubber bump stop, stroke [m] ...
 air_spring_bump_force: [2.5e3, 7.5e3, 15.0e3, 25.0e3] # [E] ... force [N]: 0.5 / 1 / 1.5 / 2 MN/m per 5 mm, 2 MN/m beyond
@@ -107,6 +110,7 @@ contact:
   rail_lateral_stiffness: 3.0e7   # [E] estimate: k_p about 30 MN/m per fastener (5e7 N/m per m of rail)
   flange_slip_speed: 0.01         # [E] estimate: tanh regularisation of the flange-face friction [m/s]
   flange_tip_rounding: 0.002      # [E] estimate: the flange tip's rounding, the blend width between the flange face and the tip on the crown [m]
+  rail_head_width: 0.065          # [S] JIS E 1101 60 kg rail head width: the flange tip rides on the crown up to its field edge [m]
   flange_creep_fade: 0.0005       # [E] numerical smoothing: the tread's lateral creep is withdrawn over the first 0.5 mm of flange overlap [m]
   max_compression: 0.005          # numerical guard, not a physical parameter (wheel_rail_contact.h): beyond it a step is refused as non-physical [m]
   tread:

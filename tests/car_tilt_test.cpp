@@ -1,14 +1,17 @@
-// The car under a quasi-static lateral acceleration a (a load m a along +y on every body),
-// solved with KINSOL on the finite-rotation car:
-// - the whole car's moment balance about the line's x axis holds in the deformed,
-//   leaning configuration: the weights and loads at the displaced CGs, the rail reactions
-//   at the rolled wheels' contact points and the couples of the suspension connectors
-//   (force pairs along a fixed axis at ends that have moved apart) sum to zero. This is
-//   the overturning moment of the leaning car (P-delta) that small rotations miss;
+// The car under a lateral acceleration a ramped slowly from 0 to 0.8 g over 40 s (a load
+// m a along +y on every body; quasi-static against roll modes of 0.5-1.3 Hz), standing on
+// still rails, integrated by IDA:
+// - the whole car's moment balance about the line's x axis holds in the deformed, leaning
+//   configuration at every output: what the bodies need (their residual rows) equals the
+//   moment of the loads at the displaced CGs, the rail reactions at the rolled wheels'
+//   contact points and the couples of the suspension connectors. That is the overturning
+//   moment of the leaning car (P-delta), which the small-rotation car misses;
 // - the windward wheels lift off below the rigid car's a / g = b / h_G, because the body
 //   leans on its suspension towards the leeward rail (its CG moves outwards);
-// - the lift-off acceleration agrees with the same balance written for the state at
-//   lift-off (windward reactions zero): a / g = sum m_i (y_L - y_i) / sum m_i z_i + couples.
+// - past lift-off the car is seen to roll over.
+// (A KINSOL path over the same loads was tried first: standing still, a conical tread gives
+// no lateral stiffness inside the 6 mm flange clearance, and Newton's steps across that
+// plateau fail; the slow ramp crosses it dynamically.)
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,16 +19,20 @@
 #include <Eigen/Geometry>
 
 #include "railquake/elements/external_force.h"
+#include "railquake/integrators/ida.h"
+#include "railquake/integrators/observer.h"
 #include "railquake/integrators/static_equilibrium.h"
 #include "railquake/seismic/time_function.h"
 #include "railquake/vehicle/car.h"
+#include "railquake/vehicle/rigid_body.h"
 #include "test_support.h"
 
 namespace railquake {
 namespace {
 
 constexpr double kG = kStandardGravity;
-constexpr double kMaxA = 1.0;  // the load at "time" 1 is m * 1.0 g; time = a / g
+constexpr double kRampTime = 40.0;  // s: 0 -> kMaxA over the run (the roll modes are ~0.5-1.3 Hz)
+constexpr double kMaxA = 0.8;       // g
 
 struct TiltedCar {
   System s;
@@ -37,7 +44,7 @@ struct TiltedCar {
     h = build_train(s, p, TrainSpec{1, 0.0, 1, 0.0}, std::make_shared<PrescribedRails>(PrescribedRailsSpec{}));
     const CarHandles& c = h.cars[0];
     auto load = [&](const BodyDofs& b, double mass) {
-      s.add<ExternalForce>(b.dof[body_y], make_table({0.0, 1.0}, {0.0, mass * kMaxA * kG}));
+      s.add<ExternalForce>(b.dof[body_y], make_table({0.0, kRampTime}, {0.0, mass * kMaxA * kG}));
     };
     load(c.body, p.body_mass);
     for (const auto& t : c.trucks) load(t, p.truck_mass);
@@ -46,173 +53,170 @@ struct TiltedCar {
     y.assign(static_cast<std::size_t>(a->size()), 0.0);
     yp = y;
     a->initial_state(y, yp);
-    static_initial_guess(*a, p, h, y);
-  }
-  // Static solves from the current state's acceleration to a_over_g in steps of at most
-  // 0.005 g (continuation: the wheelsets first slide across the flange clearance, where a
-  // standing car has no lateral stiffness but the flange's).
-  double current = 0.0;
-  bool solve(double a_over_g) {
-    if (current == 0.0 && a_over_g > 0.0) {
-      // Standing still, the conical treads give no lateral stiffness inside the flange
-      // clearance (the two wheels' lateral components cancel at any y), so any lateral
-      // load first slides every wheelset across it: start the Newton iteration with the
-      // whole car moved over to the flanges (0.5 mm of overlap).
-      const CarHandles& c = h.cars[0];
-      const double shift = p.contact.flange_clearance + 0.0005;
-      y[a->q_index(c.body.dof[body_y])] += shift;
-      for (const auto& t : c.trucks) y[a->q_index(t.dof[body_y])] += shift;
-      for (const auto& w : c.wheelsets) y[a->q_index(w.dof[body_y])] += shift;
-    }
-    const int n = std::max(1, static_cast<int>(std::ceil(std::abs(a_over_g - current) / 0.005)));
-    const double from = current;
-    for (int i = 1; i <= n; ++i)
-      if (!solve_at(from + (a_over_g - from) * i / n)) return false;
-    return true;
-  }
-  bool solve_at(double a_over_g) {
     StaticOptions o = train_static_options();
-    o.time = a_over_g;
     o.function_tolerance = 1e-6;
-    std::vector<double> trial = y, trial_p = yp;
-    const RunSummary sum = solve_static_equilibrium(*a, o, trial, trial_p);
-    last = sum.report();
-    if (sum.reason != TerminationReason::completed) return false;
-    y = trial;
-    yp = trial_p;
-    current = a_over_g;
-    return true;
-  }
-  std::string last;
-  double value(DofId d) const { return y[a->q_index(d)]; }
-  WheelRailState wheel(int slot) const {
-    const std::vector<double> zeros(y.size(), 0.0);
-    const WheelRailContact* w = h.cars[0].wheels[static_cast<std::size_t>(slot)];
-    return w->state(a->local_state(*w, 0.0, y, zeros));
-  }
-  double windward_load() const {  // the right wheels (y < 0): odd slots
-    double n = 0.0;
-    for (int slot = 1; slot < 8; slot += 2) n += wheel(slot).vertical_force;
-    return n;
+    const RunSummary sum = solve_train_static(*a, p, h, y, yp, o);
+    EXPECT_EQ(sum.reason, TerminationReason::completed) << sum.report();
   }
 };
 
-// The moment about the line's x axis (through rail level at the track centre) of every
-// force on the car, in the deformed state, as (sum, scale): zero at equilibrium.
-std::pair<double, double> moment_balance(const TiltedCar& c, double a_over_g) {
+double value(const TiltedCar& c, std::span<const double> y, DofId d) { return y[c.a->q_index(d)]; }
+
+WheelRailState wheel(const TiltedCar& c, int slot, std::span<const double> y, std::span<const double> yp) {
+  const WheelRailContact* w = c.h.cars[0].wheels[static_cast<std::size_t>(slot)];
+  return w->state(c.a->local_state(*w, 0.0, y, yp));
+}
+
+// The moment about the line's x axis (through rail level at the track centre) of all
+// forces on the car but gravity, two ways, as (difference, scale): from the bodies' own
+// residual rows (what each body needs from outside: m y'', m (z'' + g) and its roll row,
+// the line-frame x moment about its CG, so that sum y_i r_z,i - z_i r_y,i + r_roll,i is the
+// moment of every non-gravity force on it), and from the forces themselves: the lateral
+// loads m a at the CGs, the rail reactions at the rolled wheels' contact points (still
+// rails: y = s b + y_c, z = z_c = rise + dr(eta)) and the connector pairs (+f e on b at P_b,
+// -f e on a at P_a; P_a = P_b in the reference for every suspension element: the couple
+// (u_b - u_a) x f e). Zero in a consistent mechanics at any state; small rotations miss the
+// turning of the lever arms (P-delta) and leave the difference.
+std::pair<double, double> moment_balance(const TiltedCar& c, double t, std::span<const double> y,
+                                         std::span<const double> yp) {
   const CarHandles& car = c.h.cars[0];
   const VehicleParameters& p = c.p;
-  double sum = 0.0, scale = 0.0;
-  auto body_load = [&](const BodyDofs& b, double mass, double height) {
-    const double y = c.value(b.dof[body_y]), z = height + c.value(b.dof[body_z]);
-    const double m = y * (-mass * kG) - z * (mass * a_over_g * kG);  // r x F, x part: r_y F_z - r_z F_y
-    sum += m;
-    scale += std::abs(z * mass * kG);
+  const double a_now = kMaxA * kG * t / kRampTime;
+  double from_bodies = 0.0, from_forces = 0.0, scale = 0.0;
+  auto body = [&](const BodyDofs& b, double mass, double height) {
+    const double yb = value(c, y, b.dof[body_y]), zb = height + value(c, y, b.dof[body_z]);
+    from_forces += -zb * mass * a_now;  // the load m a along +y at the CG
+    scale += mass * kG * std::abs(zb);
   };
-  body_load(car.body, p.body_mass, p.body_cg_height);
-  for (const auto& t : car.trucks) body_load(t, p.truck_mass, p.truck_cg_height);
-  for (const auto& w : car.wheelsets) body_load(w, p.wheelset_mass, p.contact.nominal_radius);
-  // Rail reactions on the wheels at their contact points (y = s b + y_c, z = z_c; still
-  // rails: y_R = z_R = 0, and z_c = rise + dr(eta)).
+  body(car.body, p.body_mass, p.body_cg_height);
+  for (const auto& tr : car.trucks) body(tr, p.truck_mass, p.truck_cg_height);
+  for (const auto& w : car.wheelsets) body(w, p.wheelset_mass, p.contact.nominal_radius);
+  auto height_of = [&](const BodyDofs& b) {
+    if (b.dof == car.body.dof) return p.body_cg_height;
+    for (const auto& w : car.wheelsets)
+      if (b.dof == w.dof) return p.contact.nominal_radius;
+    return p.truck_cg_height;
+  };
+  for (const auto& comp : c.s.components()) {
+    if (const auto* rb = dynamic_cast<const RigidBody*>(comp.get())) {
+      Eigen::VectorXd r(rb->num_rows());
+      rb->residual(c.a->local_state(*rb, t, y, yp), r);
+      const BodyDofs& b = rb->body();
+      // Local rows in BodyAxis order of the present axes: y, z, roll first for every body.
+      const double yb = value(c, y, b.dof[body_y]), zb = height_of(b) + value(c, y, b.dof[body_z]);
+      from_bodies += yb * r[1] - zb * r[0] + r[2];
+    } else if (const auto* conn = dynamic_cast<const Connector*>(comp.get())) {
+      auto axes = [&](const BodyPoint& pt) {
+        std::array<double, kBodyAxes> q{};
+        for (int ax = 0; ax < kBodyAxes; ++ax)
+          if (pt.body.has(ax)) q[static_cast<std::size_t>(ax)] = value(c, y, pt.body.dof[static_cast<std::size_t>(ax)]);
+        return q;
+      };
+      const Eigen::Vector3d ua = point_displacement(conn->point_a(), axes(conn->point_a()));
+      const Eigen::Vector3d ub = point_displacement(conn->point_b(), axes(conn->point_b()));
+      from_forces += (ub - ua).cross(conn->force(c.a->local_state(*conn, t, y, yp)) * conn->direction()).x();
+    }
+  }
   for (int slot = 0; slot < 8; ++slot) {
-    const WheelRailState st = c.wheel(slot);
+    const WheelRailState st = wheel(c, slot, y, yp);
     const int side = slot % 2 == 0 ? 1 : -1;
     const double yc = side * p.contact.contact_half_distance + st.lateral_displacement;
     const double zc = st.rise + p.contact.geometry->at(st.eta).radius_change;
-    sum += yc * st.vertical_force - zc * st.lateral_force;
+    from_forces += yc * st.vertical_force - zc * st.lateral_force;
   }
-  // Connector pairs: +f e on b at P_b, -f e on a at P_a, with P_a = P_b in the reference
-  // (every suspension element joins one physical point): couple (u_b - u_a) x f e.
-  const std::vector<double> zeros(c.y.size(), 0.0);
-  for (const auto& comp : c.s.components()) {
-    const auto* conn = dynamic_cast<const Connector*>(comp.get());
-    if (!conn) continue;
-    const LocalState ls = c.a->local_state(*conn, 0.0, c.y, zeros);
-    auto axes = [&](const BodyPoint& pt) {
-      std::array<double, kBodyAxes> q{};
-      for (int ax = 0; ax < kBodyAxes; ++ax)
-        if (pt.body.has(ax)) q[static_cast<std::size_t>(ax)] = c.value(pt.body.dof[static_cast<std::size_t>(ax)]);
-      return q;
-    };
-    const Eigen::Vector3d ua = point_displacement(conn->point_a(), axes(conn->point_a()));
-    const Eigen::Vector3d ub = point_displacement(conn->point_b(), axes(conn->point_b()));
-    const Eigen::Vector3d couple = (ub - ua).cross(conn->force(ls) * conn->direction());
-    sum += couple.x();
-  }
-  return {sum, scale};
+  return {from_bodies - from_forces, scale};
 }
 
-TEST(CarTilt, MomentBalanceHoldsInTheLeaningCar) {
-  TiltedCar c;
-  ASSERT_TRUE(c.solve(0.0));
-  for (double a : {0.1, 0.2, 0.3, 0.4, 0.5}) {
-    ASSERT_TRUE(c.solve(a)) << "a = " << a << " g: " << c.last;
-    const auto [sum, scale] = moment_balance(c, a);
-    // KINSOL stops at max |F| <= 1e-6 N: the moments of those residuals over lever arms
-    // of ~2 m are ~1e-5 N m against an overturning moment of ~5e5 N m. Bound 1e-9 of the
-    // scale (5e-4 N m): the small-rotation car misses the P-delta moment of its leaning
-    // body, m g y_lean ~ 3e5 N * 0.05 m = 1.5e4 N m, 3e-2 of the scale.
-    EXPECT_LT(std::abs(sum), 1e-9 * scale) << "a = " << a << " g: " << sum << " N m of " << scale;
+// Ramps the load and watches: lift-off of the windward (right, y < 0) wheels, the
+// balance, the body's roll.
+struct TiltWatch final : Observer {
+  const TiltedCar& c;
+  double static_windward = 0.0;
+  double lift_off = -1.0, worst_balance = 0.0, balance_scale = 1.0, overturned = -1.0;
+  double roll_at_lift_off = 0.0, lateral_at_lift_off = 0.0;
+  explicit TiltWatch(const TiltedCar& car) : c(car) {}
+  double windward(std::span<const double> y, std::span<const double> yp) const {
+    double n = 0.0;
+    for (int slot = 1; slot < 8; slot += 2) n += wheel(c, slot, y, yp).vertical_force;
+    return n;
   }
+  bool on_output(double t, std::span<const double> y, std::span<const double> yp) override {
+    if (t == 0.0) static_windward = windward(y, yp);
+    const double roll = value(c, y, c.h.cars[0].body.dof[body_roll]);
+    if (lift_off < 0.0) {
+      const auto [diff, scale] = moment_balance(c, t, y, yp);
+      worst_balance = std::max(worst_balance, std::abs(diff));
+      balance_scale = scale;
+      if (windward(y, yp) <= 1e-3 * static_windward) {
+        lift_off = t;
+        roll_at_lift_off = roll;
+        lateral_at_lift_off = value(c, y, c.h.cars[0].body.dof[body_y]);
+      }
+    }
+    if (overturned < 0.0 && std::abs(roll) > 0.6) overturned = t;  // 34 deg: well past any recovery
+    return overturned < 0.0;
+  }
+};
+
+TiltWatch tilt(TiltedCar& c, RunSummary* out) {
+  IdaOptions o;
+  o.t_end = kRampTime;
+  o.output_interval = 0.02;
+  o.rtol = 1e-6;
+  o.atol = 1e-8;
+  TiltWatch w(c);
+  *out = IdaIntegrator(o).run(*c.a, c.y, c.yp, &w);
+  return w;
 }
 
-TEST(CarTilt, WindwardWheelsLiftBeforeTheRigidCarWould) {
-  TiltedCar c;
-  ASSERT_TRUE(c.solve(0.0));
-  const double static_load = c.windward_load();
-  // Step up to the first acceleration without an equilibrium carrying the windward wheels,
-  // then bisect to 1e-4 g.
-  double lo = 0.0, hi = -1.0;
-  for (double a = 0.05; a <= 0.80 + 1e-12; a += 0.05) {
-    const std::vector<double> keep = c.y;
-    const double keep_a = c.current;
-    if (c.solve(a) && c.windward_load() > 1e-6 * static_load) {
-      lo = a;
-    } else {
-      c.y = keep;
-      c.current = keep_a;
-      hi = a;
-      break;
-    }
-  }
-  ASSERT_GT(hi, 0.0) << "the windward wheels carry load up to 0.8 g";
-  std::vector<double> y_lo = c.y;
-  c.current = lo;
-  while (hi - lo > 1e-4) {
-    const double mid = 0.5 * (lo + hi);
-    c.y = y_lo;
-    c.current = lo;
-    if (c.solve(mid) && c.windward_load() > 1e-6 * static_load) {
-      lo = mid;
-      y_lo = c.y;
-    } else {
-      hi = mid;
-    }
-  }
-  c.y = y_lo;
-  c.current = lo;
-  ASSERT_TRUE(c.solve(lo));
-  const VehicleParameters& p = c.p;
+double rigid_lift_off(const VehicleParameters& p) {
   const double hG = (p.body_mass * p.body_cg_height + 2 * p.truck_mass * p.truck_cg_height +
                      4 * p.wheelset_mass * p.contact.nominal_radius) / p.total_mass();
-  const double rigid = p.contact.contact_half_distance / hG;
-  const double body_roll = c.value(c.h.cars[0].body.dof[body_roll]);
-  const double body_lean = c.value(c.h.cars[0].body.dof[body_y]);
-  RecordProperty("lift_off_a_over_g", std::to_string(lo));
+  return p.contact.contact_half_distance / hG;
+}
+
+TEST(CarTilt, LeaningCarLiftsEarlierThanARigidOneAndOverturns) {
+  TiltedCar c;
+  RunSummary sum;
+  const TiltWatch w = tilt(c, &sum);
+  ASSERT_GT(w.lift_off, 0.0) << sum.report();
+  const double a_lift = kMaxA * w.lift_off / kRampTime, rigid = rigid_lift_off(c.p);
+  RecordProperty("lift_off_a_over_g", std::to_string(a_lift));
   RecordProperty("rigid_car_a_over_g", std::to_string(rigid));
-  RecordProperty("body_roll_at_lift_off_rad", std::to_string(body_roll));
-  RecordProperty("body_lateral_at_lift_off_m", std::to_string(body_lean));
-  // The body leans outwards (towards +y, rolling towards the leeward side: negative roll
-  // lifts the right side... the load pushes +y, so the right (windward) side rises).
-  EXPECT_GT(body_lean, 0.0);
-  // The lean moves the body's CG by ~ (Hb - roll centre) * roll + the suspension's lateral
-  // play: the lift-off comes measurably earlier than the rigid car's 0.648 g. The balance
-  // at lift-off, with the windward reactions zero, is the static calculation of the
-  // lift-off acceleration itself (MomentBalanceHoldsInTheLeaningCar checks it at every a).
-  EXPECT_LT(lo, rigid - 0.02);
-  EXPECT_GT(lo, 0.3);
-  const auto [sum, scale] = moment_balance(c, lo);
-  EXPECT_LT(std::abs(sum), 1e-9 * scale);
+  RecordProperty("body_roll_at_lift_off_rad", std::to_string(w.roll_at_lift_off));
+  RecordProperty("body_lateral_at_lift_off_m", std::to_string(w.lateral_at_lift_off));
+  RecordProperty("worst_moment_balance_relative", std::to_string(w.worst_balance / w.balance_scale));
+  RecordProperty("overturned_at_a_over_g", std::to_string(kMaxA * w.overturned / kRampTime));
+  // The balance of moments about the rail line holds in the leaning car to the
+  // integrator's accuracy at the (interpolated) outputs: measured 6.3e-5 of the weight's
+  // moment at rtol 1e-6, 5.1e-5 at 1e-7 and 1.5e-5 at 1e-8. Bound 1e-3; the small-rotation
+  // car leaves 3.2e-2 (SmallRotationCarMissesTheOverturningMoment).
+  EXPECT_LT(w.worst_balance, 1e-3 * w.balance_scale);
+  // The body leans outwards on its suspension before the wheels lift (measured: 108 mm
+  // lateral, roll -0.050 rad), so they lift below the rigid car's b / h_G = 0.6215 g:
+  // measured 0.598 g (the small-rotation car: 0.621 g, the rigid value, as on main before
+  // issue 15). Bound: at least 0.01 g below the rigid value (the output grid resolves
+  // 4e-4 g).
+  EXPECT_GT(w.lateral_at_lift_off, 0.0);
+  EXPECT_LT(a_lift, rigid - 0.01);
+  // Once lifted, the car rolls over under a load that keeps growing: it is seen to
+  // overturn (the roll passes 0.6 rad) before the ramp's end.
+  EXPECT_GT(w.overturned, w.lift_off);
+}
+
+TEST(CarTilt, SmallRotationCarMissesTheOverturningMoment) {
+  VehicleParameters p;
+  p.finite_rotations = false;
+  TiltedCar c(p);
+  RunSummary sum;
+  const TiltWatch w = tilt(c, &sum);
+  RecordProperty("small_rotation_worst_moment_balance_relative", std::to_string(w.worst_balance / w.balance_scale));
+  RecordProperty("small_rotation_lift_off_a_over_g", std::to_string(kMaxA * w.lift_off / kRampTime));
+  // Its lever arms do not turn, so the moment of its forces about the rail line differs
+  // from what its bodies need by the P-delta moments of the lean (measured 3.2e-2), and
+  // it lifts at the rigid car's value.
+  EXPECT_GT(w.worst_balance, 1e-2 * w.balance_scale) << sum.report();
+  EXPECT_NEAR(kMaxA * w.lift_off / kRampTime, rigid_lift_off(p), 0.005);
 }
 
 }  // namespace

@@ -52,7 +52,8 @@ std::string read_text(const fs::path& path) { return testing::read_file(path); }
 #define RQ_CONTACT_DOUBLES(X)                                                                 \
   X(nominal_radius) X(contact_half_distance) X(hertz_G) X(reference_load) X(f11) X(f22)      \
   X(f23) X(friction) X(creep_speed_floor) X(flange_clearance) X(flange_height)               \
-  X(rail_lateral_stiffness) X(max_compression) X(flange_slip_speed) X(flange_tip_rounding)
+  X(rail_lateral_stiffness) X(max_compression) X(flange_slip_speed) X(flange_tip_rounding)      \
+  X(rail_head_width)
 
 // Field-by-field exact comparison; the tread geometry by its values on a grid of eta
 // (both sides of the centre, into the flange region).

@@ -103,6 +103,7 @@ const std::vector<NumberField<WP>>& contact_numbers() {
       {"flange_slip_speed", &WP::flange_slip_speed, Bound::positive},
       {"flange_tip_rounding", &WP::flange_tip_rounding, Bound::positive},
       {"flange_creep_fade", &WP::flange_creep_fade, Bound::positive},
+      {"rail_head_width", &WP::rail_head_width, Bound::positive},
   };
   return fields;
 }
@@ -317,7 +318,8 @@ VehicleParameters read_vehicle(const SchemaContext& ctx, const YAML::Node& node,
                                SourceLocation at) {
   std::vector<std::string> keys = {"name", "description"};
   for (const auto& k : keys_of(vehicle_numbers())) keys.push_back(k);
-  for (const char* k : {"stopper_displacement", "stopper_force", "air_spring_stops"}) keys.emplace_back(k);
+  for (const char* k : {"stopper_displacement", "stopper_force", "air_spring_stops", "finite_rotations"})
+    keys.emplace_back(k);
   for (const auto& k : stroke_stop_lists()) keys.push_back(k);
   keys.emplace_back("contact");
   const MapReader m(ctx, node, "the vehicle", keys, at);
@@ -328,6 +330,7 @@ VehicleParameters read_vehicle(const SchemaContext& ctx, const YAML::Node& node,
   for (const auto& f : vehicle_numbers()) m.number_into(f.key, p.*f.member, f.bound);
   read_stopper_table(m, p);
   m.boolean_into("air_spring_stops", p.air_spring_stops);
+  m.boolean_into("finite_rotations", p.finite_rotations);
   read_stroke_stop_table(m, "air_spring_bump", p.air_spring_bump_gap, p.air_spring_bump_stroke,
                          p.air_spring_bump_force);
   read_stroke_stop_table(m, "air_spring_rebound", p.air_spring_rebound_gap,
@@ -335,7 +338,7 @@ VehicleParameters read_vehicle(const SchemaContext& ctx, const YAML::Node& node,
   KeyLocations written;
   if (m.has("contact")) read_contact(m, p.contact, written);
   add_written_keys(m, keys_of(vehicle_numbers()), written);
-  add_written_keys(m, {"stopper_displacement", "stopper_force", "air_spring_stops"}, written);
+  add_written_keys(m, {"stopper_displacement", "stopper_force", "air_spring_stops", "finite_rotations"}, written);
   add_written_keys(m, stroke_stop_lists(), written);
 
   // Cross-field rules (wheelbase within the car...) are IsValid's: point at the key its

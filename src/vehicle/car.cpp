@@ -126,6 +126,7 @@ TrainHandles build_train(System& s, const VehicleParameters& p, const TrainSpec&
   const double r0 = p.contact.nominal_radius;
   const double L = p.truck_half_distance, a = p.half_wheelbase;
   const double Hb = p.body_cg_height, HT = p.truck_cg_height;
+  const RotationKinematics rotations = p.finite_rotations ? RotationKinematics::finite : RotationKinematics::small;
   TrainHandles out;
   for (int k = 0; k < train.cars; ++k) {
     CarHandles car;
@@ -134,18 +135,18 @@ TrainHandles build_train(System& s, const VehicleParameters& p, const TrainSpec&
     // Line position of this car's centre: cars follow the first one.
     const double x_car = train.x_front - train.heading * k * p.car_length;
 
-    car.body = add_body_dofs(s, n + ".body", "y z roll pitch yaw");
+    car.body = add_body_dofs(s, n + ".body", "y z roll pitch yaw", rotations);
     RigidBodyProperties body{p.body_mass, p.body_roll_inertia, p.body_pitch_inertia, p.body_yaw_inertia};
     s.add<RigidBody>(car.body, body).set_name(n + ".body");
     for (int j = 0; j < 2; ++j) {
       const std::string tn = n + ".truck" + std::to_string(j + 1);
-      car.trucks[j] = add_body_dofs(s, tn, "y z roll pitch yaw");
+      car.trucks[j] = add_body_dofs(s, tn, "y z roll pitch yaw", rotations);
       RigidBodyProperties truck{p.truck_mass, p.truck_roll_inertia, p.truck_pitch_inertia, p.truck_yaw_inertia};
       s.add<RigidBody>(car.trucks[j], truck).set_name(tn);
     }
     for (int i = 0; i < 4; ++i) {
       const std::string wn = n + ".ws" + std::to_string(i + 1);
-      car.wheelsets[i] = add_body_dofs(s, wn, "y z roll yaw");
+      car.wheelsets[i] = add_body_dofs(s, wn, "y z roll yaw", rotations);
       RigidBodyProperties ws;
       ws.mass = p.wheelset_mass;
       ws.roll_inertia = p.wheelset_roll_inertia;

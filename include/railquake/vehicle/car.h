@@ -71,6 +71,9 @@ struct VehicleParameters {
   //   0.5 to 2 MN/m over 20 mm (0.5 / 1 / 1.5 / 2 MN/m per 5 mm segment, 2 MN/m beyond).
   //   rebound [E]: 60 mm above it, a restraint cable/stop of 10 MN/m (50 kN at 65 mm).
   bool air_spring_stops = true;
+  // Exact rotations of every body (Bryant angles, vehicle/body.h); false: the
+  // small-rotation car, the finite one's limit at small amplitude (for comparisons).
+  bool finite_rotations = true;
   double air_spring_bump_gap = 0.040;                         // [E] m
   std::vector<double> air_spring_bump_stroke{0.045, 0.050, 0.055, 0.060};    // [E] m
   std::vector<double> air_spring_bump_force{2.5e3, 7.5e3, 15.0e3, 25.0e3};   // [E] N
