@@ -191,7 +191,7 @@ TEST(TrainModelVehicle, BadInputsArePinned) {
             "nominal_radius, contact_half_distance, hertz_G, reference_load, f11, f22, f23, "
             "friction, creep_speed_floor, flange_clearance, flange_height, "
             "rail_lateral_stiffness, max_compression, flange_slip_speed, flange_tip_rounding, "
-            "flange_creep_fade, "
+            "flange_creep_fade, rail_head_width, "
             "flange_angle_deg, tread [unknown-key]");
   EXPECT_EQ(vehicle_error("body_mas: 32000\n").rfind(
                 "v.yaml:1:1: error: unknown key 'body_mas' in the vehicle; allowed: name, "
