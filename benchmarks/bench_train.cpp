@@ -43,7 +43,7 @@ struct Train {
   }
   bool static_ok = false;
   DerailmentMonitor monitor() {
-    return DerailmentMonitor(*assembler, monitored_wheels(handles), monitored_cars(handles));
+    return DerailmentMonitor(*assembler, monitored_wheels(handles), monitored_cars(handles, vehicle));
   }
 };
 

@@ -34,7 +34,7 @@ struct TrainOnRails {
   }
 
   DerailmentMonitor monitor(DerailmentMonitorOptions o = {}) {
-    return DerailmentMonitor(*assembler, monitored_wheels(handles), monitored_cars(handles), o);
+    return DerailmentMonitor(*assembler, monitored_wheels(handles), monitored_cars(handles, vehicle), o);
   }
 };
 

@@ -111,7 +111,7 @@ int run_model(const RunArguments& args) {
   std::optional<DerailmentMonitor> monitor;
   if (model.train) {
     monitor.emplace(assembler, monitored_wheels(model.train->handles),
-                    monitored_cars(model.train->handles), model.train->monitor);
+                    monitored_cars(model.train->handles, model.train->vehicle), model.train->monitor);
   }
 
   std::cout << "railquake " << kVersion << ": model '" << model.name << "' (" << model.file

@@ -1,5 +1,6 @@
 #include "railquake/io/train_results.h"
 
+#include <cmath>
 #include <cstdio>
 
 namespace railquake {
@@ -86,11 +87,15 @@ std::string train_summary_json(const ModelTrain& train, const DerailmentMonitor&
          ", \"max_flange_force\": " + json_number(m.flange_force) +
          ", \"max_normal_force\": " + json_number(m.normal_force) +
          ", \"derailed_at\": " + time_or_null(m.derailed_at) +
-         ", \"rise_exceeded_at\": " + time_or_null(m.rise_exceeded_at) + "}";
+         ", \"rise_exceeded_at\": " + time_or_null(m.rise_exceeded_at) +
+         ", \"climbed_over_at\": " + time_or_null(m.climbed_over_at) +
+         ", \"time_above_rise_limit\": " + json_number(m.time_above_rise_limit) +
+         ", \"min_vertical_force\": " +
+         (std::isfinite(m.min_vertical_force) ? json_number(m.min_vertical_force) : std::string("null")) + "}";
   }
   j += "]";
   const DerailmentEvent& e = monitor.first_derailment();
-  const auto cars = monitored_cars(train.handles);
+  const auto& cars = monitor.cars();
   j += ",\n    \"derailment\": {\"derailed\": " + std::string(e.derailed ? "true" : "false");
   j += ", \"time\": " + (e.derailed ? json_number(e.time) : std::string("null"));
   j += ", \"wheel\": " +
@@ -102,7 +107,29 @@ std::string train_summary_json(const ModelTrain& train, const DerailmentMonitor&
             : std::string("null"));
   j += ", \"mode\": " + json_string(to_string(e.mode));
   j += ", \"correlation\": " + (e.derailed ? json_number(e.correlation) : std::string("null"));
-  j += "}}";
+  j += "}";
+  // Each car's verdict (the first criterion that fired for it) and its roll maxima.
+  j += ",\n    \"car_verdicts\": [";
+  const auto& events = monitor.car_derailments();
+  const auto& car_maxima = monitor.car_maxima();
+  for (std::size_t c = 0; c < cars.size(); ++c) {
+    const DerailmentEvent& v = events[c];
+    j += c == 0 ? "\n      " : ",\n      ";
+    j += "{\"car\": " + json_string(cars[c].label) +
+         ", \"derailed\": " + std::string(v.derailed ? "true" : "false") +
+         ", \"time\": " + (v.derailed ? json_number(v.time) : std::string("null")) +
+         ", \"criterion\": " + json_string(to_string(v.criterion)) +
+         ", \"mode\": " + json_string(to_string(v.mode)) +
+         ", \"mechanism\": " + json_string(to_string(v.mechanism)) +
+         ", \"wheel\": " +
+         (v.derailed && v.wheel >= 0 ? json_string(wheels[static_cast<std::size_t>(v.wheel)].label)
+                                     : std::string("null")) +
+         ", \"stability_angle\": " +
+         (std::isfinite(cars[c].stability_angle) ? json_number(cars[c].stability_angle) : std::string("null")) +
+         ", \"max_body_roll\": " + json_number(car_maxima[c].body_roll) +
+         ", \"max_wheelset_roll\": " + json_number(car_maxima[c].wheelset_roll) + "}";
+  }
+  j += "]}";
   return j;
 }
 

@@ -68,9 +68,9 @@ namespace {
 // forces), the time series, and the early stop.
 class CoupledObserver final : public Observer {
  public:
-  CoupledObserver(Assembler& a, const TrainHandles& h, const CoupledCase& c, const DerailmentMonitorOptions& mo,
-                  const DeckRails* deck, const Viaduct& viaduct)
-      : a_(a), h_(h), c_(c), monitor_(a, monitored_wheels(h), monitored_cars(h), mo), deck_(deck),
+  CoupledObserver(Assembler& a, const TrainHandles& h, const VehicleParameters& vehicle, const CoupledCase& c,
+                  const DerailmentMonitorOptions& mo, const DeckRails* deck, const Viaduct& viaduct)
+      : a_(a), h_(h), c_(c), monitor_(a, monitored_wheels(h), monitored_cars(h, vehicle), mo), deck_(deck),
         viaduct_(viaduct), verdicts_(h.cars.size()), zeros_(static_cast<std::size_t>(a.size()), 0.0) {}
 
   bool on_output(double t, std::span<const double> y, std::span<const double> yp) override {
@@ -354,7 +354,7 @@ CoupledRunResult run_coupled(const CoupledCase& c, const CoupledRunOptions& o) {
   // 5. The coupled run.
   DerailmentMonitorOptions mo = o.monitor;
   mo.stop_at_derailment = false;
-  CoupledObserver obs(a, train, c, mo, deck.get(), v);
+  CoupledObserver obs(a, train, o.vehicle, c, mo, deck.get(), v);
   if (o.integrator == CoupledIntegrator::ida) {
     IdaOptions io = o.ida;
     io.t_start = t_s;
@@ -377,6 +377,8 @@ CoupledRunResult run_coupled(const CoupledCase& c, const CoupledRunOptions& o) {
     cv.derailed = events[k].derailed;
     cv.derailed_at = events[k].derailed ? events[k].time : -1.0;
     cv.mode = events[k].mode;
+    cv.criterion = events[k].criterion;
+    cv.mechanism = events[k].mechanism;
     cv.max_rise = -1.0;
     for (std::size_t w = 0; w < wheels.size(); ++w) {
       if (wheels[w].car != static_cast<int>(k)) continue;

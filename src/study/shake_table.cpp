@@ -71,7 +71,7 @@ ShakeTableRun run_shake_table_case(const ShakeTableStudy& st, double speed_kmh,
 
   DerailmentMonitorOptions mo = st.monitor;
   mo.stop_at_derailment = true;
-  DerailmentMonitor monitor(a, monitored_wheels(h), monitored_cars(h), mo);
+  DerailmentMonitor monitor(a, monitored_wheels(h), monitored_cars(h, st.vehicle), mo);
   IdaOptions o = st.ida;
   o.t_start = 0.0;
   o.t_end = st.cycles / frequency_hz + st.settle_time;

@@ -8,9 +8,15 @@
 //   "monitor": {lateral_limit, rise_limit, mode_window, quotient_min_load,
 //   stop_at_derailment},
 //   "wheels": [{label, max_lateral_displacement, max_rise, max_Q_over_P, max_flange_force,
-//               max_normal_force, derailed_at, rise_exceeded_at}, ...]   (times null: never),
-//   "derailment": {derailed, time, wheel, car, mode, correlation}}  (time, wheel, car null
-//   when it did not derail; mode "none" then; wheel and car are labels).
+//               max_normal_force, derailed_at, rise_exceeded_at, climbed_over_at,
+//               time_above_rise_limit, min_vertical_force}, ...]   (times null: never),
+//   "derailment": {derailed, time, wheel, car, mode, correlation}  (time, wheel, car null
+//   when it did not derail; mode "none" then; wheel and car are labels; the train's first
+//   verdict),
+//   "car_verdicts": [{car, derailed, time, criterion, mode, mechanism, wheel,
+//                     stability_angle, max_body_roll, max_wheelset_roll}, ...]}
+//   (criterion: none | lateral | climb_over | overturning; mode the phase, mechanism the
+//   kind: analysis/derailment_monitor.h).
 // Lengths in m, forces in N, times in s; max_rise is null when no step was checked.
 #pragma once
 

@@ -102,7 +102,9 @@ struct CarVerdict {
   double max_rise = 0.0;                  // [m]
   bool derailed = false;
   double derailed_at = -1.0;
-  DerailmentMode mode = DerailmentMode::none;
+  DerailmentMode mode = DerailmentMode::none;       // lower/upper-centre rolling (phase)
+  DerailmentCriterion criterion = DerailmentCriterion::none;  // which fired first
+  DerailmentMode mechanism = DerailmentMode::none;  // rocking, flange_climb, ... (derailment_monitor.h)
   bool switched = false;   // a wheel switched to the post-derailment model
   bool deviated = false;
   double deviated_at = -1.0;
