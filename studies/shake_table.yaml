@@ -1,6 +1,7 @@
-# Shake-table study (issue 3): one default car on track shaken laterally, per frequency
-# the smallest amplitude at which a wheel's lateral displacement relative to its rail
-# exceeds 70 mm (bisection to 1 mm), standing and at 270 km/h.
+# Shake-table study (issues 3, 15): one default car on track shaken laterally, per frequency
+# the smallest amplitude at which the car derails (a wheel's lateral displacement relative
+# to its rail over 70 mm, a wheel climbing over its rail, or the car overturning): a sweep
+# of 8 amplitudes, then bisection to 1 mm in the lowest derailing bracket; standing and at 270 km/h.
 # Run:  ./build/release/railquake shake-table studies/shake_table.yaml --out out/shake_table --jobs 2
 study: shake_table
 name: shake_table
@@ -18,6 +19,7 @@ search:
   amplitude_min: 0.0
   amplitude_max: 0.30 # [m]; beyond, the table's acceleration is far above any design motion
   resolution: 0.001   # [m]
+  sweep_points: 8     # amplitudes 0, 43, ..., 300 mm first; bisection in the lowest derailing bracket
 ida:
   rtol: 1.0e-4        # maxima within 0.1 % of rtol 1e-6 (tests/slow/vehicle_integrators_test.cpp)
   atol: 1.0e-7

@@ -45,6 +45,35 @@ inline bool write_text(const std::filesystem::path& path, const std::string& tex
   return true;
 }
 
+// Writes `text` whole: into "<path>.tmp" beside it, then renamed over `path` (atomic on
+// POSIX within one file system), so that a reader never sees a half-written file and an
+// interrupted run leaves the previous file intact. false with one message on stderr.
+inline bool write_text_whole(const std::filesystem::path& path, const std::string& text) {
+  std::filesystem::path tmp = path;
+  tmp += ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) {
+      std::cerr << "railquake: error: could not write " << tmp.string() << "\n";
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      return false;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::cerr << "railquake: error: could not rename " << tmp.string() << " to " << path.string() << ": "
+              << ec.message() << "\n";
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    return false;
+  }
+  return true;
+}
+
 // Runs studies/<script> with Debian's python (where python3-matplotlib lives); a failure is
 // a warning (the numbers are written already), never an error.
 inline bool run_figure_script(const std::string& script, const std::vector<std::string>& arguments) {

@@ -190,7 +190,7 @@ struct ShakeTableArguments {
   bool plot = true;
 };
 
-// railquake shake-table STUDY.yaml: bisection per (speed, frequency) on a thread pool,
+// railquake shake-table STUDY.yaml: sweep and bisection per (speed, frequency) on a thread pool,
 // progress on stderr, CSV + JSON, and the figure (studies/plot_shake_table.py, matplotlib).
 int run_shake_table_command(const ShakeTableArguments& args) {
   using namespace railquake;
@@ -222,22 +222,29 @@ int run_shake_table_command(const ShakeTableArguments& args) {
   };
   const std::vector<ShakeTableLimit> limits = run_shake_table(study, jobs, progress);
   const std::filesystem::path out(args.out_dir);
-  const std::string csv = (out / "shake_table.csv").string(), json = (out / "shake_table.json").string();
-  std::ofstream(csv) << shake_table_csv(limits);
-  std::ofstream(json) << shake_table_json(study, limits);
-  if (!std::ifstream(csv) || !std::ifstream(json)) {
-    std::cerr << "railquake: error: could not write " << csv << " / " << json << "\n";
+  const std::string csv = (out / "shake_table.csv").string(), json = (out / "shake_table.json").string(),
+                    runs_csv = (out / "shake_table_runs.csv").string();
+  // Each file written whole (temp file, then rename): a reader never sees half of one.
+  if (!railquake::cli::write_text_whole(csv, shake_table_csv(limits)) ||
+      !railquake::cli::write_text_whole(runs_csv, shake_table_runs_csv(limits)) ||
+      !railquake::cli::write_text_whole(json, shake_table_json(study, limits)))
     return kExitSolverFailure;
-  }
   int failures = 0;
-  std::cout << "speed_kmh  frequency_hz  limit_mm  acceleration_gal  mode  status\n";
+  std::cout << "speed_kmh  frequency_hz  limit_mm  acceleration_gal  criterion  mechanism  mode  status\n";
   for (const auto& l : limits) {
     if (l.status == ShakeTableLimit::Status::solver_failure) ++failures;
-    std::printf("%8.0f  %12.2f  %8.1f  %16.0f  %s  %s%s\n", l.speed_kmh, l.frequency_hz,
-                1e3 * l.limit_amplitude, 100.0 * l.limit_acceleration(), to_string(l.mode),
-                to_string(l.status), l.message.empty() ? "" : (" (" + l.message + ")").c_str());
+    std::string note = l.message;
+    if (l.non_monotonic) {
+      std::string list;
+      for (double a : l.non_monotonic_amplitudes) list += (list.empty() ? "" : ", ") + std::to_string(1e3 * a);
+      note = "non-monotonic: safe at " + list + " mm" + (note.empty() ? "" : "; " + note);
+    }
+    std::printf("%8.0f  %12.2f  %8.1f  %16.0f  %s  %s  %s  %s%s\n", l.speed_kmh, l.frequency_hz,
+                1e3 * l.limit_amplitude, 100.0 * l.limit_acceleration(), to_string(l.criterion),
+                to_string(l.mechanism), to_string(l.mode), to_string(l.status),
+                note.empty() ? "" : (" (" + note + ")").c_str());
   }
-  std::cout << "results: " << csv << ", " << json << "\n";
+  std::cout << "results: " << csv << ", " << runs_csv << ", " << json << "\n";
   if (args.plot && railquake::cli::run_figure_script("plot_shake_table.py", {csv, (out / "shake_table").string()}))
     std::cout << "figure: " << (out / "shake_table").string() << ".png, .svg\n";
   return failures == 0 ? kExitOk : kExitSolverFailure;

@@ -68,10 +68,13 @@ ShakeTableStudy parse_shake_table_study(const std::string& text, const std::stri
       in.fail(in.has("cycles") ? "cycles" : "ramp_cycles", "cycles must exceed 2 ramp_cycles", "range");
   }
   if (top.has("search")) {
-    const MapReader s = top.open("search", "the search section", {"amplitude_min", "amplitude_max", "resolution"});
+    const MapReader s = top.open("search", "the search section",
+                                 {"amplitude_min", "amplitude_max", "resolution", "sweep_points"});
     s.number_into("amplitude_min", st.amplitude_min, Bound::non_negative);
     s.number_into("amplitude_max", st.amplitude_max, Bound::positive);
     s.number_into("resolution", st.resolution, Bound::positive);
+    // >= 2: both ends of the range; <= 1000: a sweep, not a grid search.
+    s.integer_into("sweep_points", st.sweep_points, 2, 1000);
     if (!(st.amplitude_max > st.amplitude_min))
       s.fail("amplitude_max", "amplitude_max must exceed amplitude_min", "range");
   }
@@ -98,11 +101,19 @@ ShakeTableStudy parse_shake_table_study(const std::string& text, const std::stri
   }
   if (top.has("monitor")) {
     const MapReader m = top.open("monitor", "the monitor section",
-                                 {"lateral_limit", "rise_limit", "mode_window", "quotient_min_load"});
+                                 {"lateral_limit", "rise_limit", "mode_window", "quotient_min_load",
+                                  "unloaded_load", "overturning_time", "roll_hysteresis",
+                                  "climb_contact_time", "climb_quotient", "lift_window"});
     m.number_into("lateral_limit", st.monitor.lateral_limit, Bound::positive);
     m.number_into("rise_limit", st.monitor.rise_limit, Bound::positive);
     m.number_into("mode_window", st.monitor.mode_window, Bound::positive);
     m.number_into("quotient_min_load", st.monitor.quotient_min_load, Bound::non_negative);
+    m.number_into("unloaded_load", st.monitor.unloaded_load, Bound::non_negative);
+    m.number_into("overturning_time", st.monitor.overturning_time, Bound::positive);
+    m.number_into("roll_hysteresis", st.monitor.roll_hysteresis, Bound::non_negative);
+    m.number_into("climb_contact_time", st.monitor.climb_contact_time, Bound::non_negative);
+    m.number_into("climb_quotient", st.monitor.climb_quotient, Bound::positive);
+    m.number_into("lift_window", st.monitor.lift_window, Bound::positive);
   }
   std::string why;
   if (!st.IsValid(&why)) ctx.fail(top.location(), "invalid study: " + why, "study-option");
