@@ -199,37 +199,37 @@ TEST(DerailmentVerdict, RiseWithoutFlangeContactIsJumpUp) {
   EXPECT_EQ(e.mechanism, DerailmentMode::jump_up);
 }
 
-TEST(DerailmentVerdict, AlternateWheelLiftIsRocking) {
+TEST(DerailmentVerdict, AlternateWheelLiftInLowerCentreRollingIsRocking) {
   // The left wheels lift freely (no flange contact) at 0.2-0.4 s, the right ones at
-  // 0.7-0.9 s, then a wheel goes out: rocking, within the 2 s lift window.
-  Feeder f;
-  for (int n = 0; n <= 100; ++n) {
-    const double t = n * kDt;
-    for (int k = 0; k < 8; ++k) {
-      const bool up = Feeder::left(k) ? (n >= 20 && n < 40) : (n >= 70 && n < 90);
-      if (up) f.lift(k); else f.land(k);
+  // 0.7-0.9 s, the body's y and roll in opposite phase (lower-centre rolling), then a wheel
+  // goes out at 1.0 s: rocking, within the 2 s lift window. The same lifts too long ago for
+  // the window, or with y and roll in phase (upper-centre rolling), are not rocking.
+  auto run = [](double lift_window, double phase_sign) {
+    DerailmentMonitorOptions o;
+    o.lift_window = lift_window;
+    Feeder f(o);
+    for (int n = 0; n <= 100; ++n) {
+      const double t = n * kDt;
+      for (int k = 0; k < 8; ++k) {
+        const bool up = Feeder::left(k) ? (n >= 20 && n < 40) : (n >= 70 && n < 90);
+        if (up) f.lift(k); else f.land(k);
+      }
+      f.body[0] = {phase_sign * 0.05 * std::sin(2.0 * std::numbers::pi * t),
+                   0.02 * std::sin(2.0 * std::numbers::pi * t)};
+      f.states[1].lateral_displacement = n == 100 ? 0.08 : 0.0;
+      f.step(t);
     }
-    f.states[1].lateral_displacement = n == 100 ? 0.08 : 0.0;
-    f.step(t);
-  }
-  const DerailmentEvent& e = f.monitor.first_derailment();
-  ASSERT_TRUE(e.derailed);
-  EXPECT_EQ(e.time, 100 * kDt);
-  EXPECT_EQ(e.mechanism, DerailmentMode::rocking);
-  // Both lifts, but too long ago for a 0.05 s lift window: not rocking.
-  DerailmentMonitorOptions o;
-  o.lift_window = 0.05;
-  Feeder g(o);
-  for (int n = 0; n <= 100; ++n) {
-    for (int k = 0; k < 8; ++k) {
-      const bool up = Feeder::left(k) ? (n >= 20 && n < 40) : (n >= 70 && n < 90);
-      if (up) g.lift(k); else g.land(k);
-    }
-    g.states[1].lateral_displacement = n == 100 ? 0.08 : 0.0;
-    g.step(n * kDt);
-  }
-  ASSERT_TRUE(g.monitor.first_derailment().derailed);
-  EXPECT_NE(g.monitor.first_derailment().mechanism, DerailmentMode::rocking);
+    EXPECT_TRUE(f.monitor.first_derailment().derailed);
+    EXPECT_EQ(f.monitor.first_derailment().time, 100 * kDt);
+    return f.monitor.first_derailment();
+  };
+  const DerailmentEvent rocking = run(2.0, -1.0);
+  EXPECT_EQ(rocking.mode, DerailmentMode::lower_centre_rolling);
+  EXPECT_EQ(rocking.mechanism, DerailmentMode::rocking);
+  EXPECT_NE(run(0.05, -1.0).mechanism, DerailmentMode::rocking);  // last lift 0.89 s < 1.0 - 0.05
+  const DerailmentEvent upper = run(2.0, 1.0);
+  EXPECT_EQ(upper.mode, DerailmentMode::upper_centre_rolling);
+  EXPECT_EQ(upper.mechanism, DerailmentMode::upper_centre_rolling);  // no rise, no flange: the phase
 }
 
 TEST(DerailmentVerdict, ASwitchedContactIsAClimbOverAtItsSwitchTime) {

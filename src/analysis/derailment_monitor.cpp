@@ -282,14 +282,15 @@ void DerailmentMonitor::record_verdict(DerailmentEvent& e, double t, int wheel, 
   }
   e.correlation = (syy > 0.0 && srr > 0.0) ? syr / std::sqrt(syy * srr) : 0.0;
   e.mode = syr < 0.0 ? DerailmentMode::lower_centre_rolling : DerailmentMode::upper_centre_rolling;
-  e.mechanism = mechanism(t, wheel, car, c);
+  e.mechanism = mechanism(t, wheel, car, c, e.mode);
   if (e.mechanism == DerailmentMode::none) e.mechanism = e.mode;
 }
 
-DerailmentMode DerailmentMonitor::mechanism(double t, int wheel, int car, DerailmentCriterion c) const {
+DerailmentMode DerailmentMonitor::mechanism(double t, int wheel, int car, DerailmentCriterion c,
+                                            DerailmentMode phase) const {
   if (c == DerailmentCriterion::overturning) return DerailmentMode::overturning;
   const CarTrack& ct = car_track_[static_cast<std::size_t>(car)];
-  if (ct.free_lift[0] >= 0.0 && ct.free_lift[1] >= 0.0 && ct.free_lift[0] >= t - o_.lift_window &&
+  if (phase == DerailmentMode::lower_centre_rolling && ct.free_lift[0] >= 0.0 && ct.free_lift[1] >= 0.0 && ct.free_lift[0] >= t - o_.lift_window &&
       ct.free_lift[1] >= t - o_.lift_window)
     return DerailmentMode::rocking;
   if (wheel < 0) return DerailmentMode::none;

@@ -36,10 +36,13 @@
 //       sum y * roll < 0  ->  lower_centre_rolling;  >= 0  ->  upper_centre_rolling.
 //   mechanism: how the wheel or car came off, the first rule that holds, in this order:
 //     1. overturning:  the criterion is overturning.
-//     2. rocking:      alternate wheel lift: both sides of the car had a free lift within
-//                      lift_window before the verdict. A free lift of side S: some wheel of
-//                      S has neither tread nor flange contact while every wheel of the other
-//                      side is in contact (tread or flange), at an accepted step.
+//     2. rocking:      alternate wheel lift in lower-centre rolling: both sides of the car
+//                      had a free lift within lift_window before the verdict, and the phase
+//                      mode is lower_centre_rolling (the published picture: rocking below
+//                      about 1 Hz; alternate lifts of an upper-centre rolling car at 2 Hz go
+//                      on to rules 3-5). A free lift of side S: some wheel of S carries at
+//                      most unloaded_load and has no flange contact while every wheel of the
+//                      other side carries more, at an accepted step.
 //     3. flange_climb: the verdict wheel had sustained flange contact (one unbroken episode
 //                      of flange contact lasting >= climb_contact_time) reaching Q/P >=
 //                      climb_quotient, which began before the wheel's rise last went above
@@ -208,7 +211,7 @@ class DerailmentMonitor final : public Observer {
  private:
   bool check(double t, std::span<const double> y);
   void record_verdict(DerailmentEvent& e, double t, int wheel, int car, DerailmentCriterion c);
-  DerailmentMode mechanism(double t, int wheel, int car, DerailmentCriterion c) const;
+  DerailmentMode mechanism(double t, int wheel, int car, DerailmentCriterion c, DerailmentMode phase) const;
 
   Assembler& a_;
   std::vector<MonitoredWheel> wheels_;
