@@ -147,6 +147,46 @@ TEST(ShakeTableSearch, SweepPointsAreValidated) {
   EXPECT_NE(why.find("sweep_points"), std::string::npos) << why;
 }
 
+TEST(ShakeTableCase, TheCarClimbsOverAndTheRunSaysHow) {
+  // 2 Hz, 120 mm (947 gal x 2), standing: a wheel rises over its flange height and its
+  // derail switch fires (measured, Debug: climb-over of car1.ws1.left at 0.626 s, 20.6 mm
+  // lateral, rise 144 mm). Before issue 15 the shake-table car had no switch and the 70 mm
+  // lateral limit alone decided. The checks are qualitative (which criterion, the order of
+  // the times, signs), not the measured numbers, which the contact's kinematics may move.
+  ShakeTableStudy s;
+  s.cycles = 6.0;
+  s.ramp_cycles = 1.0;
+  s.settle_time = 0.5;
+  s.ida.rtol = 1e-4;
+  s.ida.atol = 1e-7;
+  s.ida.min_step = 1e-10;
+  s.ida.max_steps = 400000;
+  s.ida.error_test = ErrorTestScope::displacements_only;
+  s.ida.max_order = 2;  // as studies/shake_table.yaml
+  s.ida.event_location = false;
+  const ShakeTableRun r = run_shake_table_case(s, 0.0, 2.0, 0.12);
+  ASSERT_TRUE(r.summary.ok()) << r.summary.report();
+  ASSERT_TRUE(r.derailed);
+  EXPECT_EQ(r.event.criterion, DerailmentCriterion::climb_over);
+  EXPECT_FALSE(r.wheel.empty());
+  EXPECT_GT(r.max_rise, s.monitor.rise_limit);
+  EXPECT_GT(r.time_above_flange, 0.0);
+  EXPECT_GE(r.rise_exceeded_at, 0.0);
+  EXPECT_LE(r.rise_exceeded_at, r.event.time);
+  EXPECT_GT(r.max_body_roll, 0.0);
+  EXPECT_GT(r.max_wheelset_roll, 0.0);
+  EXPECT_GE(r.min_wheel_load, 0.0);
+  // 30 mm: safe, every wheel keeps a load (measured 16.9 kN of the static 56.4 kN).
+  const ShakeTableRun safe = run_shake_table_case(s, 0.0, 2.0, 0.03);
+  ASSERT_TRUE(safe.summary.ok()) << safe.summary.report();
+  EXPECT_FALSE(safe.derailed);
+  EXPECT_EQ(safe.event.criterion, DerailmentCriterion::none);
+  EXPECT_GT(safe.min_wheel_load, 0.0);
+  EXPECT_LT(safe.min_wheel_load, s.vehicle.static_wheel_load());
+  EXPECT_LT(safe.max_rise, 0.0);  // never lifted
+  EXPECT_EQ(safe.time_above_flange, 0.0);
+}
+
 std::string study_text(const std::string& search) {
   return "study: shake_table\nvehicle: " + std::string(RAILQUAKE_SOURCE_DIR) +
          "/models/vehicle_shinkansen.yaml\nspeeds_kmh: [0]\nfrequencies_hz: [1.0]\nsearch:\n" + search;
