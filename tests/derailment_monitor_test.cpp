@@ -188,15 +188,28 @@ TEST(DerailmentVerdict, FlangeContactWithHighQuotientThenRiseIsFlangeClimb) {
 }
 
 TEST(DerailmentVerdict, RiseWithoutFlangeContactIsJumpUp) {
-  Feeder f;
-  for (int n = 0; n < 40; ++n) {
-    f.states[4].rise = n >= 20 ? 0.035 : -1e-4;
-    f.states[4].lateral_displacement = n == 39 ? 0.075 : 0.0;
-    f.step(n * kDt);
-  }
-  const DerailmentEvent& e = f.monitor.first_derailment();
-  ASSERT_TRUE(e.derailed);
-  EXPECT_EQ(e.mechanism, DerailmentMode::jump_up);
+  // Wheel 4 rises at step `rise_from` and goes out 70 mm at `rise_from` + 19; before that it
+  // may press its flange for 0.2 s (steps flange_from..+19) at Q/P 0.5 (below 0.8).
+  auto run = [](int flange_from, int rise_from) {
+    Feeder f;
+    const double p = f.train.vehicle.static_wheel_load();
+    for (int n = 0; n < rise_from + 20; ++n) {
+      const bool flange = flange_from >= 0 && n >= flange_from && n < flange_from + 20;
+      f.states[4].flange_contact = flange;
+      f.states[4].lateral_force_outward = flange ? -0.5 * p : 0.0;
+      f.states[4].rise = n >= rise_from ? 0.035 : -1e-4;
+      f.states[4].lateral_displacement = n == rise_from + 19 ? 0.075 : 0.0;
+      f.step(n * kDt);
+    }
+    EXPECT_TRUE(f.monitor.first_derailment().derailed);
+    return f.monitor.first_derailment();
+  };
+  EXPECT_EQ(run(-1, 20).mechanism, DerailmentMode::jump_up);    // no flange contact at all
+  EXPECT_EQ(run(0, 250).mechanism, DerailmentMode::jump_up);    // flange 2.3 s before: outside the 1 s window
+  const DerailmentEvent low = run(0, 20);                       // sustained, Q/P 0.5, just before
+  EXPECT_NE(low.mechanism, DerailmentMode::jump_up);
+  EXPECT_NE(low.mechanism, DerailmentMode::flange_climb);
+  EXPECT_EQ(low.mechanism, low.mode);
 }
 
 TEST(DerailmentVerdict, AlternateWheelLiftInLowerCentreRollingIsRocking) {

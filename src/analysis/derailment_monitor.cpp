@@ -299,7 +299,7 @@ DerailmentMode DerailmentMonitor::mechanism(double t, int wheel, int car, Derail
   if (w.climb_flange_start >= 0.0 && w.climb_flange_start <= t_rise &&
       w.climb_flange_seen >= t_rise - o_.mode_window)
     return DerailmentMode::flange_climb;
-  if (w.rise_start >= 0.0 && w.sustained_flange_seen < 0.0) return DerailmentMode::jump_up;
+  if (w.rise_start >= 0.0 && w.sustained_flange_seen < t_rise - o_.mode_window) return DerailmentMode::jump_up;
   return DerailmentMode::none;  // the phase mode
 }
 

@@ -48,8 +48,8 @@
 //                      climb_quotient, which began before the wheel's rise last went above
 //                      rise_limit (or before the verdict, if it never did) and lasted until
 //                      no earlier than mode_window before it.
-//     4. jump_up:      the verdict wheel's rise went above rise_limit and rule 3 does not
-//                      hold because there was no such sustained flange episode at all.
+//     4. jump_up:      the verdict wheel's rise went above rise_limit with no sustained
+//                      flange episode (whatever its Q/P) seen in the mode_window before.
 //     5. otherwise the phase mode (lower_ or upper_centre_rolling): e.g. a wheel pressed on
 //        its flange for long but at Q/P below climb_quotient before it rose.
 //
