@@ -4,9 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <algorithm>
 #include <functional>
 #include <string>
 
+#include "cli_support.h"
 #include "railquake/io/model_file.h"
 #include "railquake/study/shake_table.h"
 #include "railquake/study/shake_table_file.h"
@@ -223,6 +227,31 @@ TEST(ShakeTableStudyFile, TheShippedStudyReads) {
   const ShakeTableStudy s = load_shake_table_study(std::string(RAILQUAKE_SOURCE_DIR) + "/studies/shake_table.yaml");
   EXPECT_EQ(s.sweep_points, 8);
   EXPECT_EQ(s.amplitude_max, 0.30);
+}
+
+class ShakeTableCli : public testing::CliFixture {};
+
+TEST_F(ShakeTableCli, WritesLimitsRunsAndJsonWhole) {
+  // One frequency, sweep 0 and 60 mm (2 Hz: 60 mm derails, see ShakeTableCase), one
+  // bisection step at 30 mm (safe): 2 runs. Three result files, no temp file left behind.
+  const std::filesystem::path study = dir_ / "study.yaml", out = dir_ / "out";
+  std::ofstream(study) << "study: shake_table\nvehicle: " << RAILQUAKE_SOURCE_DIR
+                       << "/models/vehicle_shinkansen.yaml\nspeeds_kmh: [0]\nfrequencies_hz: [2.0]\n"
+                          "input: {cycles: 6, ramp_cycles: 1, settle_time: 0.5}\n"
+                          "search: {amplitude_max: 0.06, resolution: 0.03, sweep_points: 2}\n"
+                          "ida: {max_order: 2, event_location: false}\n";
+  const testing::CliResult r = run("shake-table '" + study.string() + "' --out '" + out.string() + "' --jobs 1 --no-plot");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("climb_over"), std::string::npos) << r.out;
+  const std::string limits = testing::read_file(out / "shake_table.csv");
+  EXPECT_NE(limits.find("0,2,found,0.06,0.03,"), std::string::npos) << limits;
+  const std::string runs = testing::read_file(out / "shake_table_runs.csv");
+  EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), 3) << runs;
+  EXPECT_NE(runs.find("0,2,0.03,1,0,none,"), std::string::npos) << runs;
+  const std::string json = testing::read_file(out / "shake_table.json");
+  EXPECT_EQ(json.rfind("}\n"), json.size() - 2);  // whole
+  for (const auto& e : std::filesystem::directory_iterator(out))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
 }
 
 }  // namespace

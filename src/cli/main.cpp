@@ -236,7 +236,11 @@ int run_shake_table_command(const ShakeTableArguments& args) {
     std::string note = l.message;
     if (l.non_monotonic) {
       std::string list;
-      for (double a : l.non_monotonic_amplitudes) list += (list.empty() ? "" : ", ") + std::to_string(1e3 * a);
+      for (double a : l.non_monotonic_amplitudes) {
+        char mm[32];
+        std::snprintf(mm, sizeof mm, "%.1f", 1e3 * a);
+        list += (list.empty() ? "" : ", ") + std::string(mm);
+      }
       note = "non-monotonic: safe at " + list + " mm" + (note.empty() ? "" : "; " + note);
     }
     std::printf("%8.0f  %12.2f  %8.1f  %16.0f  %s  %s  %s  %s%s\n", l.speed_kmh, l.frequency_hz,
