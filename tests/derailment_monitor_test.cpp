@@ -7,10 +7,13 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <vector>
 
 #include "railquake/analysis/derailment_monitor.h"
+#include "railquake/integrators/ida.h"
+#include "railquake/io/train_results.h"
 #include "vehicle_support.h"
 
 namespace railquake {
@@ -280,6 +283,56 @@ TEST(DerailmentVerdict, StopsTheRunAtTheFirstVerdictWhenAsked) {
   f.states[7].lateral_displacement = -0.071;  // inwards counts too (|y - y_R|)
   EXPECT_FALSE(f.step(kDt));
   EXPECT_EQ(f.monitor.first_derailment().wheel, 7);
+}
+
+// Records |body roll| at every accepted step of a real run.
+class RollRecorder final : public Observer {
+ public:
+  RollRecorder(const Assembler& a, DofId roll) : a_(a), roll_(roll) {}
+  bool on_output(double, std::span<const double>, std::span<const double>) override { return true; }
+  bool on_step(double t, std::span<const double> y) override {
+    samples.push_back({t, std::abs(y[a_.q_index(roll_)])});
+    return true;
+  }
+  std::vector<std::array<double, 2>> samples;
+
+ private:
+  const Assembler& a_;
+  DofId roll_;
+};
+
+TEST(DerailmentVerdict, InARealRunTheBodyRollIsReadAtEveryStep) {
+  // A car shaken at 1.5 Hz, 50 mm rolls by a few mrad; with a stability angle of 2 mrad
+  // the monitor (reading the body's roll DOF from the state) must call it overturning at
+  // the first accepted step where the recorded |roll| exceeds 2 mrad: the same steps, so
+  // the times are equal exactly.
+  PrescribedRailsSpec spec;
+  spec.lateral = make_ramped_harmonic(0.05, 1.5, 3.0, 0.5);
+  testing::TrainOnRails t(spec, 0.0);
+  auto cars = monitored_cars(t.handles, t.vehicle);
+  cars[0].stability_angle = 0.002;
+  DerailmentMonitor monitor(*t.assembler, monitored_wheels(t.handles), cars);
+  RollRecorder roll(*t.assembler, cars[0].body_roll);
+  ObserverChain chain({&monitor, &roll});
+  IdaOptions o;
+  o.t_end = 1.5;
+  o.rtol = 1e-4;
+  o.atol = 1e-7;
+  const RunSummary s = IdaIntegrator(o).run(*t.assembler, t.y, t.yp, &chain);
+  ASSERT_TRUE(s.ok()) << s.report();
+  double first = -1.0, peak = 0.0;
+  for (const auto& [time, value] : roll.samples) {
+    if (first < 0.0 && value > 0.002) first = time;
+    peak = std::max(peak, value);
+  }
+  ASSERT_GT(first, 0.0) << "the run never rolled past 2 mrad (peak " << peak << ")";
+  std::printf("first |roll| > 2 mrad at %.4f s, peak %.4f rad\n", first, peak);
+  const DerailmentEvent& e = monitor.car_derailments()[0];
+  ASSERT_TRUE(e.derailed);
+  EXPECT_EQ(e.criterion, DerailmentCriterion::overturning);
+  EXPECT_EQ(e.time, first);
+  EXPECT_EQ(monitor.car_maxima()[0].body_roll, peak);
+  EXPECT_GT(monitor.car_maxima()[0].wheelset_roll, 0.0);
 }
 
 TEST(DerailmentMonitorOptions, NewOptionsAreValidated) {
