@@ -18,6 +18,7 @@
 
 #include <Eigen/Geometry>
 
+#include "railquake/analysis/derailment_monitor.h"
 #include "railquake/elements/external_force.h"
 #include "railquake/integrators/ida.h"
 #include "railquake/integrators/observer.h"
@@ -134,13 +135,24 @@ struct TiltWatch final : Observer {
   double static_windward = 0.0;
   double lift_off = -1.0, worst_balance = 0.0, balance_scale = 1.0, overturned = -1.0;
   double roll_at_lift_off = 0.0, lateral_at_lift_off = 0.0;
+  // The derailment monitor watching the same run, and the first accepted step whose body
+  // roll is past the monitor's stability angle (an independent record of the same step).
+  DerailmentMonitor* monitor = nullptr;
+  DerailmentEvent verdict;
+  double stability_angle = 0.0, first_step_past = -1.0;
   explicit TiltWatch(const TiltedCar& car) : c(car) {}
+  bool on_step(double t, std::span<const double> y) override {
+    if (first_step_past < 0.0 && std::abs(value(c, y, c.h.cars[0].body.dof[body_roll])) > stability_angle)
+      first_step_past = t;
+    return monitor ? monitor->on_step(t, y) : true;
+  }
   double windward(std::span<const double> y, std::span<const double> yp) const {
     double n = 0.0;
     for (int slot = 1; slot < 8; slot += 2) n += wheel(c, slot, y, yp).vertical_force;
     return n;
   }
   bool on_output(double t, std::span<const double> y, std::span<const double> yp) override {
+    if (monitor) monitor->on_output(t, y, yp);
     if (t == 0.0) static_windward = windward(y, yp);
     const double roll = value(c, y, c.h.cars[0].body.dof[body_roll]);
     if (lift_off < 0.0) {
@@ -165,7 +177,13 @@ TiltWatch tilt(TiltedCar& c, RunSummary* out) {
   o.rtol = 1e-6;
   o.atol = 1e-8;
   TiltWatch w(c);
+  const std::vector<MonitoredCar> cars = monitored_cars(c.h, c.p);
+  DerailmentMonitor monitor(*c.a, monitored_wheels(c.h), cars);
+  w.monitor = &monitor;
+  w.stability_angle = cars[0].stability_angle;
   *out = IdaIntegrator(o).run(*c.a, c.y, c.yp, &w);
+  w.verdict = monitor.first_derailment();
+  w.monitor = nullptr;
   return w;
 }
 
@@ -202,6 +220,21 @@ TEST(CarTilt, LeaningCarLiftsEarlierThanARigidOneAndOverturns) {
   // Once lifted, the car rolls over under a load that keeps growing: it is seen to
   // overturn (the roll passes 0.6 rad) before the ramp's end.
   EXPECT_GT(w.overturned, w.lift_off);
+  // The monitor's verdict: overturning of car 1. Its two rules (derailment_monitor.h): one
+  // side unloaded for 1 s while the roll grows, or the roll past the static stability
+  // angle atan(b / h_G) = 31.9 deg. Here the first fires (measured 30.63 s, 0.7 s after
+  // the 1e-3 lift-off seen above; the monitor's "unloaded" is 1 % of the static wheel
+  // load), before the roll passes the angle (32.34 s, 0.647 g): the verdict must come
+  // after the windward wheels began to unload (1 s before this test's lift-off, at the
+  // earliest) and no later than the first step past the angle.
+  EXPECT_TRUE(w.verdict.derailed);
+  EXPECT_EQ(w.verdict.criterion, DerailmentCriterion::overturning);
+  EXPECT_EQ(w.verdict.car, 0);
+  EXPECT_EQ(w.verdict.mechanism, DerailmentMode::overturning);
+  EXPECT_GT(w.first_step_past, w.lift_off);
+  EXPECT_LE(w.verdict.time, w.first_step_past);
+  EXPECT_GT(w.verdict.time, w.lift_off - 1.0);
+  RecordProperty("overturning_verdict_s", std::to_string(w.verdict.time));
 }
 
 TEST(CarTilt, SmallRotationCarMissesTheOverturningMoment) {
