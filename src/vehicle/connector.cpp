@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/Geometry>  // cross()
+
 namespace railquake {
 namespace {
 
