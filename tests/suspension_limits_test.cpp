@@ -7,16 +7,18 @@
 //   differences (system/jacobian_check.h) in every regime;
 // - the assembled default car: the stops sit at zero stroke at the static equilibrium (the
 //   levelled height), the bar adds exactly its stiffness to the linearised K, and the body's
-//   roll stiffness on held trucks under a static roll moment is 4 k_z b2^2 + 2 k_bar;
+//   roll stiffness on held trucks under a static roll moment is 4 k_z b2^2 + 2 k_bar - W_b h
+//   (the last: the gravity stiffness of the finite-rotation car; none on small rotations);
 // - a quarter body bouncing into both stops under IDA with event location: energy
 //   conserved, turning points from the energy balance;
-// - a large static roll moment on the car: the bump stop engages and carries the table's
-//   force at its stroke, and the body rolls less than without stops;
+// - a large static roll moment on the car (wheelsets held laterally): the bump stop engages
+//   and carries the table's force at its stroke, and the body rolls less than without stops;
 // - the rolling modes of the default car with and without the bar (modal.h);
 // - the vehicle file's new keys: read into their fields, pinned file:line:col messages.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -419,41 +421,80 @@ TEST(SuspensionLimitsCar, AntiRollBarAddsExactlyItsRollStiffness) {
 
 TEST(SuspensionLimitsCar, BodyRollStiffnessOnHeldTrucksUnderAStaticMoment) {
   // A static roll moment M on the body, the trucks held (only the body's DOFs kept): the
-  // body sways and rolls, K x = M e_roll. On small rotations the closed form is
-  //   M / roll = 4 k_z b2^2 + 2 k_bar
+  // body sways and rolls, K x = M e_roll. The closed form is
+  //   M / roll = 4 k_z b2^2 + 2 k_bar - W_b h,   h = body_cg_height - air_spring_height
   // (the four air springs' vertical pairs at +-b2 and the two bars; the lateral springs'
   // roll stiffness 4 k_y h^2 is cancelled exactly by the sway they allow, the stops and the
   // lateral stopper are in their free ranges, the yaw dampers and longitudinal springs see
-  // no roll). Tolerance 1e-9 relative: one 5x5 solve of exact-arithmetic K entries.
+  // no roll). The last term is the finite-rotation car's gravity (pendulum) stiffness: the
+  // air springs, compressed by W_b / 4 each, hold the body at points h = 0.62 m below its
+  // CG, and their lever arms turn with it (connector.h's geometric stiffness f H, with
+  // H_roll,roll = -r_z = h per spring): -W_b h = -194.56 kN m/rad. The small-rotation car
+  // (finite_rotations = false, H = 0) has none.
+  // Measured (finite): 5 015 756.064 N m/rad with the bars, 1 015 756.064 without, the
+  // closed form's 5 210 320 and 1 210 320 (4 k_z b2^2 = 1.21032 MN m/rad) less 194 563.936;
+  // the small-rotation car: 5 210 320 and 1 210 320.
+  // Tolerance 1e-9 relative on both: K is analytic (no differences); its one state-dependent
+  // entry, the gravity term, is the air springs' static tension, which the static solve
+  // gives to its 1e-6 N residual on 78 kN (1e-11); the 5x5 solve adds round-off. A missing
+  // or doubled gravity term is off by 3.9e-2 (with bars) or 0.19 (without).
   const VehicleParameters p;
   const std::vector<std::string> body = {"car1.body.y", "car1.body.z", "car1.body.roll", "car1.body.pitch",
                                          "car1.body.yaw"};
   const double moment = 1.0e4;  // N m
-  for (double k_bar : {p.anti_roll_bar_stiffness, 0.0}) {
-    VehicleParameters q = p;
-    q.anti_roll_bar_stiffness = k_bar;
-    testing::TrainOnRails t(PrescribedRailsSpec{}, 0.0, 1, q);
-    const Eigen::MatrixXd K = stiffness(t, body);
-    Eigen::VectorXd f = Eigen::VectorXd::Zero(5);
-    f[2] = moment;
-    const Eigen::VectorXd x = K.fullPivLu().solve(f);
-    const double k_roll = moment / x[2];
-    const double want = 4 * p.air_spring_vertical * p.air_spring_half_span * p.air_spring_half_span + 2 * k_bar;
-    EXPECT_NEAR(k_roll / want, 1.0, 1e-9) << "k_bar " << k_bar << ": " << k_roll << " N m/rad";
-    RecordProperty(k_bar > 0 ? "body_roll_stiffness_with_bar" : "body_roll_stiffness_without_bar",
-                   std::to_string(k_roll));
+  const double W_b = p.body_mass * kStandardGravity, h = p.body_cg_height - p.air_spring_height;
+  for (bool finite : {true, false}) {
+    for (double k_bar : {p.anti_roll_bar_stiffness, 0.0}) {
+      VehicleParameters q = p;
+      q.anti_roll_bar_stiffness = k_bar;
+      q.finite_rotations = finite;
+      testing::TrainOnRails t(PrescribedRailsSpec{}, 0.0, 1, q);
+      const Eigen::MatrixXd K = stiffness(t, body);
+      Eigen::VectorXd f = Eigen::VectorXd::Zero(5);
+      f[2] = moment;
+      const Eigen::VectorXd x = K.fullPivLu().solve(f);
+      const double k_roll = moment / x[2];
+      const double want = 4 * p.air_spring_vertical * p.air_spring_half_span * p.air_spring_half_span + 2 * k_bar -
+                          (finite ? W_b * h : 0.0);
+      EXPECT_NEAR(k_roll / want, 1.0, 1e-9) << (finite ? "finite" : "small") << " rotations, k_bar " << k_bar
+                                            << ": " << k_roll << " N m/rad against " << want;
+      char value[32];
+      std::snprintf(value, sizeof value, "%.3f", k_roll);
+      RecordProperty(std::string("body_roll_stiffness_") + (k_bar > 0 ? "with_bar" : "without_bar") +
+                         (finite ? "" : "_small_rotations"),
+                     value);
+      std::printf("%s rotations, k_bar %.0f: k_roll %.3f N m/rad, closed form %.3f, relative %.2e\n",
+                  finite ? "finite" : "small", k_bar, k_roll, want, k_roll / want - 1.0);
+    }
   }
 }
 
-// A car whose body carries a constant roll moment, at its (non-linear) static equilibrium.
+// The lateral spring to ground that holds each wheelset of a RolledCar, N/m.
+constexpr double kWheelsetHold = 1.0e8;
+
+// A car whose body carries a constant roll moment, at its (non-linear) static equilibrium,
+// its wheelsets held laterally by stiff springs to the ground (centre to a fixed point,
+// along y). Why: a car standing still has no lateral stiffness inside the flange clearance
+// (conical treads: the two wheels' lateral contact components cancel at equal loads),
+// while the roll moment unloads one side: N_L != N_R tilts that balance by ~(N_R - N_L)
+// gamma, ~500 N per wheelset here, which only the flange would carry, and Newton from the
+// centred guess crosses that neutral plateau and fails (KINSOL line search, both the
+// finite- and the small-rotation car). The springs carry it with a 5 um shift (measured),
+// against the 6 mm clearance; the body's roll on its trucks does not depend on it (the
+// test checks this against a ten times stiffer hold).
 struct RolledCar {
   System system;
   TrainHandles handles;
   std::unique_ptr<Assembler> assembler;
   std::vector<double> y, yp;
-  RolledCar(const VehicleParameters& p, double moment) {
+  RolledCar(const VehicleParameters& p, double moment, double hold = kWheelsetHold) {
     handles = build_train(system, p, TrainSpec{1, 0.0, 1, 0.0}, std::make_shared<PrescribedRails>(PrescribedRailsSpec{}));
     system.add<ExternalForce>(handles.cars[0].body.dof[body_roll], make_constant(moment)).set_name("roll_moment");
+    for (std::size_t i = 0; i < handles.cars[0].wheelsets.size(); ++i)
+      system
+          .add<Connector>(BodyPoint::on(handles.cars[0].wheelsets[i], Eigen::Vector3d::Zero()), BodyPoint::fixed(),
+                          Eigen::Vector3d::UnitY(), std::make_shared<LinearSpringDamperLaw>(hold, 0.0))
+          .set_name("car1.ws" + std::to_string(i + 1) + ".lateral_hold");
     assembler = std::make_unique<Assembler>(system);
     y.assign(static_cast<std::size_t>(assembler->size()), 0.0);
     yp = y;
@@ -499,32 +540,51 @@ double bump_table(double compression) {
 }
 
 TEST(SuspensionLimitsCar, LargeRollMomentEngagesTheBumpStop) {
-  // No bar, so that the air springs alone resist roll: 4 k_z b2^2 = 1.21 MN m/rad. A
-  // +50 kN m moment (positive roll lifts the left side, +y up: the right air springs
-  // compress) would roll the body ~0.041 rad on its trucks: ~51 mm of stroke, past the
-  // 40 mm bump clearance and short of the 60 mm rebound one.
-  VehicleParameters p = without_bar();
-  const double moment = 5.0e4;
-  RolledCar free_car([&] { VehicleParameters q = p; q.air_spring_stops = false; return q; }(), moment);
-  RolledCar stopped(p, moment);
-  const double roll_free = free_car.relative_roll(0), roll_stopped = stopped.relative_roll(0);
-  RecordProperty("relative_roll_without_stops_rad", std::to_string(roll_free));
-  RecordProperty("relative_roll_with_stops_rad", std::to_string(roll_stopped));
-  EXPECT_GT(roll_free * p.air_spring_half_span, 0.045);  // past the bump gap without stops
-  EXPECT_LT(roll_stopped, roll_free);
-  for (const char* truck : {"truck1", "truck2"}) {
-    const auto [s_right, f_right] = stopped.stop(std::string("car1.") + truck + ".air_spring_stop.right");
-    const auto [s_left, f_left] = stopped.stop(std::string("car1.") + truck + ".air_spring_stop.left");
-    // Right side compressed past the gap: the stop pushes (tension < 0) with the table's
-    // force at its stroke. Tolerance 1e-6 relative: the static solve's 1e-6 N residual.
-    EXPECT_LT(s_right, -kBumpGap) << truck;
-    EXPECT_NEAR(-f_right, bump_table(-s_right), 1e-6 * std::abs(f_right) + 1e-3) << truck;
-    // Left side extended, but not to the 60 mm rebound clearance: free.
-    EXPECT_GT(s_left, 0.0) << truck;
-    EXPECT_LT(s_left, kReboundGap) << truck;
-    EXPECT_EQ(f_left, 0.0) << truck;
-    RecordProperty(std::string(truck) + "_bump_stroke_m", std::to_string(s_right));
-    RecordProperty(std::string(truck) + "_bump_force_N", std::to_string(f_right));
+  // No bar, so that the air springs alone resist roll: 4 k_z b2^2 = 1.21 MN m/rad, less the
+  // finite-rotation car's gravity stiffness W_b h = 0.19 MN m/rad. A +48 kN m moment
+  // (positive roll lifts the left side, +y up: the right air springs compress) rolls the
+  // body on its trucks 0.0485 rad without stops (measured; 0.0397 on small rotations): 60
+  // (49) mm at the air springs, past the 40 mm bump clearance. With the stops the right
+  // side goes 45.1 mm (42.5) into the bump stop, whose push lifts the body, so the left
+  // side extends 58.3 mm (48.8), short of the 60 mm rebound clearance (at the 50 kN m of
+  // the small-rotation calibration the finite car's left side reaches 60.01 mm and touches
+  // the rebound stop). Both cars, the wheelsets held laterally (RolledCar).
+  for (bool finite : {true, false}) {
+    VehicleParameters p = without_bar();
+    p.finite_rotations = finite;
+    const std::string tag = finite ? "" : "_small_rotations";
+    const double moment = 4.8e4;
+    RolledCar free_car([&] { VehicleParameters q = p; q.air_spring_stops = false; return q; }(), moment);
+    RolledCar stopped(p, moment);
+    const double roll_free = free_car.relative_roll(0), roll_stopped = stopped.relative_roll(0);
+    RecordProperty("relative_roll_without_stops_rad" + tag, std::to_string(roll_free));
+    RecordProperty("relative_roll_with_stops_rad" + tag, std::to_string(roll_stopped));
+    EXPECT_GT(roll_free * p.air_spring_half_span, 0.045) << tag;  // past the bump gap without stops
+    EXPECT_LT(roll_stopped, roll_free) << tag;
+    // The hold does not shape the result: ten times stiffer, the same roll on the trucks.
+    // The wheelsets move ~5 um on 1e8 N/m; the trucks' lateral position follows them, their
+    // roll hardly: measured difference 1.6e-8 rad (4e-7 relative) on finite rotations,
+    // 1e-17 on small ones; bound 1e-5 relative.
+    RolledCar stiffer(p, moment, 10.0 * kWheelsetHold);
+    EXPECT_NEAR(stiffer.relative_roll(0), roll_stopped, 1e-5 * roll_stopped) << tag;
+    std::printf("%s rotations: relative roll %.6f rad without stops, %.6f with (stiffer hold: %+.1e)\n",
+                finite ? "finite" : "small", roll_free, roll_stopped, stiffer.relative_roll(0) - roll_stopped);
+    for (const char* truck : {"truck1", "truck2"}) {
+      const auto [s_right, f_right] = stopped.stop(std::string("car1.") + truck + ".air_spring_stop.right");
+      const auto [s_left, f_left] = stopped.stop(std::string("car1.") + truck + ".air_spring_stop.left");
+      // Right side compressed past the gap: the stop pushes (tension < 0) with the table's
+      // force at its stroke. Tolerance 1e-6 relative: the static solve's 1e-6 N residual.
+      EXPECT_LT(s_right, -kBumpGap) << truck << tag;
+      EXPECT_NEAR(-f_right, bump_table(-s_right), 1e-6 * std::abs(f_right) + 1e-3) << truck << tag;
+      // Left side extended, but not to the 60 mm rebound clearance: free.
+      EXPECT_GT(s_left, 0.0) << truck << tag;
+      EXPECT_LT(s_left, kReboundGap) << truck << tag;
+      EXPECT_EQ(f_left, 0.0) << truck << tag;
+      RecordProperty(std::string(truck) + "_bump_stroke_m" + tag, std::to_string(s_right));
+      RecordProperty(std::string(truck) + "_bump_force_N" + tag, std::to_string(f_right));
+      std::printf("  %s: bump stroke %.6f m, stop force %.3f N (table %.3f N); left stroke %.6f m\n", truck,
+                  s_right, f_right, -bump_table(-s_right), s_left);
+    }
   }
 }
 
@@ -535,8 +595,13 @@ struct BodyMode {
   bool lower = false;
 };
 
-// As car_modes_test.cpp: oscillatory modes below 3 Hz with most of their kinetic energy in
-// body lateral + roll; lower-centre rolling when y and roll are in opposite phase.
+// As car_modes_test.cpp: oscillatory modes below 3 Hz with at least 80 % of their kinetic
+// energy in body lateral + roll; lower-centre rolling when y and roll are in opposite phase.
+// (The 80 %: between the two sway-roll modes, 0.98-1.00 in every variant measured, lies a
+// body yaw-sway-roll mode near 1.05-1.07 Hz, 16 % body yaw and 0.67-0.74 y + roll, lightly
+// damped (0.02-0.05), whose y-roll phase is set by its small y share and flips between the
+// finite- and small-rotation cars with the bar: at the former 50 % it read as the upper-
+// centre roll, 1.071 Hz, on the finite car.)
 std::vector<BodyMode> body_rolling_modes(testing::TrainOnRails& t) {
   ModalOptions o;
   o.max_frequency_hz = 3.0;
@@ -552,7 +617,7 @@ std::vector<BodyMode> body_rolling_modes(testing::TrainOnRails& t) {
   for (const Mode& m : r.modes) {
     if (m.kind != ModeKind::oscillatory) continue;
     const double share = m.participation[iy] + m.participation[ir];
-    if (share < 0.5) continue;
+    if (share < 0.8) continue;
     out.push_back({m.frequency_hz, m.damping_ratio, share, std::real(m.shape[iy] * std::conj(m.shape[ir])) < 0.0});
   }
   return out;
@@ -572,38 +637,59 @@ std::pair<BodyMode, BodyMode> lower_and_upper(testing::TrainOnRails& t) {
 }
 
 TEST(SuspensionLimitsModes, AntiRollBarRaisesTheUpperCentreRoll) {
-  testing::TrainOnRails with(PrescribedRailsSpec{}, 75.0);
-  testing::TrainOnRails without(PrescribedRailsSpec{}, 75.0, 1, without_bar());
-  const auto [lw, uw] = lower_and_upper(with);
-  const auto [l0, u0] = lower_and_upper(without);
-  for (const auto& [name, m] : {std::pair{"lower_with_bar", lw}, {"upper_with_bar", uw},
-                                {"lower_without_bar", l0}, {"upper_without_bar", u0}}) {
-    RecordProperty(std::string(name) + "_hz", std::to_string(m.frequency));
-    RecordProperty(std::string(name) + "_damping", std::to_string(m.damping));
-    std::printf("%-18s %.4f Hz  damping %.4f  (y+roll share %.2f)\n", name, m.frequency, m.damping, m.share);
+  // Measured at 75 m/s (Hz, damping ratio):
+  //                      finite rotations     small rotations
+  //   lower, with bar    0.6845  0.0806       0.6912  0.0806
+  //   upper, with bar    1.1935  0.1706       1.2168  0.1643
+  //   lower, no bar      0.4927  0.1823       0.5342  0.1544
+  //   upper, no bar      0.8986  0.1763       0.9184  0.1827
+  // The finite car's gravity stiffness -W_b h (194.6 kN m/rad, against the body's 1.21 MN
+  // m/rad on its air springs alone) softens every roll: most the lower-centre one without
+  // the bar (-7.8 %), whose roll stiffness is the smallest, 1.0-2.2 % the others.
+  std::array<std::array<BodyMode, 4>, 2> measured{};  // [finite, small][lw, uw, l0, u0]
+  for (bool finite : {true, false}) {
+    VehicleParameters p, p0 = without_bar();
+    p.finite_rotations = p0.finite_rotations = finite;
+    testing::TrainOnRails with(PrescribedRailsSpec{}, 75.0, 1, p);
+    testing::TrainOnRails without(PrescribedRailsSpec{}, 75.0, 1, p0);
+    const auto [lw, uw] = lower_and_upper(with);
+    const auto [l0, u0] = lower_and_upper(without);
+    measured[finite ? 0 : 1] = {lw, uw, l0, u0};
+    const std::string tag = finite ? "" : "_small_rotations";
+    for (const auto& [name, m] : {std::pair{"lower_with_bar", lw}, {"upper_with_bar", uw},
+                                  {"lower_without_bar", l0}, {"upper_without_bar", u0}}) {
+      RecordProperty(std::string(name) + tag + "_hz", std::to_string(m.frequency));
+      RecordProperty(std::string(name) + tag + "_damping", std::to_string(m.damping));
+      std::printf("%-6s %-18s %.4f Hz  damping %.4f  (y+roll share %.2f)\n", finite ? "finite" : "small", name,
+                  m.frequency, m.damping, m.share);
+    }
+    // Without the bar: the bands of car_modes_test.cpp (the stops are in their free range
+    // at the static state, so they change nothing linear).
+    EXPECT_GT(l0.frequency, 0.4) << tag;
+    EXPECT_LT(l0.frequency, 0.7) << tag;
+    EXPECT_GT(u0.frequency, 0.8) << tag;
+    EXPECT_LT(u0.frequency, 1.3) << tag;
+    // With the default bar (2 MN m/rad per truck) both rolls stiffen. The upper-centre roll
+    // must rise clearly: ratio measured 1.328 (finite) and 1.325 (small), bound 1.25, which
+    // a bar of half the stiffness (1 MN m/rad per truck, as if one of the two were missing)
+    // fails (small-rotation calibration: ratios <= 1.20). It stays below the paper's ~1.3 Hz
+    // (3 MN m/rad would reach it, but lift the lower-centre roll to ~0.70 Hz). The
+    // lower-centre roll (mostly sway on the lateral springs) stays below the paper's 0.7 Hz.
+    EXPECT_GT(uw.frequency / u0.frequency, 1.25) << tag;
+    EXPECT_LT(uw.frequency, 1.6) << tag;
+    EXPECT_GT(lw.frequency, l0.frequency) << tag;
+    EXPECT_LT(lw.frequency, 0.7) << tag;
+    // All four damped (the air springs' vertical dampers and the lateral dampers act).
+    for (double z : {lw.damping, uw.damping, l0.damping, u0.damping}) {
+      EXPECT_GT(z, 0.0) << tag;
+      EXPECT_LT(z, 1.0) << tag;
+    }
   }
-  // Without the bar: the bands of car_modes_test.cpp (measured 0.534 and 0.919 Hz, as
-  // before issue 15: the stops are in their free range at the static state, so they change
-  // nothing linear).
-  EXPECT_GT(l0.frequency, 0.4);
-  EXPECT_LT(l0.frequency, 0.7);
-  EXPECT_GT(u0.frequency, 0.8);
-  EXPECT_LT(u0.frequency, 1.3);
-  // With the default bar (2 MN m/rad per truck) both rolls stiffen: measured 0.691 Hz and
-  // 1.217 Hz. The upper-centre roll must rise clearly: ratio measured 1.324, bound 1.25,
-  // which a bar of half the stiffness (1 MN m/rad per truck, as if one of the two were
-  // missing) fails: its in-phase roll modes lie at 1.05 and 1.10 Hz, ratios <= 1.20. It stays
-  // below the paper's ~1.3 Hz (3 MN m/rad would reach 1.31 Hz, but put the lower-centre roll
-  // at 0.704 Hz). The lower-centre roll (mostly sway on the lateral springs) stays below
-  // the paper's ~0.7 Hz.
-  EXPECT_GT(uw.frequency / u0.frequency, 1.25);
-  EXPECT_LT(uw.frequency, 1.6);
-  EXPECT_GT(lw.frequency, l0.frequency);
-  EXPECT_LT(lw.frequency, 0.7);
-  // All four damped (the air springs' vertical dampers and the lateral dampers act).
-  for (double z : {lw.damping, uw.damping, l0.damping, u0.damping}) {
-    EXPECT_GT(z, 0.0);
-    EXPECT_LT(z, 1.0);
+  // Finite against small rotations: the gravity stiffness only softens, by less than 10 %
+  // (measured 1.0-7.8 %).
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_LT(measured[0][i].frequency, measured[1][i].frequency) << i;
+    EXPECT_GT(measured[0][i].frequency, 0.9 * measured[1][i].frequency) << i;
   }
 }
 
