@@ -14,9 +14,13 @@ namespace {
 
 struct BodyMode { double frequency = 0.0; double share = 0.0; bool lower = false; };
 
-// Oscillatory modes below 3 Hz in which body lateral + roll hold most of the kinetic
-// energy; lower-centre rolling when y and roll are in opposite phase (this code's signs:
-// a centre below the CG moves the CG by y = -roll d), upper-centre when in phase.
+// Oscillatory modes below 3 Hz in which body lateral + roll hold at least 80 % of the
+// kinetic energy; lower-centre rolling when y and roll are in opposite phase (this code's
+// signs: a centre below the CG moves the CG by y = -roll d), upper-centre when in phase.
+// The 80 % (as suspension_limits_test.cpp) leaves out the body's yaw-sway-roll mode near
+// 1.07 Hz (16 % body yaw, 0.70 y + roll, y-roll phase set by its 6 % y share), which at the
+// former 50 % read as the upper-centre roll of the finite-rotation car with the bar; the
+// two sway-roll modes hold 0.98-1.00.
 std::vector<BodyMode> body_rolling_modes(testing::TrainOnRails& t) {
   ModalOptions o;
   o.max_frequency_hz = 3.0;
@@ -32,7 +36,7 @@ std::vector<BodyMode> body_rolling_modes(testing::TrainOnRails& t) {
   for (const Mode& m : r.modes) {
     if (m.kind != ModeKind::oscillatory) continue;
     const double share = m.participation[iy] + m.participation[ir];
-    if (share < 0.5) continue;
+    if (share < 0.8) continue;
     out.push_back({m.frequency_hz, share, std::real(m.shape[iy] * std::conj(m.shape[ir])) < 0.0});
   }
   return out;
@@ -50,11 +54,12 @@ TEST(CarModes, LowerAndUpperCentreRollingInTheirBands) {
   ASSERT_NE(lower, nullptr);
   ASSERT_NE(upper, nullptr);
   // parameters.md [D]: lower sway/roll 0.5-0.6 Hz, upper roll near 1 Hz or above. Measured
-  // 0.54 Hz and 0.92 Hz without an anti-roll bar; with the default bar (issue 15, 2 MN m/rad
-  // per truck [E]) 0.69 Hz and 1.22 Hz (suspension_limits_test.cpp compares the two). Bands:
-  // lower 0.4-0.7 Hz (the paper's "below about 0.7 Hz"), upper 0.8-1.6 Hz. The paper puts
-  // upper-centre rolling above about 1.3 Hz; a bar of 3 MN m/rad would reach it (1.31 Hz)
-  // but lift the lower-centre roll to 0.70 Hz.
+  // on the default (finite-rotation) car with the default bar (issue 15, 2 MN m/rad per
+  // truck [E]) 0.685 Hz and 1.194 Hz; without the bar 0.493 and 0.899 Hz (the small-rotation
+  // car: 0.691 and 1.217 Hz, without the bar 0.534 and 0.918; suspension_limits_test.cpp
+  // compares them all). Bands: lower 0.4-0.7 Hz (the paper's "below about 0.7 Hz"), upper
+  // 0.8-1.6 Hz. The paper puts upper-centre rolling above about 1.3 Hz; a stiffer bar would
+  // reach it but lift the lower-centre roll to about 0.70 Hz.
   EXPECT_GT(lower->frequency, 0.4);
   EXPECT_LT(lower->frequency, 0.7);
   EXPECT_GT(upper->frequency, 0.8);
