@@ -477,9 +477,10 @@ constexpr double kWheelsetHold = 1.0e8;
 // along y). Why: a car standing still has no lateral stiffness inside the flange clearance
 // (conical treads: the two wheels' lateral contact components cancel at equal loads),
 // while the roll moment unloads one side: N_L != N_R tilts that balance by ~(N_R - N_L)
-// gamma, ~500 N per wheelset here, which only the flange would carry, and Newton from the
-// centred guess crosses that neutral plateau and fails (KINSOL line search, both the
-// finite- and the small-rotation car). The springs carry it with a 5 um shift (measured),
+// gamma, 496 N per wheelset here (small rotations 409 N), which only the flange would carry.
+// Without the hold the static solve fails (KINSOL line search, measured at 50 kN m on both
+// the finite- and the small-rotation car at this commit): Newton from the centred guess
+// meets that neutral plateau. The springs carry the force with a 5 um shift (measured),
 // against the 6 mm clearance; the body's roll on its trucks does not depend on it (the
 // test checks this against a ten times stiffer hold).
 struct RolledCar {
@@ -672,9 +673,10 @@ TEST(SuspensionLimitsModes, AntiRollBarRaisesTheUpperCentreRoll) {
     // With the default bar (2 MN m/rad per truck) both rolls stiffen. The upper-centre roll
     // must rise clearly: ratio measured 1.328 (finite) and 1.325 (small), bound 1.25, which
     // a bar of half the stiffness (1 MN m/rad per truck, as if one of the two were missing)
-    // fails (small-rotation calibration: ratios <= 1.20). It stays below the paper's ~1.3 Hz
-    // (3 MN m/rad would reach it, but lift the lower-centre roll to ~0.70 Hz). The
-    // lower-centre roll (mostly sway on the lateral springs) stays below the paper's 0.7 Hz.
+    // fails: its upper-centre roll lies at 1.079 Hz (small: 1.101), ratio 1.20 on both. It
+    // stays below the paper's ~1.3 Hz (3 MN m/rad: 1.287 Hz, small 1.313, with the
+    // lower-centre roll at 0.699 and 0.704 Hz). The lower-centre roll (mostly sway on the
+    // lateral springs) stays below the paper's 0.7 Hz.
     EXPECT_GT(uw.frequency / u0.frequency, 1.25) << tag;
     EXPECT_LT(uw.frequency, 1.6) << tag;
     EXPECT_GT(lw.frequency, l0.frequency) << tag;
