@@ -58,8 +58,8 @@ TEST(CarModes, LowerAndUpperCentreRollingInTheirBands) {
   // truck [E]) 0.685 Hz and 1.194 Hz; without the bar 0.493 and 0.899 Hz (the small-rotation
   // car: 0.691 and 1.217 Hz, without the bar 0.534 and 0.918; suspension_limits_test.cpp
   // compares them all). Bands: lower 0.4-0.7 Hz (the paper's "below about 0.7 Hz"), upper
-  // 0.8-1.6 Hz. The paper puts upper-centre rolling above about 1.3 Hz; a stiffer bar would
-  // reach it but lift the lower-centre roll to about 0.70 Hz.
+  // 0.8-1.6 Hz. The paper puts upper-centre rolling above about 1.3 Hz; a bar of 3 MN m/rad
+  // gives 1.287 Hz (small rotations 1.313) and lifts the lower-centre roll to 0.699 Hz.
   EXPECT_GT(lower->frequency, 0.4);
   EXPECT_LT(lower->frequency, 0.7);
   EXPECT_GT(upper->frequency, 0.8);
