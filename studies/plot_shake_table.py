@@ -46,7 +46,7 @@ def main(argv):
     for ax in (ax_a, ax_g):
         ax.grid(True, alpha=0.3)
         ax.legend(title="speed; v lower-, ^ upper-centre rolling", fontsize=7, title_fontsize=7)
-    fig.suptitle("railquake shake-table study: wheel lateral displacement > 70 mm")
+    fig.suptitle("railquake shake-table study: derailment (lateral > 70 mm, climb-over or overturning)")
     fig.tight_layout()
     for ext in ("png", "svg"):
         fig.savefig(f"{argv[2]}.{ext}", dpi=130)
