@@ -180,8 +180,9 @@ TEST(ShakeTableCase, TheCarClimbsOverAndTheRunSaysHow) {
   EXPECT_GT(r.max_body_roll, 0.0);
   EXPECT_GT(r.max_wheelset_roll, 0.0);
   EXPECT_GE(r.min_wheel_load, 0.0);
-  // 30 mm: safe, every wheel keeps a load (measured 16.9 kN of the static 56.4 kN).
-  const ShakeTableRun safe = run_shake_table_case(s, 0.0, 2.0, 0.03);
+  // 15 mm: safe, every wheel keeps a load (on the car of issue 15, with its stops and bar,
+  // 30 mm already lifts a wheel by 0.9 mm for an instant: safe, but not "never lifted").
+  const ShakeTableRun safe = run_shake_table_case(s, 0.0, 2.0, 0.015);
   ASSERT_TRUE(safe.summary.ok()) << safe.summary.report();
   EXPECT_FALSE(safe.derailed);
   EXPECT_EQ(safe.event.criterion, DerailmentCriterion::none);
@@ -232,22 +233,23 @@ TEST(ShakeTableStudyFile, TheShippedStudyReads) {
 class ShakeTableCli : public testing::CliFixture {};
 
 TEST_F(ShakeTableCli, WritesLimitsRunsAndJsonWhole) {
-  // One frequency, sweep 0 and 60 mm (2 Hz: 60 mm derails, see ShakeTableCase), one
-  // bisection step at 30 mm (safe): 2 runs. Three result files, no temp file left behind.
+  // One frequency, sweep 0 and 120 mm (2 Hz: 120 mm derails, see ShakeTableCase), one
+  // bisection step at 60 mm (safe: the 10-cycle study's 2 Hz limit is 85 mm): 2 runs.
+  // Three result files, no temp file left behind.
   const std::filesystem::path study = dir_ / "study.yaml", out = dir_ / "out";
   std::ofstream(study) << "study: shake_table\nvehicle: " << RAILQUAKE_SOURCE_DIR
                        << "/models/vehicle_shinkansen.yaml\nspeeds_kmh: [0]\nfrequencies_hz: [2.0]\n"
                           "input: {cycles: 6, ramp_cycles: 1, settle_time: 0.5}\n"
-                          "search: {amplitude_max: 0.06, resolution: 0.03, sweep_points: 2}\n"
+                          "search: {amplitude_max: 0.12, resolution: 0.06, sweep_points: 2}\n"
                           "ida: {max_order: 2, event_location: false}\n";
   const testing::CliResult r = run("shake-table '" + study.string() + "' --out '" + out.string() + "' --jobs 1 --no-plot");
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("climb_over"), std::string::npos) << r.out;
   const std::string limits = testing::read_file(out / "shake_table.csv");
-  EXPECT_NE(limits.find("0,2,found,0.06,0.03,"), std::string::npos) << limits;
+  EXPECT_NE(limits.find("0,2,found,0.12,0.06,"), std::string::npos) << limits;
   const std::string runs = testing::read_file(out / "shake_table_runs.csv");
   EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), 3) << runs;
-  EXPECT_NE(runs.find("0,2,0.03,1,0,none,"), std::string::npos) << runs;
+  EXPECT_NE(runs.find("0,2,0.06,1,0,none,"), std::string::npos) << runs;
   const std::string json = testing::read_file(out / "shake_table.json");
   EXPECT_EQ(json.rfind("}\n"), json.size() - 2);  // whole
   for (const auto& e : std::filesystem::directory_iterator(out))
