@@ -63,6 +63,21 @@ file(GLOB RAILQUAKE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cpp)
 list(FILTER RAILQUAKE_SOURCES EXCLUDE REGEX ".*/src/cli/.*\\.cpp$")
 
+# The multibody kernels run in every residual and Jacobian: finite rotations are small
+# Eigen products at every connector end, the contacts are ceres::Jet AD. Unoptimised they
+# made the Debug test suite's coupled studies 8x slower (a 3-case study: 372 s of CPU
+# against 5 s in Release), so Debug builds compile these few files with -O2 as well
+# (debug info kept; asserts and the sanitizers still apply).
+set(RAILQUAKE_HOT_SOURCES
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/vehicle/body.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/vehicle/connector.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/vehicle/connector_law.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/vehicle/rigid_body.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/contact/wheel_rail_contact.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/contact/post_derailment.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/system/assembler.cpp)
+set_source_files_properties(${RAILQUAKE_HOT_SOURCES} PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Debug>:-O2>")
+
 configure_file(src/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/railquake/version.h @ONLY)
 
 # The code's identity (git describe) is part of every study case's input hash.

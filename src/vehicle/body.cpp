@@ -11,6 +11,8 @@ namespace {
 
 constexpr std::array<std::string_view, kBodyAxes> kAxisNames = {"x", "y", "z", "roll", "pitch", "yaw"};
 
+std::shared_ptr<RotationCache> make_rotation_cache();
+
 }  // namespace
 
 std::string_view body_axis_name(int axis) {
@@ -50,6 +52,7 @@ BodyDofs add_body_dofs(System& system, const std::string& name, std::string_view
     throw std::invalid_argument("body '" + name + "': empty DOF mask (list some of x, y, z, roll, pitch, yaw)");
   BodyDofs b;
   b.rotations = rotations;
+  b.rotation_cache = make_rotation_cache();
   for (std::size_t a = 0; a < kBodyAxes; ++a)
     if (wanted[a]) b.dof[a] = system.add_dof(name + "." + std::string(kAxisNames[a]));
   return b;
@@ -116,6 +119,42 @@ Elementary rot_z(double a) {
   return e;
 }
 
+}  // namespace
+
+struct RotationCache {
+  bool valid = false;
+  double roll = 0.0, pitch = 0.0, yaw = 0.0;
+  Elementary X, Y, Z;
+};
+
+namespace {
+
+std::shared_ptr<RotationCache> make_rotation_cache() { return std::make_shared<RotationCache>(); }
+
+// The elementary rotations at (roll, pitch, yaw), from the body's cache when it holds them.
+void elementary_rotations(const BodyDofs& body, double roll, double pitch, double yaw, Elementary& X,
+                          Elementary& Y, Elementary& Z) {
+  RotationCache* c = body.rotation_cache.get();
+  if (c && c->valid && c->roll == roll && c->pitch == pitch && c->yaw == yaw) {
+    X = c->X;
+    Y = c->Y;
+    Z = c->Z;
+    return;
+  }
+  X = rot_x(roll);
+  Y = rot_y(pitch);
+  Z = rot_z(yaw);
+  if (c) {
+    c->valid = true;
+    c->roll = roll;
+    c->pitch = pitch;
+    c->yaw = yaw;
+    c->X = X;
+    c->Y = Y;
+    c->Z = Z;
+  }
+}
+
 std::array<double, kBodyAxes> present_values(const BodyDofs& b, const std::array<double, kBodyAxes>& v) {
   std::array<double, kBodyAxes> out{};
   for (std::size_t a = 0; a < kBodyAxes; ++a) out[a] = b.dof[a] >= 0 ? v[a] : 0.0;
@@ -137,8 +176,10 @@ Eigen::Matrix3d bryant_body_rate_matrix(double /*roll*/, double pitch, double ya
   return K;
 }
 
-PointKinematics point_kinematics(const BodyPoint& p, const std::array<double, kBodyAxes>& axis_values) {
+PointKinematics point_kinematics(const BodyPoint& p, const std::array<double, kBodyAxes>& axis_values,
+                                 bool with_hessian) {
   PointKinematics k;
+  for (Eigen::Vector3d& h : k.hessian) h.setZero();  // Eigen's vectors start uninitialised
   if (p.is_ground()) return k;
   const std::array<double, kBodyAxes> q = present_values(p.body, axis_values);
   const Eigen::Vector3d& r = p.offset;
@@ -154,17 +195,19 @@ PointKinematics point_kinematics(const BodyPoint& p, const std::array<double, kB
       if (p.body.has(3 + a)) k.jacobian.col(3 + a) = Eigen::Vector3d::Unit(a).cross(r);
     return k;
   }
-  const Elementary X = rot_x(q[3]), Y = rot_y(q[4]), Z = rot_z(q[5]);
+  Elementary X, Y, Z;
+  elementary_rotations(p.body, q[3], q[4], q[5], X, Y, Z);
   // R r and its derivatives, innermost first (R = Rx Ry Rz).
-  const Eigen::Vector3d z0 = Z.R * r, z1 = Z.dR * r, z2 = Z.ddR * r;
-  const Eigen::Vector3d yz = Y.R * z0, y1z = Y.dR * z0, y2z = Y.ddR * z0, yz1 = Y.R * z1, y1z1 = Y.dR * z1,
-                        yz2 = Y.R * z2;
+  const Eigen::Vector3d z0 = Z.R * r, z1 = Z.dR * r;
+  const Eigen::Vector3d yz = Y.R * z0, y1z = Y.dR * z0, yz1 = Y.R * z1;
   k.displacement += X.R * yz - r;
-  const Eigen::Vector3d d_roll = X.dR * yz, d_pitch = X.R * y1z, d_yaw = X.R * yz1;
   const bool has[3] = {p.body.has(body_roll), p.body.has(body_pitch), p.body.has(body_yaw)};
-  if (has[0]) k.jacobian.col(body_roll) = d_roll;
-  if (has[1]) k.jacobian.col(body_pitch) = d_pitch;
-  if (has[2]) k.jacobian.col(body_yaw) = d_yaw;
+  if (has[0]) k.jacobian.col(body_roll) = X.dR * yz;
+  if (has[1]) k.jacobian.col(body_pitch) = X.R * y1z;
+  if (has[2]) k.jacobian.col(body_yaw) = X.R * yz1;
+  if (!with_hessian) return k;
+  const Eigen::Vector3d z2 = Z.ddR * r;
+  const Eigen::Vector3d y2z = Y.ddR * z0, y1z1 = Y.dR * z1, yz2 = Y.R * z2;
   const Eigen::Vector3d h[3][3] = {{X.ddR * yz, X.dR * y1z, X.dR * yz1},
                                    {X.dR * y1z, X.R * y2z, X.R * y1z1},
                                    {X.dR * yz1, X.R * y1z1, X.R * yz2}};
@@ -176,7 +219,7 @@ PointKinematics point_kinematics(const BodyPoint& p, const std::array<double, kB
 
 Eigen::Vector3d point_displacement(const BodyPoint& p, const std::array<double, kBodyAxes>& axis_values,
                                    double t) {
-  return point_kinematics(p, axis_values).displacement + p.ground_displacement(t);
+  return point_kinematics(p, axis_values, false).displacement + p.ground_displacement(t);
 }
 
 }  // namespace railquake

@@ -134,7 +134,7 @@ void Connector::kinematics(const LocalState& s, Kinematics& k, bool with_hessian
     if (terms.empty()) return;
     std::array<double, kBodyAxes> axis_values{};
     for (const Term& t : terms) axis_values[static_cast<std::size_t>(t.axis)] = s.q[static_cast<std::size_t>(t.local)];
-    const PointKinematics pk = point_kinematics(p, axis_values);
+    const PointKinematics pk = point_kinematics(p, axis_values, with_hessian);
     d += sign * e_.dot(pk.displacement);
     for (const Term& t : terms) k.G[static_cast<std::size_t>(t.local)] += sign * e_.dot(pk.jacobian.col(t.axis));
     if (!with_hessian) return;

@@ -15,6 +15,7 @@ ShakeTableStudy small_study() {
   s.ramp_cycles = 1.0;
   s.settle_time = 0.5;
   s.amplitude_max = 0.12;
+  s.sweep_points = 3;  // 0 (not run), 60 and 120 mm: the sweep's density is not what these tests are about
   s.resolution = 0.01;
   s.ida.rtol = 1e-4;
   s.ida.atol = 1e-7;

@@ -48,10 +48,17 @@ std::string_view body_axis_name(int axis);
 // How a body's attachment points follow its rotations.
 enum class RotationKinematics { finite, small };
 
+// The body's elementary rotations at the angles last asked for (vehicle/body.cpp), shared by
+// every attachment point of one body so that the trigonometry is done once per body and
+// state, not once per connector end. Not for sharing between threads: each thread builds
+// its own system.
+struct RotationCache;
+
 struct BodyDofs {
   // System DOF of each axis, -1 where the body lacks it (that motion is held at zero).
   std::array<DofId, kBodyAxes> dof{-1, -1, -1, -1, -1, -1};
   RotationKinematics rotations = RotationKinematics::finite;
+  std::shared_ptr<RotationCache> rotation_cache;  // set by add_body_dofs; may be null
 
   bool has(int axis) const { return dof[static_cast<std::size_t>(axis)] >= 0; }
   int count() const;
@@ -112,9 +119,11 @@ Eigen::Vector3d point_displacement(const BodyPoint& p, const std::array<double, 
 struct PointKinematics {
   Eigen::Vector3d displacement = Eigen::Vector3d::Zero();
   Eigen::Matrix<double, 3, kBodyAxes> jacobian = Eigen::Matrix<double, 3, kBodyAxes>::Zero();
-  std::array<Eigen::Vector3d, 9> hessian{};
+  std::array<Eigen::Vector3d, 9> hessian;  // zeroed by point_kinematics
 };
-PointKinematics point_kinematics(const BodyPoint& p, const std::array<double, kBodyAxes>& axis_values);
+// with_hessian = false leaves the Hessian at zero (the residual needs none).
+PointKinematics point_kinematics(const BodyPoint& p, const std::array<double, kBodyAxes>& axis_values,
+                                 bool with_hessian = true);
 
 // omega_body = K(angles) angles' for R = Rx Ry Rz (header): the columns of K belong to roll,
 // pitch, yaw. And the line-frame matrix K_line = R K (omega = K_line angles').
