@@ -230,8 +230,10 @@ void PostDerailmentContact::deck_shape(double t, double* n, double* dn) const {
 template <class T>
 EvalStatus PostDerailmentContact::evaluate(double t, const T* q, const T* v, std::array<T, 4>& Q,
                                            PostDerailmentState* out) const {
+  using std::cos;
   using std::max;
   using std::min;
+  using std::sin;
   using std::sqrt;
   using std::tanh;
   const double s = side_, b = p_.contact_half_distance, r0 = p_.nominal_radius;
@@ -254,15 +256,20 @@ EvalStatus PostDerailmentContact::evaluate(double t, const T* q, const T* v, std
   const T& roll = q[2];
   const T& yaw = q[3];
   const T eta = s * (y - yR);
-  const T rise = z + s * b * roll - zR;
+  const T c_roll = cos(roll), s_roll = sin(roll);
+  const T rise = z + s * b * s_roll + r0 * (1.0 - c_roll) - zR;  // of the nominal contact point
 
-  // The two convex pieces, moved (small rotation s roll in the e-h plane).
+  // The two convex pieces, turned with the wheelset by its exact roll (as the running
+  // contact's contact point, wheel_rail_contact.h): a wheel point at (e, h) in the rail
+  // frame sits at r = (s (b + e), h - r0) from the axle; R(roll) r - r moves it.
   const PostDerailmentGeometry& g = g_;
   auto make_piece = [&](std::initializer_list<std::array<double, 2>> pts) {
     Piece<T> P;
     for (const auto& pt : pts) {
-      P.e[P.n] = pt[0] + eta + s * roll * (r0 - pt[1]);
-      P.h[P.n] = pt[1] + rise + s * roll * pt[0];
+      const double ry = s * (b + pt[0]), rz = pt[1] - r0;
+      const T dy = c_roll * ry - s_roll * rz - ry, dz = s_roll * ry + c_roll * rz - rz;
+      P.e[P.n] = pt[0] + eta + s * dy;
+      P.h[P.n] = pt[1] + z - zR + dz;
       ++P.n;
     }
     return P;

@@ -12,11 +12,14 @@
 // wheel's field side, the direction in which it derails over its rail), h up, origin at the
 // rail head's centre and top (rail input + deck). In it the wheel's nominal contact point
 // (tread at radius r0, at lateral s b) sits at (0, 0) when y = y_R, z = z_R, roll = 0.
-//   eta  = s (y - y_R)                 outward displacement of the wheel relative to its rail
-//   rise = z + s b roll - z_R          height of that point above its on-rail position
-// A point of the outline at nominal (e_i, h_i) (offset (s (b + e_i), -r0 + h_i) from the
-// axle) moves by the small rotation of the wheelset:
-//   e = e_i + eta + s roll (r0 - h_i),   h = h_i + rise + s roll e_i.
+//   eta  = s (y - y_R)                 outward displacement of the axle relative to its rail
+//   rise = z + s b sin(roll) + r0 (1 - cos(roll)) - z_R   height of the rolled contact
+//                                      point above its on-rail position
+// A point of the outline at nominal (e_i, h_i) (offset r = (s (b + e_i), -r0 + h_i) from
+// the axle) moves with the wheelset's exact roll, as the running contact's contact point
+// (wheel_rail_contact.h), so that the two contacts see one wheel at the switch:
+//   (dy, dz) = R(roll) r - r,   e = e_i + eta + s dy,   h = h_i + z - z_R + dz
+// (to first order e_i + eta + s roll (r0 - h_i) and h_i + z + s b roll - z_R + s roll e_i).
 //
 // The wheel outline (nominal, before the motion), two convex pieces (the whole outline is
 // not convex: the flange root is a re-entrant corner):
