@@ -12,35 +12,8 @@
 namespace railquake {
 namespace {
 
-struct BodyMode { double frequency = 0.0; double share = 0.0; bool lower = false; };
-
-// Oscillatory modes below 3 Hz in which body lateral + roll hold at least 80 % of the
-// kinetic energy; lower-centre rolling when y and roll are in opposite phase (this code's
-// signs: a centre below the CG moves the CG by y = -roll d), upper-centre when in phase.
-// The 80 % (as suspension_limits_test.cpp) leaves out the body's yaw-sway-roll mode near
-// 1.07 Hz (16 % body yaw, 0.70 y + roll, y-roll phase set by its 6 % y share), which at the
-// former 50 % read as the upper-centre roll of the finite-rotation car with the bar; the
-// two sway-roll modes hold 0.98-1.00.
-std::vector<BodyMode> body_rolling_modes(testing::TrainOnRails& t) {
-  ModalOptions o;
-  o.max_frequency_hz = 3.0;
-  const ModalResult r = modal_analysis(*t.assembler, 0.0, t.y, t.yp, o);
-  EXPECT_TRUE(r.status == ModalStatus::completed) << r.message;
-  const DofId y = *t.system.find_dof("car1.body.y"), roll = *t.system.find_dof("car1.body.roll");
-  int iy = -1, ir = -1;
-  for (std::size_t k = 0; k < r.dofs->ids.size(); ++k) {
-    if (r.dofs->ids[k] == y) iy = static_cast<int>(k);
-    if (r.dofs->ids[k] == roll) ir = static_cast<int>(k);
-  }
-  std::vector<BodyMode> out;
-  for (const Mode& m : r.modes) {
-    if (m.kind != ModeKind::oscillatory) continue;
-    const double share = m.participation[iy] + m.participation[ir];
-    if (share < 0.8) continue;
-    out.push_back({m.frequency_hz, share, std::real(m.shape[iy] * std::conj(m.shape[ir])) < 0.0});
-  }
-  return out;
-}
+using testing::BodyMode;
+using testing::body_rolling_modes;
 
 TEST(CarModes, LowerAndUpperCentreRollingInTheirBands) {
   testing::TrainOnRails t(PrescribedRailsSpec{}, 75.0);

@@ -22,23 +22,12 @@
 #include "railquake/vehicle/connector_law.h"
 #include "railquake/vehicle/rigid_body.h"
 
+#include "test_support.h"
+
 namespace railquake {
 namespace {
 
-LocalState local_state(const Component& c, double t, const Eigen::VectorXd& y, const Eigen::VectorXd& yp) {
-  const auto nd = static_cast<std::size_t>(c.num_dofs()), nz = static_cast<std::size_t>(c.num_internal());
-  std::span<const double> a(y.data(), static_cast<std::size_t>(y.size())),
-      b(yp.data(), static_cast<std::size_t>(yp.size()));
-  LocalState s;
-  s.t = t;
-  s.q = a.subspan(0, nd);
-  s.v = a.subspan(nd, nd);
-  s.z = a.subspan(2 * nd, nz);
-  s.qp = b.subspan(0, nd);
-  s.vp = b.subspan(nd, nd);
-  s.zp = b.subspan(2 * nd, nz);
-  return s;
-}
+using testing::local_state;
 
 TEST(FiniteRotation, BryantRotationIsRxRyRz) {
   const double roll = 0.83, pitch = -0.21, yaw = 0.37;

@@ -168,17 +168,7 @@ TEST(SuspensionLimitsLaw, RejectsBadParameters) {
 
 // --- Jacobians ----------------------------------------------------------------------------
 
-// Local state of component c over local vectors y = [q, v, z], yp likewise.
-LocalState local_state(const Component& c, double t, const Eigen::VectorXd& y, const Eigen::VectorXd& yp) {
-  const auto nd = static_cast<std::size_t>(c.num_dofs()), nz = static_cast<std::size_t>(c.num_internal());
-  std::span<const double> a(y.data(), static_cast<std::size_t>(y.size())),
-      b(yp.data(), static_cast<std::size_t>(yp.size()));
-  LocalState s;
-  s.t = t;
-  s.q = a.subspan(0, nd); s.v = a.subspan(nd, nd); s.z = a.subspan(2 * nd, nz);
-  s.qp = b.subspan(0, nd); s.vp = b.subspan(nd, nd); s.zp = b.subspan(2 * nd, nz);
-  return s;
-}
+using testing::local_state;
 
 // Tolerance 1e-6 on the row-scaled error, as in vehicle_parts_test.cpp: the law is linear
 // within a segment, so central differences (h = 1e-8 where |x| is small) have no truncation
@@ -591,38 +581,8 @@ TEST(SuspensionLimitsCar, LargeRollMomentEngagesTheBumpStop) {
 
 // --- rolling modes -----------------------------------------------------------------------
 
-struct BodyMode {
-  double frequency = 0.0, damping = 0.0, share = 0.0;
-  bool lower = false;
-};
-
-// As car_modes_test.cpp: oscillatory modes below 3 Hz with at least 80 % of their kinetic
-// energy in body lateral + roll; lower-centre rolling when y and roll are in opposite phase.
-// (The 80 %: between the two sway-roll modes, 0.98-1.00 in every variant measured, lies a
-// body yaw-sway-roll mode near 1.05-1.07 Hz, 16 % body yaw and 0.67-0.74 y + roll, lightly
-// damped (0.02-0.05), whose y-roll phase is set by its small y share and flips between the
-// finite- and small-rotation cars with the bar: at the former 50 % it read as the upper-
-// centre roll, 1.071 Hz, on the finite car.)
-std::vector<BodyMode> body_rolling_modes(testing::TrainOnRails& t) {
-  ModalOptions o;
-  o.max_frequency_hz = 3.0;
-  const ModalResult r = modal_analysis(*t.assembler, 0.0, t.y, t.yp, o);
-  EXPECT_TRUE(r.status == ModalStatus::completed) << r.message;
-  const DofId y = *t.system.find_dof("car1.body.y"), roll = *t.system.find_dof("car1.body.roll");
-  int iy = -1, ir = -1;
-  for (std::size_t k = 0; k < r.dofs->ids.size(); ++k) {
-    if (r.dofs->ids[k] == y) iy = static_cast<int>(k);
-    if (r.dofs->ids[k] == roll) ir = static_cast<int>(k);
-  }
-  std::vector<BodyMode> out;
-  for (const Mode& m : r.modes) {
-    if (m.kind != ModeKind::oscillatory) continue;
-    const double share = m.participation[iy] + m.participation[ir];
-    if (share < 0.8) continue;
-    out.push_back({m.frequency_hz, m.damping_ratio, share, std::real(m.shape[iy] * std::conj(m.shape[ir])) < 0.0});
-  }
-  return out;
-}
+using testing::BodyMode;
+using testing::body_rolling_modes;
 
 std::pair<BodyMode, BodyMode> lower_and_upper(testing::TrainOnRails& t) {
   const auto modes = body_rolling_modes(t);

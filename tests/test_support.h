@@ -12,6 +12,23 @@
 
 namespace railquake::testing {
 
+// Local state of component c over local vectors y = [q, v, z], yp likewise (which must
+// outlive it).
+inline LocalState local_state(const Component& c, double t, const Eigen::VectorXd& y, const Eigen::VectorXd& yp) {
+  const auto nd = static_cast<std::size_t>(c.num_dofs()), nz = static_cast<std::size_t>(c.num_internal());
+  std::span<const double> a(y.data(), static_cast<std::size_t>(y.size())),
+      b(yp.data(), static_cast<std::size_t>(yp.size()));
+  LocalState s;
+  s.t = t;
+  s.q = a.subspan(0, nd);
+  s.v = a.subspan(nd, nd);
+  s.z = a.subspan(2 * nd, nz);
+  s.qp = b.subspan(0, nd);
+  s.vp = b.subspan(nd, nd);
+  s.zp = b.subspan(2 * nd, nz);
+  return s;
+}
+
 class Recorder final : public Observer {
  public:
   explicit Recorder(std::vector<Assembler::Index> indices) : indices_(std::move(indices)) {}

@@ -52,18 +52,7 @@ Eigen::Vector3d random_unit(unsigned seed) {
   return Eigen::Vector3d(v[0], v[1], v[2]).normalized();
 }
 
-// Local state of component c over local vectors y = [q, v, z], yp likewise (which must
-// outlive it).
-LocalState local_state(const Component& c, double t, const Eigen::VectorXd& y, const Eigen::VectorXd& yp) {
-  const auto nd = static_cast<std::size_t>(c.num_dofs()), nz = static_cast<std::size_t>(c.num_internal());
-  std::span<const double> a(y.data(), static_cast<std::size_t>(y.size())),
-      b(yp.data(), static_cast<std::size_t>(yp.size()));
-  LocalState s;
-  s.t = t;
-  s.q = a.subspan(0, nd); s.v = a.subspan(nd, nd); s.z = a.subspan(2 * nd, nz);
-  s.qp = b.subspan(0, nd); s.vp = b.subspan(nd, nd); s.zp = b.subspan(2 * nd, nz);
-  return s;
-}
+using testing::local_state;
 
 // Local vectors of component `index` gathered from the global y, yp of an assembler.
 struct Gathered {
