@@ -25,15 +25,32 @@ if(RAILQUAKE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# --- SUNDIALS: the optimised build first, Debian's binaries as a fallback -------------
+# --- SUNDIALS: the optimised build of scripts/build-sundials, the one path -------------
+# Debian's libsundials is compiled without optimisation (IDA + KLU 1.6-1.8x slower on the
+# rail model, benchmarks/results/sundials_*.csv), so it is used only on explicit request:
+# -DRAILQUAKE_ALLOW_DEBIAN_SUNDIALS=ON (benchmarks/compare-sundials-builds does). What a
+# binary actually loads is printed by `railquake --version` and written into every result.
+set(railquake_allow_debian_default OFF)
+if("$ENV{RAILQUAKE_ALLOW_DEBIAN_SUNDIALS}" STREQUAL "1")
+  set(railquake_allow_debian_default ON)  # as scripts/build-sundials takes it
+endif()
+option(RAILQUAKE_ALLOW_DEBIAN_SUNDIALS
+       "Fall back to Debian's unoptimised libsundials when the optimised build is missing"
+       ${railquake_allow_debian_default})
 find_package(SUNDIALS 6.4 CONFIG QUIET PATHS "${RAILQUAKE_SUNDIALS_PREFIX}" NO_DEFAULT_PATH)
 if(SUNDIALS_FOUND)
   set(RAILQUAKE_SUNDIALS_BUILD "optimised (${SUNDIALS_DIR})")
-else()
+elseif(RAILQUAKE_ALLOW_DEBIAN_SUNDIALS)
   find_package(SUNDIALS 6.4 CONFIG REQUIRED)
-  set(RAILQUAKE_SUNDIALS_BUILD "debian-unoptimised (${SUNDIALS_DIR})")
+  set(RAILQUAKE_SUNDIALS_BUILD "Debian's, unoptimised (${SUNDIALS_DIR})")
   message(WARNING "railquake: using Debian's libsundials, built without optimisation "
-                  "(IDA runs 2.5-3.3x slower). Run scripts/build-sundials to fix.")
+                  "(RAILQUAKE_ALLOW_DEBIAN_SUNDIALS=ON).")
+else()
+  message(FATAL_ERROR "railquake: the optimised SUNDIALS 6.4.1 is not in "
+                      "${RAILQUAKE_SUNDIALS_PREFIX}. Run scripts/build-sundials (as root) to build it "
+                      "from Debian's source package, or set RAILQUAKE_SUNDIALS_PREFIX to where it is. "
+                      "(-DRAILQUAKE_ALLOW_DEBIAN_SUNDIALS=ON uses Debian's unoptimised libsundials-dev "
+                      "instead.)")
 endif()
 message(STATUS "railquake: SUNDIALS ${SUNDIALS_VERSION} ${RAILQUAKE_SUNDIALS_BUILD}")
 

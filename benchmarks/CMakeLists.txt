@@ -8,7 +8,6 @@ foreach(name bench_linear_solver bench_work_precision bench_train bench_motion b
   target_link_libraries(${name} PRIVATE railquake benchmark::benchmark)
   target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic)
   target_compile_definitions(${name} PRIVATE
-    RAILQUAKE_SUNDIALS_BUILD="${RAILQUAKE_SUNDIALS_BUILD}"
     RAILQUAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 

@@ -47,6 +47,7 @@
 #include <string>
 #include <vector>
 
+#include "railquake/integrators/sundials_library.h"
 #include "bench_support.h"
 #include "railquake/integrators/ida.h"
 
@@ -174,7 +175,7 @@ int main(int argc, char** argv) {
   railquake::bench::register_all();
   benchmark::Initialize(&n, args.data());
   if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 1;
-  benchmark::AddCustomContext("railquake_sundials", RAILQUAKE_SUNDIALS_BUILD);
+  benchmark::AddCustomContext("railquake_sundials", railquake::linked_sundials().label());
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

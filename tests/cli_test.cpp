@@ -61,11 +61,30 @@ const char* const kHangingMass =
     "integrator: {method: ida, t_end: 0.1, output_interval: 0.01}\n"
     "static_start: true\n";
 
-TEST_F(Cli, VersionExitsZeroAndNamesTheSundialsBuild) {
+// The libsundials_ida this test process has mapped (/proc/self/maps), symlinks resolved:
+// the CLI is linked with the same RPATH, so it must name the same file.
+std::string mapped_sundials_ida() {
+  std::ifstream maps("/proc/self/maps");
+  for (std::string line; std::getline(maps, line);) {
+    const auto slash = line.find('/');
+    if (slash == std::string::npos || line.find("libsundials_ida.so") == std::string::npos) continue;
+    return fs::canonical(line.substr(slash)).string();
+  }
+  return "";
+}
+
+TEST_F(Cli, VersionExitsZeroAndNamesTheSundialsLibraryActuallyLoaded) {
   const CliResult r = run("--version");
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_EQ(r.out, std::string("railquake ") + kVersion + "\nSUNDIALS " + kSundialsBuild + "\n");
   EXPECT_EQ(r.err, "");
+  const std::string lib = mapped_sundials_ida();
+  ASSERT_FALSE(lib.empty()) << "libsundials_ida is not mapped into the test process";
+  EXPECT_NE(r.out.find("SUNDIALS 6.4.1 "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(lib), std::string::npos) << r.out << " should name " << lib;
+  // "optimised" exactly when scripts/build-sundials' stamp is in the library's prefix.
+  const bool stamped = fs::exists(fs::path(lib).parent_path().parent_path() / ".railquake-built");
+  EXPECT_EQ(r.out.find("NOT optimised") == std::string::npos, stamped) << r.out;
+  EXPECT_EQ(r.out.find("railquake " + std::string(kVersion) + "\n"), 0u) << r.out;
 }
 
 TEST_F(Cli, BadModelExitsTwoWithTheMessageAndWritesNothing) {

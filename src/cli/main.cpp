@@ -48,6 +48,7 @@
 #include "railquake/io/results_writer.h"
 #include "railquake/io/train_results.h"
 #include "railquake/system/assembler.h"
+#include "railquake/integrators/sundials_library.h"
 #include "railquake/version.h"
 
 namespace {
@@ -57,8 +58,10 @@ constexpr int kExitSolverFailure = 1;
 constexpr int kExitBadInput = 2;
 
 std::string version_text() {
+  // The SUNDIALS actually loaded (path, version, and whether scripts/build-sundials
+  // built it), not what CMake found at configure time.
   return std::string("railquake ") + railquake::kVersion + "\nSUNDIALS " +
-         railquake::kSundialsBuild;
+         railquake::linked_sundials().label();
 }
 
 struct RunArguments {

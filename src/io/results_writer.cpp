@@ -5,6 +5,7 @@
 #include <cstring>
 #include <system_error>
 
+#include "railquake/integrators/sundials_library.h"
 #include "railquake/version.h"
 
 namespace railquake {
@@ -177,7 +178,7 @@ void ResultsWriter::finish(const RunSummary& run, const RunSummary* static_summa
           ", \"source_hash\": " + json_string("fnv1a64:" + hex64(source_hash_)) + "},\n";
   json += "  \"integrator\": " + json_string(integrator_) + ",\n";
   json += "  \"railquake_version\": " + json_string(kVersion) + ",\n";
-  json += "  \"sundials_build\": " + json_string(kSundialsBuild) + ",\n";
+  json += "  \"sundials_build\": " + json_string(linked_sundials().label()) + ",\n";
   json += "  \"static_equilibrium\": " + (static_summary ? static_summary->to_json() : "null") +
           ",\n";
   json += "  \"run\": " + run.to_json() + ",\n";

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "railquake/integrators/static_equilibrium.h"
+#include "railquake/integrators/sundials_library.h"
 #include "railquake/version.h"
 
 namespace railquake {
@@ -289,7 +290,7 @@ std::string shake_table_json(const ShakeTableStudy& st, const std::vector<ShakeT
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(st.source_hash));
   s << "{\n  \"study\": \"" << json_escape(st.name) << "\", \"file\": \"" << json_escape(st.file) << "\", \"source_hash\": \"fnv1a64:"
     << hash << "\",\n  \"railquake_version\": \"" << kVersion << "\", \"sundials_build\": \""
-    << kSundialsBuild << "\",\n  \"vehicle_file\": \"" << json_escape(st.vehicle_file) << "\", \"cycles\": " << st.cycles
+    << json_escape(linked_sundials().label()) << "\",\n  \"vehicle_file\": \"" << json_escape(st.vehicle_file) << "\", \"cycles\": " << st.cycles
     << ", \"ramp_cycles\": " << st.ramp_cycles << ", \"resolution_m\": " << st.resolution
     << ", \"sweep_points\": " << st.sweep_points << ", \"sweep_m\": [" << amplitude_list(shake_table_sweep(st), ", ")
     << "], \"lateral_limit_m\": " << st.monitor.lateral_limit << ", \"rise_limit_m\": " << st.monitor.rise_limit
