@@ -27,16 +27,18 @@ struct IdaUserData {
   std::uint64_t factor_generation = 0;  // pattern the KLU symbolic analysis was made for
   std::vector<double> values;           // dense path: CSC values before the copy
   std::string last_error;
+  std::string callback_error;  // an exception caught in a callback, kept past SUNDIALS' own message
 };
 
 int residual_fn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector rr, void* user) {
   auto* u = static_cast<IdaUserData*>(user);
-  return to_flag(u->assembler->residual(t, data(y), data(yp), data(rr)));
+  return detail::guarded_callback("residual", u->callback_error, [&] {
+    return to_flag(u->assembler->residual(t, data(y), data(yp), data(rr)));
+  });
 }
 
-int jacobian_fn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector, SUNMatrix J,
-                void* user, N_Vector, N_Vector, N_Vector) {
-  auto* u = static_cast<IdaUserData*>(user);
+int jacobian_body(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, SUNMatrix J,
+                  IdaUserData* u) {
   Assembler& a = *u->assembler;
   if (u->kind == LinearSolverKind::klu) {
     // SUNMatZero wiped the index arrays too: write the pattern back every time. When the
@@ -56,17 +58,27 @@ int jacobian_fn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector
   return to_flag(st);
 }
 
+int jacobian_fn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, N_Vector, SUNMatrix J,
+                void* user, N_Vector, N_Vector, N_Vector) {
+  auto* u = static_cast<IdaUserData*>(user);
+  return detail::guarded_callback("Jacobian", u->callback_error,
+                                  [&] { return jacobian_body(t, cj, y, yp, J, u); });
+}
+
 int root_fn(sunrealtype t, N_Vector y, N_Vector yp, sunrealtype* g, void* user) {
   auto* u = static_cast<IdaUserData*>(user);
-  u->assembler->roots(t, data(y), data(yp),
-                      std::span<double>(g, static_cast<std::size_t>(u->assembler->num_roots())));
-  return 0;
+  return detail::guarded_callback("root function", u->callback_error, [&] {
+    u->assembler->roots(t, data(y), data(yp),
+                        std::span<double>(g, static_cast<std::size_t>(u->assembler->num_roots())));
+    return 0;
+  });
 }
 
 void error_fn(int code, const char* module, const char* function, char* msg, void* user) {
   auto* u = static_cast<IdaUserData*>(user);
   std::ostringstream s;
   s << module << "." << function << " (" << code << "): " << msg;
+  if (!u->callback_error.empty()) s << " [" << u->callback_error << "]";
   u->last_error = s.str();
 }
 
@@ -138,15 +150,30 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
   void* m = mem.get();
   int flag = IDAInit(m, residual_fn, options_.t_start, y.get(), yp.get());
   if (flag != IDA_SUCCESS) return finish(TerminationReason::solver_failure, flag, "IDAInit failed");
-  IDASetErrHandlerFn(m, error_fn, &user);
-  IDASetUserData(m, &user);
-  IDASStolerances(m, options_.rtol, options_.atol);
-  IDASetMaxOrd(m, options_.max_order);
-  if (options_.max_step > 0.0) IDASetMaxStep(m, options_.max_step);
-  if (options_.initial_step > 0.0) IDASetInitStep(m, options_.initial_step);
-  if (options_.min_step > 0.0) IDASetMinStep(m, options_.min_step);
-  IDASetMaxNumSteps(m, options_.max_steps);
-  IDASetStopTime(m, options_.t_end);
+  // Every setter's flag is checked: the first that fails ends the run with its name.
+  std::string setter_failed;
+  int setter_flag = IDA_SUCCESS;
+  auto set = [&](int f, const char* what) {
+    if (f != IDA_SUCCESS && setter_failed.empty()) {
+      setter_failed = what;
+      setter_flag = f;
+    }
+  };
+  auto setters_failed = [&] {
+    return finish(TerminationReason::solver_failure, setter_flag,
+                  setter_failed + " failed: " + detail::take_flag_name(IDAGetReturnFlagName(setter_flag)) +
+                      (user.last_error.empty() ? "" : " (" + user.last_error + ")"));
+  };
+  set(IDASetErrHandlerFn(m, error_fn, &user), "IDASetErrHandlerFn");
+  set(IDASetUserData(m, &user), "IDASetUserData");
+  set(IDASStolerances(m, options_.rtol, options_.atol), "IDASStolerances");
+  set(IDASetMaxOrd(m, options_.max_order), "IDASetMaxOrd");
+  if (options_.max_step > 0.0) set(IDASetMaxStep(m, options_.max_step), "IDASetMaxStep");
+  if (options_.initial_step > 0.0) set(IDASetInitStep(m, options_.initial_step), "IDASetInitStep");
+  if (options_.min_step > 0.0) set(IDASetMinStep(m, options_.min_step), "IDASetMinStep");
+  set(IDASetMaxNumSteps(m, options_.max_steps), "IDASetMaxNumSteps");
+  set(IDASetStopTime(m, options_.t_end), "IDASetStopTime");
+  if (!setter_failed.empty()) return setters_failed();
 
   detail::MatrixPtr A;
   detail::SolverPtr LS;
@@ -162,30 +189,35 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
   user.factor_generation = a.pattern_generation();
   flag = IDASetLinearSolver(m, LS.get(), A.get());
   if (flag != IDA_SUCCESS) return finish(TerminationReason::solver_failure, flag, "IDASetLinearSolver failed");
-  IDASetJacFn(m, jacobian_fn);
+  set(IDASetJacFn(m, jacobian_fn), "IDASetJacFn");
 
   const bool events = options_.event_location && a.num_roots() > 0;
-  if (events) IDARootInit(m, a.num_roots(), root_fn);
+  if (events) set(IDARootInit(m, a.num_roots(), root_fn), "IDARootInit");
 
   std::vector<double> id_values(n);
   a.differential_mask(id_values);
   auto id = detail::make_vector(id_values, ctx);
-  IDASetId(m, id.get());
+  set(IDASetId(m, id.get()), "IDASetId");
+  if (!setter_failed.empty()) return setters_failed();
   if (options_.calc_initial_derivative) {
     const double tout1 = options_.t_start + std::min(options_.output_interval, options_.t_end - options_.t_start);
     flag = IDACalcIC(m, IDA_YA_YDP_INIT, tout1);
     if (flag < 0)
       return finish(TerminationReason::solver_failure, flag,
                     "IDACalcIC: " + detail::take_flag_name(IDAGetReturnFlagName(flag)) + " " + user.last_error);
-    IDAGetConsistentIC(m, y.get(), yp.get());
+    flag = IDAGetConsistentIC(m, y.get(), yp.get());
+    if (flag != IDA_SUCCESS)
+      return finish(TerminationReason::solver_failure, flag,
+                    "IDAGetConsistentIC: " + detail::take_flag_name(IDAGetReturnFlagName(flag)));
   }
   // q and differential z in the local error test: v counts as "algebraic" for the test.
   std::vector<double> error_mask = id_values;
   for (DofId d = 0; d < a.num_dofs(); ++d) error_mask[a.v_index(d)] = 0.0;
   auto idq = detail::make_vector(error_mask, ctx);
   if (options_.error_test == ErrorTestScope::displacements_only) {
-    IDASetId(m, idq.get());
-    IDASetSuppressAlg(m, SUNTRUE);
+    set(IDASetId(m, idq.get()), "IDASetId");
+    set(IDASetSuppressAlg(m, SUNTRUE), "IDASetSuppressAlg");
+    if (!setter_failed.empty()) return setters_failed();
   }
   // A component switched its law on an accepted step (Component::request_restart, e.g. a
   // wheel to its post-derailment contact): restart BDF there with y' made consistent with
@@ -195,15 +227,16 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
     if (f != IDA_SUCCESS || !options_.calc_initial_derivative) return f;
     const double span = std::min(options_.output_interval, options_.t_end - t_now);
     if (!(span > 1e-12 * std::max(1.0, std::abs(t_now)))) return IDA_SUCCESS;
-    IDASetId(m, id.get());
-    IDASetSuppressAlg(m, SUNFALSE);
+    if ((f = IDASetId(m, id.get())) != IDA_SUCCESS) return f;
+    if ((f = IDASetSuppressAlg(m, SUNFALSE)) != IDA_SUCCESS) return f;
     f = IDACalcIC(m, IDA_YA_YDP_INIT, t_now + span);
-    if (f >= 0) IDAGetConsistentIC(m, y.get(), yp.get());
+    if (f >= 0) f = IDAGetConsistentIC(m, y.get(), yp.get());
+    if (f < 0) return f;
     if (options_.error_test == ErrorTestScope::displacements_only) {
-      IDASetId(m, idq.get());
-      IDASetSuppressAlg(m, SUNTRUE);
+      if ((f = IDASetId(m, idq.get())) != IDA_SUCCESS) return f;
+      if ((f = IDASetSuppressAlg(m, SUNTRUE)) != IDA_SUCCESS) return f;
     }
-    return f < 0 ? f : IDA_SUCCESS;
+    return IDA_SUCCESS;
   };
 
   auto yout = detail::make_vector(std::vector<double>(n, 0.0), ctx);
@@ -242,11 +275,19 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
     if (observer) {
       while (next_output() <= tret + eps_t && next_output() <= options_.t_end + eps_t) {
         const double to = std::min(next_output(), tret);
-        IDAGetDky(m, to, 0, yout.get());
-        IDAGetDky(m, to, 1, ypout.get());
+        int fd = IDAGetDky(m, to, 0, yout.get());
+        if (fd == IDA_SUCCESS) fd = IDAGetDky(m, to, 1, ypout.get());
+        if (fd != IDA_SUCCESS) {
+          reason = TerminationReason::solver_failure;
+          fail_flag = fd;
+          fail_msg = "IDAGetDky at t = " + std::to_string(to) + ": " +
+                     detail::take_flag_name(IDAGetReturnFlagName(fd));
+          break;
+        }
         ++output_index;
         if (!observer->on_output(to, data(yout.get()), data(ypout.get()))) { stop = true; break; }
       }
+      if (reason == TerminationReason::solver_failure) break;
       if (!stop && !observer->on_step(tret, data(y.get()))) stop = true;
     }
     t = tret;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "sundials_support.h"
@@ -47,7 +48,7 @@ bool NewmarkOptions::IsValid(std::string* error) const {
 
 namespace {
 
-enum class StepResult { converged, not_converged, recoverable, fatal, linear_failure };
+enum class StepResult { converged, not_converged, nonfinite, recoverable, fatal, linear_failure };
 
 class NewmarkDriver {
  public:
@@ -66,7 +67,9 @@ class NewmarkDriver {
     for (int it = 0; it < o_.max_iterations; ++it) {
       const EvalStatus st = a_.residual(t, y, yp, F_);
       if (st != EvalStatus::ok) return st == EvalStatus::fatal ? StepResult::fatal : StepResult::recoverable;
-      if (reduce_rows(F_, Fr_) <= o_.force_tolerance) return StepResult::converged;
+      const double norm = reduce_rows(F_, Fr_);
+      if (!std::isfinite(norm)) return StepResult::nonfinite;
+      if (norm <= o_.force_tolerance) return StepResult::converged;
       // dF/dy' from J(cj=1) - J(cj=0); algebraic z columns take dF/dz instead.
       std::vector<double> j1(a_.nnz()), j0(a_.nnz());
       a_.jacobian(t, y, yp, 1.0, j1);
@@ -128,7 +131,7 @@ class NewmarkDriver {
       if (st == EvalStatus::fatal) return StepResult::fatal;
       if (st == EvalStatus::recoverable) return StepResult::recoverable;
       const double norm = reduce_rows(F_, Fr_);
-      if (!std::isfinite(norm)) return StepResult::not_converged;
+      if (!std::isfinite(norm)) return StepResult::nonfinite;
       if (norm <= o_.force_tolerance) return StepResult::converged;
       if (it >= o_.max_iterations) return StepResult::not_converged;
       if (it > 0 && norm > 0.5 * previous_norm) need_jacobian = true;  // slow: refresh
@@ -168,16 +171,19 @@ class NewmarkDriver {
     factored_ = ls_.setup() == 0;
     return factored_;
   }
-  // Gathers the F_v and F_z rows into the reduced vector; returns its inf-norm.
+  // Gathers the F_v and F_z rows into the reduced vector; returns its inf-norm, or NaN when
+  // any row of F (gathered or not) is NaN or infinite: std::max would drop a NaN silently.
   double reduce_rows(const std::vector<double>& F, std::vector<double>& Fr) const {
     double m = 0.0;
+    bool finite = true;
     for (Assembler::Index i = 0; i < n_; ++i) {
+      finite = finite && std::isfinite(F[i]);
       const auto r = red_.reduced_row(i);
       if (r < 0) continue;
       Fr[r] = F[i];
       m = std::max(m, std::abs(F[i]));
     }
-    return m;
+    return finite ? m : std::numeric_limits<double>::quiet_NaN();
   }
 
   Assembler& a_;
@@ -194,10 +200,17 @@ class NewmarkDriver {
   double factored_h_ = 0.0;
 };
 
+bool all_finite(const std::vector<double>& y, const std::vector<double>& yp) {
+  for (std::size_t k = 0; k < y.size(); ++k)
+    if (!std::isfinite(y[k]) || !std::isfinite(yp[k])) return false;
+  return true;
+}
+
 const char* describe(StepResult r) {
   switch (r) {
     case StepResult::converged: return "converged";
     case StepResult::not_converged: return "Newton iteration did not converge";
+    case StepResult::nonfinite: return "the residual is not finite (NaN or infinity)";
     case StepResult::recoverable: return "a component rejected the state (recoverable)";
     case StepResult::fatal: return "a component failed (fatal)";
     case StepResult::linear_failure: return "the linear solver failed (singular matrix?)";
@@ -234,13 +247,18 @@ RunSummary NewmarkIntegrator::run(Assembler& a, std::span<double> y_io, std::spa
   if (y_io.size() != n || yp_io.size() != n)
     return finish(TerminationReason::invalid_options, "state vectors have the wrong size");
 
+  for (std::size_t k = 0; k < n; ++k)
+    if (!std::isfinite(y_io[k]) || !std::isfinite(yp_io[k]))
+      return finish(TerminationReason::solver_failure,
+                    "the initial state is not finite (unknown " + std::to_string(k) + ")");
   a.reset_to_time(options_.t_start);
   NewmarkDriver driver(a, options_, sum);
   std::vector<double> yn(y_io.begin(), y_io.end()), ypn(yp_io.begin(), yp_io.end());
   std::vector<double> y1(n), yp1(n), yo(n), ypo(n);
   double t = options_.t_start;
   {
-    const StepResult r = driver.initial_derivative(t, yn, ypn);
+    StepResult r = driver.initial_derivative(t, yn, ypn);
+    if (r == StepResult::converged && !all_finite(yn, ypn)) r = StepResult::nonfinite;
     if (r != StepResult::converged)
       return finish(TerminationReason::solver_failure,
                     std::string("initial acceleration: ") + describe(r));
@@ -267,6 +285,7 @@ RunSummary NewmarkIntegrator::run(Assembler& a, std::span<double> y_io, std::spa
     StepResult r;
     while (true) {
       r = driver.step(t, h, yn, ypn, y1, yp1);
+      if (r == StepResult::converged && !all_finite(y1, yp1)) r = StepResult::nonfinite;
       if (r == StepResult::converged) break;
       ++sum.nonlinear_failures;
       driver.invalidate();
@@ -310,7 +329,8 @@ RunSummary NewmarkIntegrator::run(Assembler& a, std::span<double> y_io, std::spa
       // A law switched (Component::request_restart): the stored acceleration belongs to the
       // old law; the predictor needs the new one, as at t_start.
       ++sum.restarts;
-      const StepResult r = driver.initial_derivative(t, yn, ypn);
+      StepResult r = driver.initial_derivative(t, yn, ypn);
+      if (r == StepResult::converged && !all_finite(yn, ypn)) r = StepResult::nonfinite;
       if (r != StepResult::converged) {
         copy_out();
         return finish(TerminationReason::solver_failure,

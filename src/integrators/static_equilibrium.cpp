@@ -40,6 +40,7 @@ struct KinUserData {
   double shift = 0.0;
   std::vector<double> y, yp, F, full, reduced;
   std::string last_error;
+  std::string callback_error;  // an exception caught in a callback, kept past SUNDIALS' own message
 
   // y from the unknowns u = [q, z]; v = 0, y' = 0 (at rest).
   void expand(std::span<const double> u) {
@@ -48,8 +49,7 @@ struct KinUserData {
   }
 };
 
-int function_fn(N_Vector u, N_Vector fval, void* user) {
-  auto* d = static_cast<KinUserData*>(user);
+int function_body(N_Vector u, N_Vector fval, KinUserData* d) {
   d->expand(detail::data(u));
   const EvalStatus st = d->a->residual(d->t, d->y, d->yp, d->F);
   auto out = detail::data(fval);
@@ -60,8 +60,12 @@ int function_fn(N_Vector u, N_Vector fval, void* user) {
   return static_cast<int>(st);
 }
 
-int jacobian_fn(N_Vector u, N_Vector, SUNMatrix J, void* user, N_Vector, N_Vector) {
+int function_fn(N_Vector u, N_Vector fval, void* user) {
   auto* d = static_cast<KinUserData*>(user);
+  return detail::guarded_callback("residual", d->callback_error, [&] { return function_body(u, fval, d); });
+}
+
+int jacobian_body(N_Vector u, SUNMatrix J, KinUserData* d) {
   d->expand(detail::data(u));
   const EvalStatus st = d->a->jacobian(d->t, d->y, d->yp, 0.0, d->full);
   d->reduced.resize(d->red->row_index().size());
@@ -81,10 +85,17 @@ int jacobian_fn(N_Vector u, N_Vector, SUNMatrix J, void* user, N_Vector, N_Vecto
   return static_cast<int>(st);
 }
 
+int jacobian_fn(N_Vector u, N_Vector, SUNMatrix J, void* user, N_Vector, N_Vector) {
+  auto* d = static_cast<KinUserData*>(user);
+  return detail::guarded_callback("Jacobian", d->callback_error, [&] { return jacobian_body(u, J, d); });
+}
+
 void error_fn(int code, const char* module, const char* function, char* msg, void* user) {
   std::ostringstream s;
+  auto* u = static_cast<KinUserData*>(user);
   s << module << "." << function << " (" << code << "): " << msg;
-  static_cast<KinUserData*>(user)->last_error = s.str();
+  if (!u->callback_error.empty()) s << " [" << u->callback_error << "]";
+  u->last_error = s.str();
 }
 
 struct KinMemDeleter { void operator()(void* m) const { if (m) KINFree(&m); } };
@@ -138,12 +149,27 @@ RunSummary solve_static_equilibrium(Assembler& a, const StaticOptions& o, std::s
   void* m = mem.get();
   int flag = KINInit(m, function_fn, u.get());
   if (flag != KIN_SUCCESS) return finish(TerminationReason::solver_failure, flag, "KINInit failed");
-  KINSetErrHandlerFn(m, error_fn, &user);
-  KINSetUserData(m, &user);
-  KINSetFuncNormTol(m, o.function_tolerance);
-  KINSetScaledStepTol(m, o.step_tolerance);
-  KINSetNumMaxIters(m, o.max_iterations);
-  KINSetMaxSetupCalls(m, 1);  // exact Newton: a fresh Jacobian every iteration
+  // Every setter's flag is checked: the first that fails ends the solve with its name.
+  std::string setter_failed;
+  int setter_flag = KIN_SUCCESS;
+  auto set = [&](int f, const char* what) {
+    if (f != KIN_SUCCESS && setter_failed.empty()) {
+      setter_failed = what;
+      setter_flag = f;
+    }
+  };
+  auto setters_failed = [&] {
+    return finish(TerminationReason::solver_failure, setter_flag,
+                  setter_failed + " failed: " + detail::take_flag_name(KINGetReturnFlagName(setter_flag)) +
+                      (user.last_error.empty() ? "" : " (" + user.last_error + ")"));
+  };
+  set(KINSetErrHandlerFn(m, error_fn, &user), "KINSetErrHandlerFn");
+  set(KINSetUserData(m, &user), "KINSetUserData");
+  set(KINSetFuncNormTol(m, o.function_tolerance), "KINSetFuncNormTol");
+  set(KINSetScaledStepTol(m, o.step_tolerance), "KINSetScaledStepTol");
+  set(KINSetNumMaxIters(m, o.max_iterations), "KINSetNumMaxIters");
+  set(KINSetMaxSetupCalls(m, 1), "KINSetMaxSetupCalls");  // exact Newton: a fresh Jacobian every iteration
+  if (!setter_failed.empty()) return setters_failed();
 
   detail::MatrixPtr A;
   detail::SolverPtr LS;
@@ -156,8 +182,10 @@ RunSummary solve_static_equilibrium(Assembler& a, const StaticOptions& o, std::s
   }
   user.solver = LS.get();
   user.factor_generation = red.generation();
-  KINSetLinearSolver(m, LS.get(), A.get());
-  KINSetJacFn(m, jacobian_fn);
+  if (!A || !LS) return finish(TerminationReason::solver_failure, 0, "could not create the linear solver");
+  set(KINSetLinearSolver(m, LS.get(), A.get()), "KINSetLinearSolver");
+  set(KINSetJacFn(m, jacobian_fn), "KINSetJacFn");
+  if (!setter_failed.empty()) return setters_failed();
 
   flag = KINSol(m, u.get(), o.line_search ? KIN_LINESEARCH : KIN_NONE, scale.get(), scale.get());
   long v = 0;

@@ -4,6 +4,7 @@
 // Jacobian onto the unknowns [q, z] of a step or a static solve.
 #pragma once
 
+#include <exception>
 #include <memory>
 #include <span>
 #include <string>
@@ -47,6 +48,21 @@ struct SolverDeleter {
   void operator()(_generic_SUNLinearSolver* s) const { if (s) SUNLinSolFree(s); }
 };
 using SolverPtr = std::unique_ptr<_generic_SUNLinearSolver, SolverDeleter>;
+
+// Runs a SUNDIALS callback's body so that no exception unwinds through SUNDIALS' C frames:
+// an exception is kept in `last_error` (its message, prefixed with where it was caught)
+// and the callback returns -1, which IDA and KINSOL take as an unrecoverable failure.
+template <class F>
+int guarded_callback(const char* where, std::string& last_error, F&& body) noexcept {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    last_error = std::string("exception in the ") + where + ": " + e.what();
+  } catch (...) {
+    last_error = std::string("unknown exception in the ") + where;
+  }
+  return -1;
+}
 
 // IDAGetReturnFlagName / KINGetReturnFlagName return a malloc'd string the caller owns:
 // copy it and free it.
