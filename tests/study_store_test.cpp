@@ -168,6 +168,24 @@ TEST(StudyStore, RunningRowReplacesTheOldAndCommitReplacesTheRunning) {
   EXPECT_THROW(s.commit(c), std::invalid_argument);
 }
 
+TEST(StudyStore, CommitKeepsTheRunningRowsStartTime) {
+  // The engine's result of a case carries no start time (the workers build it apart from
+  // the running row): commit must keep the one mark_running stamped, not store "".
+  StudyStore s(":memory:");
+  StoredCase c = sample_case("II/2", 2);
+  s.mark_running(c);
+  const auto running = s.find("II/2");
+  ASSERT_TRUE(running);
+  ASSERT_EQ(running->started_at.size(), 20u) << running->started_at;  // 2026-12-19T10:11:57Z
+  c.status = CaseStatus::done;
+  s.commit(c);
+  const auto done = s.find("II/2");
+  ASSERT_TRUE(done);
+  EXPECT_EQ(done->started_at, running->started_at);
+  ASSERT_FALSE(done->finished_at.empty());
+  EXPECT_LE(done->started_at, done->finished_at);  // ISO 8601 UTC sorts as text
+}
+
 TEST(StudyStore, AFileThatIsNotAStoreIsRefusedWithItsName) {
   Dir d;
   const std::string path = d.write("not.sqlite", "this is not a database, it is text long enough to have a header\n");
@@ -197,6 +215,13 @@ struct StudyFiles : Dir {
                            "sub_cases: [0, 1]\n" + extra);
   }
 };
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 std::vector<std::string> hashes(const FragilityStudy& st) {
   std::vector<std::string> h;
@@ -276,6 +301,38 @@ TEST(StudyVariants, BadVariantsGiveOneLocatedError) {
       EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
     }
   }
+}
+
+TEST(StudyVariants, BadSubCasesAreLocatedAtTheirItem) {
+  // Each error at the offending item (line 8 is "sub_cases: [...]"; 1-based columns), not at
+  // 1:1; a repeated sub case is refused instead of being run and counted twice; an empty
+  // list is refused instead of meaning "all".
+  StudyFiles f;
+  struct Case { std::string list, rule; int line, column; };
+  const std::vector<Case> cases = {
+      {"[0, 1, 1]", "duplicate", 8, 19},
+      {"[0, 999]", "range", 8, 16},
+      {"[]", "empty-list", 8, 12},
+      {"\n  - 0\n  - 32", "range", 10, 5},  // the model line has 32 sub cases of 8 cars: 0..31
+  };
+  for (const Case& c : cases) {
+    std::string text = read_text(f.study(""));
+    text.replace(text.find("[0, 1]"), 6, c.list);
+    const std::string path = f.write("bad.yaml", text);
+    try {
+      load_fragility_study(path);
+      ADD_FAILURE() << "no error for sub_cases: " << c.list;
+    } catch (const ModelError& e) {
+      EXPECT_EQ(e.rule, c.rule) << e.what();
+      EXPECT_EQ(e.line, c.line) << e.what();
+      EXPECT_EQ(e.column, c.column) << e.what();
+    }
+  }
+  FragilityStudy st = load_fragility_study(f.study(""));
+  st.sub_cases = {3, 3};  // what --sub-cases 3 3 sets
+  std::string why;
+  EXPECT_FALSE(st.IsValid(&why));
+  EXPECT_NE(why.find("listed twice"), std::string::npos) << why;
 }
 
 TEST(StudyEngine, StatusAndCompositionFromTheStoreEqualTheComputedOnes) {

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -180,8 +181,23 @@ StudyRunSummary run_study(const FragilityStudy& st, StudyStore& store, const Stu
   for (const CaseStatusRow& r : study_status(st, store))
     if (r.state == CaseState::failed && !o.retry_failed) ++pr.failures;
   std::atomic<std::size_t> next{0};
+  // An exception in a worker (a StoreError on a full disk, a bad_alloc) must not terminate
+  // the program from its thread: the first is kept, the others stop taking cases once
+  // their current one is stored, and it is rethrown here after the join. The store keeps
+  // every case committed before it.
+  std::exception_ptr first_error;
+  std::atomic<bool> abort{false};
+  auto guarded = [&](auto&& body) {
+    try {
+      body();
+    } catch (...) {
+      std::lock_guard<std::mutex> g(lock);
+      if (!first_error) first_error = std::current_exception();
+      abort = true;
+    }
+  };
   auto worker = [&](int id) {
-    for (std::size_t i = next++; i < work.size(); i = next++) {
+    for (std::size_t i = next++; i < work.size() && !abort; i = next++) {
       const StudyCase& c = work[i];
       const StoredCase started = started_case(st, c, "thread " + std::to_string(id));
       {
@@ -211,9 +227,10 @@ StudyRunSummary run_study(const FragilityStudy& st, StudyStore& store, const Stu
   const int n = std::max(1, std::min<int>(o.jobs, static_cast<int>(work.size())));
   if (!work.empty()) {
     std::vector<std::thread> pool;
-    for (int k = 0; k < n; ++k) pool.emplace_back(worker, k);
+    for (int k = 0; k < n; ++k) pool.emplace_back([&, k] { guarded([&] { worker(k); }); });
     for (auto& t : pool) t.join();
   }
+  if (first_error) std::rethrow_exception(first_error);
   sum.failed = pr.failures;
   sum.wall_seconds = elapsed();
   return sum;

@@ -333,8 +333,15 @@ void StudyStore::commit(const StoredCase& c) {
   if (c.status == CaseStatus::running) throw std::invalid_argument("commit: a case must be done or failed");
   exec("BEGIN IMMEDIATE;");
   try {
-    delete_case(db_, path_, c.key);
     StoredCase r = c;
+    if (r.started_at.empty()) {
+      // The running row's start time (mark_running), which the engine's copy of the case
+      // does not carry: the thread and MPI workers build their result apart from it.
+      Statement q(db_, path_, "SELECT started_at FROM cases WHERE key = ?");
+      q.bind(1, c.key);
+      if (q.step()) r.started_at = q.text(0);
+    }
+    delete_case(db_, path_, c.key);
     if (r.finished_at.empty()) r.finished_at = utc_now();
     insert_case_row(db_, path_, r);
     Statement u(db_, path_,
