@@ -201,7 +201,10 @@ TEST(FragilityStudyFile, BadInputGivesOneLocatedError) {
       {"colour: red\n", "unknown-key", 8},
       {"run: {lead_s: -1}\n", "non-negative", 8},
       {"rails: {model: ballast}\n", "enum", 8},
-      {"sub_cases: [40]\n", "study-option", 1},
+      // Located at the item since issue 16 (it was the whole file, 1:1).
+      {"sub_cases: [40]\n", "range", 8},
+      {"sub_cases: [3, 3]\n", "duplicate", 8},
+      {"sub_cases: []\n", "empty-list", 8},
   };
   for (const Case& c : cases) {
     const std::string path = t.write("bad.yaml", study_text(c.extra));

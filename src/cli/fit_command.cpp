@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_support.h"
+#include "cli_validators.h"
 #include "railquake/analysis/fragility.h"
 #include "railquake/integrators/run_summary.h"  // json_escape
 #include "railquake/io/model_file.h"
@@ -44,7 +45,7 @@ void add_fit_command(CLI::App& app, FitArguments& a) {
   CLI::App* fit = app.add_subcommand("fit", "Lognormal fragility fit of counts (im,n,failures CSV)");
   fit->add_option("COUNTS", a.counts, "CSV with the header im,n,failures")->required();
   fit->add_option("--bootstrap", a.bootstrap, "Parametric bootstrap samples (0 = none)")->check(CLI::Range(0, 100000))->capture_default_str();
-  fit->add_option("--seed", a.seed, "Seed of the bootstrap")->capture_default_str();
+  fit->add_option("--seed", a.seed, "Seed of the bootstrap")->check(seed_value())->capture_default_str();
   fit->add_option("--out", a.out_dir, "Directory for fit.json (optional)");
   fit->callback([&] { a.parsed = true; });
 }

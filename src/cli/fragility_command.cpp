@@ -1,6 +1,7 @@
 #include "fragility_command.h"
 
 #include "cli_support.h"
+#include "cli_validators.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -138,7 +139,7 @@ void add_fragility_commands(CLI::App& app, FragilityArguments& a) {
   c->add_option("--variant", a.variant, "Variant name in the study (default: the base model)");
   c->add_option("--sub-case", a.sub_case, "Sub case index")->capture_default_str();
   c->add_option("--pga-gal", a.pga_gal, "PGA to scale the motion to [gal] (default: as loaded)")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_positive("gal"));
   c->add_option("--car", a.car, "Car whose time series is written (1 = front)")->capture_default_str();
   c->add_option("--out", a.out_dir, "Output directory (created)")->capture_default_str();
   c->add_flag("!--no-plot", a.plot, "Do not make the figure");

@@ -1,6 +1,7 @@
 #include "motion_command.h"
 
 #include "cli_support.h"
+#include "cli_validators.h"
 
 #include <cmath>
 #include <cstdio>
@@ -237,7 +238,7 @@ CLI::App* add_motion_command(CLI::App& app, MotionArguments& a) {
 
   CLI::App* spectrum_cmd = motion->add_subcommand("spectrum", "Elastic response spectrum (CSV and figure)");
   record_options(spectrum_cmd);
-  spectrum_cmd->add_option("--damping", a.damping, "Damping ratio")->check(CLI::Range(0.0, 0.99))->capture_default_str();
+  spectrum_cmd->add_option("--damping", a.damping, "Damping ratio")->check(finite_in(0.0, 0.99))->capture_default_str();
   spectrum_cmd->add_option("--t-min", a.t_min, "Shortest period, s")->check(kPositive)->capture_default_str();
   spectrum_cmd->add_option("--t-max", a.t_max, "Longest period, s")->check(kPositive)->capture_default_str();
   spectrum_cmd->add_option("--points", a.points, "Log-spaced periods")->check(CLI::Range(2, 100000))->capture_default_str();
@@ -247,7 +248,7 @@ CLI::App* add_motion_command(CLI::App& app, MotionArguments& a) {
 
   CLI::App* synth_cmd = motion->add_subcommand("synth", "Spectrum-compatible accelerogram from a target file");
   synth_cmd->add_option("TARGET", a.file, "Synthesis target file (YAML, e.g. models/motions/l2_spectrum_II_g2.yaml)")->required();
-  synth_cmd->add_option("--seed", a.seed, "Seed of the random phases")->required();
+  synth_cmd->add_option("--seed", a.seed, "Seed of the random phases")->check(seed_value())->required();
   synth_cmd->add_option("--out", a.out_file, "Wave file to write (CSV; beside it _spectrum.csv, .json, .png)")->required();
   synth_cmd->add_flag("!--no-plot", a.plot, "Do not make the figure");
   synth_cmd->callback([&] { a.command = "synth"; });

@@ -1,6 +1,7 @@
 #include "structure_command.h"
 
 #include "cli_support.h"
+#include "cli_validators.h"
 
 #include <chrono>
 #include <cstdio>
@@ -115,7 +116,7 @@ void add_structure_commands(CLI::App& app, StructureArguments& a) {
   CLI::App* line = app.add_subcommand("line", "Line databases");
   line->require_subcommand(1);
   CLI::App* gen = line->add_subcommand("generate", "Generate a model line (models/line_6300.csv is seed 1)");
-  gen->add_option("--seed", a.seed, "Seed")->capture_default_str();
+  gen->add_option("--seed", a.seed, "Seed")->check(seed_value())->capture_default_str();
   gen->add_option("--length", a.length, "Length between pre- and post-run, m")->capture_default_str();
   gen->add_option("--river-bridges", a.river_bridges, "River bridges")->check(CLI::Range(0, 100))->capture_default_str();
   gen->add_option("--over-bridges", a.over_bridges, "Over bridges")->check(CLI::Range(0, 100))->capture_default_str();

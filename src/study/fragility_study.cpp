@@ -36,6 +36,9 @@ bool FragilityStudy::IsValid(std::string* error) const {
     for (int k : sub_cases)
       if (k < 0 || k >= n) return fail("sub case " + std::to_string(k) + " is not in 0.." + std::to_string(n - 1) + in);
   }
+  for (std::size_t i = 0; i < sub_cases.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (sub_cases[i] == sub_cases[j]) return fail("sub case " + std::to_string(sub_cases[i]) + " is listed twice");
   for (std::size_t i = 0; i < variants.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (variants[i].name == variants[j].name) return fail("variant name '" + variants[i].name + "' is used twice");
@@ -434,7 +437,27 @@ FragilityStudy parse_fragility_study(const std::string& text, const std::string&
     if (std::string e; !st.search.IsValid(&e)) s.fail("step_gal", "invalid search: " + e, "search-option");
   }
   if (top.has("sub_cases")) {
-    for (long long k : top.integer_list("sub_cases", 0, 100000)) st.sub_cases.push_back(static_cast<int>(k));
+    // Each item checked where it stands: in range for every variant's plan, and once only
+    // (a repeated sub case would be run and counted twice). An empty list is refused: it
+    // would otherwise mean "all", the opposite of what it says.
+    const std::vector<YAML::Node> items = top.sequence("sub_cases");
+    const std::vector<long long> ks = top.integer_list("sub_cases", 0, 100000);
+    if (ks.empty())
+      top.fail("sub_cases", "'sub_cases' is an empty list; leave the key out to run every sub case", "empty-list");
+    for (std::size_t i = 0; i < ks.size(); ++i) {
+      const SourceLocation at = top.item_location("sub_cases", items[i]);
+      for (std::size_t j = 0; j < i; ++j)
+        if (ks[j] == ks[i])
+          ctx.fail(at, "sub case " + std::to_string(ks[i]) + " is listed twice in 'sub_cases' (items " +
+                           std::to_string(j) + " and " + std::to_string(i) + ")", "duplicate");
+      for (const StudyVariant& v : st.effective_variants()) {
+        const auto n = static_cast<long long>(plan_sub_cases(st.line, v.run.vehicle.car_length, v.run.cars, v.run.heading).size());
+        if (ks[i] >= n)
+          ctx.fail(at, "sub case " + std::to_string(ks[i]) + " is not in 0.." + std::to_string(n - 1) +
+                           (v.name.empty() ? std::string() : " (variant '" + v.name + "')"), "range");
+      }
+      st.sub_cases.push_back(static_cast<int>(ks[i]));
+    }
   }
   if (top.has("fit")) {
     const MapReader f = top.open("fit", "the fit section", {"bootstrap", "seed", "expected_running_cars"});
