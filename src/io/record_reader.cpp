@@ -178,6 +178,12 @@ GroundMotion read_at2(const Reader& r) {
   if (!dt || !(*dt > 0.0)) {
     r.fail(nl.number, dt_col, "PEER AT2: DT must be a number > 0 (seconds), got '" + m.str(2) + "'", "dt");
   }
+  if (static_cast<std::uint64_t>(*npts) > kMaxMotionSamples) {
+    r.fail(nl.number, npts_col,
+           "PEER AT2: NPTS = " + m.str(1) + " is more than the " + std::to_string(kMaxMotionSamples) +
+               " samples a record may hold",
+           "npts-dt");
+  }
 
   // Units: g by the format's definition; a header that says cm/s^2 is honoured.
   AccelerationUnit unit = AccelerationUnit::g;

@@ -11,6 +11,10 @@
 #include <stdexcept>
 #include <system_error>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 namespace railquake::io_detail {
 namespace {
 
@@ -436,21 +440,75 @@ YAML::Node load_single_document(const SchemaContext& ctx, const std::string& tex
 
 std::string read_file_bytes(const std::string& path, const std::string& what,
                             const SchemaContext* ctx, SourceLocation at) {
-  auto fail = [&](const std::string& reason) {
+  auto fail_at = [&](int line, int column, const std::string& reason, const std::string& rule) {
     const std::string message = "cannot read the " + what + ": " + reason;
-    if (ctx != nullptr) ctx->fail(at, message, "file-not-readable");
-    throw ModelError(path, 0, 0, message, "file-not-readable");
+    if (ctx != nullptr) ctx->fail(at, message, rule);
+    throw ModelError(path, line, column, message, rule);
   };
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status)) fail("no such file");
-  if (std::filesystem::is_directory(status)) fail("it is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(std::strerror(errno));
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  if (in.bad()) fail("read error");
-  return bytes.str();
+  auto fail = [&](const std::string& reason) { fail_at(0, 0, reason, "file-not-readable"); };
+  // stat() and its errno, so that a symlink loop, a parent folder without permission and
+  // a missing file each say what they are.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    const int e = errno;
+    fail(e == ENOENT ? std::string("no such file") : std::string(std::strerror(e)));
+  }
+  if (S_ISDIR(st.st_mode)) fail("it is a directory");
+  // A named pipe or a device would block or never end (/dev/zero): regular files only.
+  if (!S_ISREG(st.st_mode)) fail("it is not a regular file (a named pipe, a socket or a device)");
+  if (static_cast<std::uint64_t>(st.st_size) > kMaxInputFileBytes) {
+    fail_at(0, 0,
+            "it holds " + std::to_string(st.st_size) + " bytes, more than the limit of " +
+                std::to_string(kMaxInputFileBytes) + " for an input file",
+            "file-too-large");
+  }
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) fail(std::strerror(errno));
+  std::string bytes;
+  bytes.reserve(static_cast<std::size_t>(st.st_size));
+  char buffer[1 << 16];
+  int read_errno = 0;
+  for (;;) {
+    const ssize_t got = ::read(fd, buffer, sizeof buffer);
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      read_errno = errno;
+      break;
+    }
+    if (got == 0) break;
+    bytes.append(buffer, static_cast<std::size_t>(got));
+    if (bytes.size() > kMaxInputFileBytes) break;  // it grew while being read
+  }
+  ::close(fd);
+  if (read_errno != 0) fail(std::string("read error: ") + std::strerror(read_errno));
+  if (bytes.size() > kMaxInputFileBytes) {
+    fail_at(0, 0, "it grew past the limit of " + std::to_string(kMaxInputFileBytes) + " bytes while being read",
+            "file-too-large");
+  }
+  // A UTF-8 byte order mark is not part of the text (editors on Windows write one): every
+  // reader, CSV and YAML alike, sees the text after it.
+  if (bytes.size() >= 3 && static_cast<unsigned char>(bytes[0]) == 0xEF &&
+      static_cast<unsigned char>(bytes[1]) == 0xBB && static_cast<unsigned char>(bytes[2]) == 0xBF) {
+    bytes.erase(0, 3);
+  }
+  // A NUL byte means a binary file (and would cut messages short): refuse it, located.
+  const std::size_t nul = bytes.find('\0');
+  if (nul != std::string::npos) {
+    int line = 1;
+    int column = 1;
+    for (std::size_t i = 0; i < nul; ++i) {
+      if (bytes[i] == '\n') {
+        ++line;
+        column = 1;
+      } else {
+        ++column;
+      }
+    }
+    fail_at(line, column, "it holds a NUL byte at line " + std::to_string(line) + ", column " + std::to_string(column) +
+                              " (a binary file, not text)",
+            "binary-file");
+  }
+  return bytes;
 }
 
 std::optional<std::pair<YAML::Node, YAML::Node>> peek_key(const YAML::Node& map,

@@ -7,6 +7,7 @@
 // unknown and duplicate keys are refused when a map is opened.
 #pragma once
 
+#include <cstdint>
 #include <initializer_list>
 #include <optional>
 #include <string>
@@ -164,7 +165,12 @@ std::string join(const std::vector<std::string>& words);
 // file"): rules yaml-syntax, empty-file, multiple-documents.
 YAML::Node load_single_document(const SchemaContext& ctx, const std::string& text,
                                 const std::string& what);
-// The bytes of the file at `path`; ModelError (rule file-not-readable) located at `at` in
+// The largest input file any reader takes (records, lines, models, studies, counts): far
+// above any real strong-motion record or line database, far below what exhausts memory.
+inline constexpr std::uint64_t kMaxInputFileBytes = 256ull << 20;
+// The bytes of the file at `path` (regular files only, at most kMaxInputFileBytes, a
+// leading UTF-8 byte order mark dropped, no NUL byte: rules file-not-readable,
+// file-too-large, binary-file); ModelError (rule file-not-readable) located at `at` in
 // `ctx`'s file, or in `path` itself with no position when ctx is null.
 std::string read_file_bytes(const std::string& path, const std::string& what,
                             const SchemaContext* ctx = nullptr, SourceLocation at = {});

@@ -81,6 +81,9 @@ bool SynthesisOptions::IsValid(std::string* error) const {
     std::ostringstream s;
     if (!(dt > 0.0) || !std::isfinite(dt)) s << "dt must be > 0, got " << dt;
     else if (!(duration >= 10.0 * dt) || !std::isfinite(duration)) s << "duration must be >= 10 dt, got " << duration;
+    else if (!(duration / dt <= static_cast<double>(kMaxMotionSamples)))
+      s << "duration / dt = " << duration / dt << " samples is more than the " << kMaxMotionSamples
+        << " a motion may hold (duration " << duration << " s, dt " << dt << " s)";
     else if (std::string e; !envelope.IsValid(&e)) s << e;
     else if (envelope.tb >= duration) s << "envelope: tb (" << envelope.tb << " s) must be inside the duration (" << duration << " s)";
     else if (!(band_min > 0.0 && band_max > band_min)) s << "band must be 0 < band_min < band_max, got " << band_min << ", " << band_max;

@@ -24,6 +24,11 @@ const char* to_string(AccelerationUnit unit);  // "g", "gal", "m/s2"
 // "g", "gal", "cm/s2", "cm/s^2", "m/s2", "m/s^2" (case-insensitive; "G" too); nullopt else.
 std::optional<AccelerationUnit> parse_acceleration_unit(std::string_view text);
 
+// The most samples one motion may hold (a record, a synthesis, a resampled copy): 160 MB
+// of doubles, 5.5 h at 0.001 s. Readers and the synthesis refuse more with a message
+// instead of running out of memory.
+inline constexpr std::size_t kMaxMotionSamples = 20'000'000;
+
 struct GroundMotion {
   std::string name;    // e.g. the file's stem
   std::string source;  // the file it was read from, or how it was made
