@@ -14,6 +14,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from figure_io import save_whole
 
 
 def main(argv):
@@ -62,7 +63,7 @@ def main(argv):
         fontsize=9)
     fig.tight_layout()
     for ext in ("png", "svg"):
-        fig.savefig("%s.%s" % (argv[3], ext), dpi=130)
+        save_whole(fig, "%s.%s" % (argv[3], ext), dpi=130)
     return 0
 
 

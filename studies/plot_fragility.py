@@ -18,6 +18,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from figure_io import save_whole
 
 
 def read(path):
@@ -77,8 +78,8 @@ def main(argv):
             ax.legend(fontsize=7, loc="lower right")
         fig.suptitle(summary["name"], fontsize=10)
         fig.tight_layout()
-        fig.savefig(stem + ".png", dpi=130)
-        fig.savefig(stem + ".svg")
+        save_whole(fig, stem + ".png", dpi=130)
+        save_whole(fig, stem + ".svg")
 
         fig, axes = plt.subplots(len(motions), 1, figsize=(11, 2.8 * len(motions)), sharex=True, squeeze=False)
         for ax, m, name in zip(axes[:, 0], summary["motions"], motions):
@@ -99,8 +100,8 @@ def main(argv):
             ax.legend(fontsize=7, loc="upper right")
         axes[-1, 0].set_xlabel("x along the line [m]")
         fig.tight_layout()
-        fig.savefig(stem + "_pga_l.png", dpi=130)
-        fig.savefig(stem + "_pga_l.svg")
+        save_whole(fig, stem + "_pga_l.png", dpi=130)
+        save_whole(fig, stem + "_pga_l.svg")
         plt.close("all")
 
         variants = summary.get("variants", [])
@@ -128,8 +129,8 @@ def main(argv):
                 ax.grid(alpha=0.3)
                 ax.legend(fontsize=6, loc="lower right")
             fig.tight_layout()
-            fig.savefig(stem + "_variants.png", dpi=130)
-            fig.savefig(stem + "_variants.svg")
+            save_whole(fig, stem + "_variants.png", dpi=130)
+            save_whole(fig, stem + "_variants.svg")
     except (OSError, KeyError, ValueError, json.JSONDecodeError) as e:
         print(f"plot_fragility.py: error: {e}", file=sys.stderr)
         return 1

@@ -12,6 +12,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from figure_io import save_whole
 
 
 def read(path):
@@ -46,8 +47,8 @@ def main(argv):
         axes[1].set_xlabel("x along the line [m]  (grey: river bridges wide, over bridges narrow)")
         fig.suptitle("Structure response along the line")
         fig.tight_layout()
-        fig.savefig(argv[3] + ".png", dpi=150)
-        fig.savefig(argv[3] + ".svg")
+        save_whole(fig, argv[3] + ".png", dpi=150)
+        save_whole(fig, argv[3] + ".svg")
     except (OSError, KeyError, ValueError, IndexError) as e:
         print(f"plot_line_response.py: {e}", file=sys.stderr)
         return 2

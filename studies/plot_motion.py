@@ -22,6 +22,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from figure_io import save_whole
 
 G = 9.80665  # m/s^2 per g (the writer's kStandardGravity)
 SPECTRUM_COLUMNS = ["period_s", "sd_m", "psv_m_s", "psa_m_s2", "psa_g"]
@@ -203,7 +204,7 @@ def draw_spectrum(ax, s, tolerance, label="computed"):
 def save(fig, stem):
     for ext in ("png", "svg"):
         try:
-            fig.savefig(f"{stem}.{ext}", dpi=150)
+            save_whole(fig, f"{stem}.{ext}", dpi=150)
         except OSError as e:
             raise BadInput(f"{stem}.{ext}: cannot write: {e.strerror}") from None
 

@@ -11,6 +11,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from figure_io import save_whole
 
 
 def main(argv):
@@ -49,7 +50,7 @@ def main(argv):
     fig.suptitle("railquake shake-table study: derailment (lateral > 70 mm, climb-over or overturning)")
     fig.tight_layout()
     for ext in ("png", "svg"):
-        fig.savefig(f"{argv[2]}.{ext}", dpi=130)
+        save_whole(fig, f"{argv[2]}.{ext}", dpi=130)
     return 0
 
 

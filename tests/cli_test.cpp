@@ -278,25 +278,50 @@ TEST_F(CliResultsWriter, DecimatesAndTracksMaxima) {
   EXPECT_NE(summary.find("\"static_equilibrium\": null"), std::string::npos);
 }
 
-TEST_F(CliResultsWriter, WriteFailureIsReported) {
+TEST_F(CliResultsWriter, WriteFailureIsReportedAndLeavesNoFile) {
   const Model model = two_dof_model("");
   fs::create_directories(dir_ / "full");
-  // Every write to /dev/full fails with ENOSPC: the error must surface from finish().
-  fs::create_symlink("/dev/full", dir_ / "full" / "history.csv");
-  ResultsWriter writer(model, dir_ / "full");
+  // Every write to /dev/full fails with ENOSPC: the error must surface from finish(), and
+  // neither history.csv nor summary.json may appear (results whole or not at all).
+  const fs::path partial = dir_ / "full" / "history.csv.partial";
+  fs::create_symlink("/dev/full", partial);
+  {
+    ResultsWriter writer(model, dir_ / "full");
+    const std::vector<double> y(4, 0.0), yp(4, 0.0);
+    for (int i = 0; i < 2000; ++i) {
+      if (!writer.on_output(i * 0.01, y, yp)) break;  // may fail once the buffer flushes
+    }
+    RunSummary run;
+    try {
+      writer.finish(run, nullptr);
+      FAIL() << "no ResultsError";
+    } catch (const ResultsError& e) {
+      EXPECT_EQ(std::string(e.what()), "cannot write '" + partial.string() + "': No space left on device");
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "full" / "history.csv"));
+  EXPECT_FALSE(fs::exists(dir_ / "full" / "summary.json"));
+  EXPECT_FALSE(fs::is_symlink(partial)) << "the partial file is removed";
+}
+
+TEST_F(CliResultsWriter, AnAbandonedRunLeavesNothingAndAFinishedOneNoPartialFile) {
+  const Model model = two_dof_model("");
   const std::vector<double> y(4, 0.0), yp(4, 0.0);
-  for (int i = 0; i < 2000; ++i) {
-    if (!writer.on_output(i * 0.01, y, yp)) break;  // may fail once the buffer flushes
+  {
+    ResultsWriter writer(model, dir_ / "abandoned");
+    writer.on_output(0.0, y, yp);
+    EXPECT_TRUE(fs::exists(dir_ / "abandoned" / "history.csv.partial"));
+  }  // destroyed without finish(): a run that threw
+  EXPECT_TRUE(fs::is_empty(dir_ / "abandoned"));
+  {
+    ResultsWriter writer(model, dir_ / "done");
+    writer.on_output(0.0, y, yp);
+    writer.finish(RunSummary{}, nullptr);
   }
-  RunSummary run;
-  try {
-    writer.finish(run, nullptr);
-    FAIL() << "no ResultsError";
-  } catch (const ResultsError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "cannot write '" + (dir_ / "full" / "history.csv").string() +
-                  "': No space left on device");
-  }
+  EXPECT_TRUE(fs::exists(dir_ / "done" / "history.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "done" / "summary.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "done" / "history.csv.partial"));
+  EXPECT_FALSE(fs::exists(dir_ / "done" / "summary.json.partial"));
 }
 
 }  // namespace

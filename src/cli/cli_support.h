@@ -33,18 +33,6 @@ inline bool make_directory(const std::filesystem::path& dir) {
   return true;
 }
 
-// Writes `text` to `path`; false with one message on stderr when it cannot.
-inline bool write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) {
-    std::cerr << "railquake: error: could not write " << path.string() << "\n";
-    return false;
-  }
-  return true;
-}
-
 // Writes `text` whole: into "<path>.tmp" beside it, then renamed over `path` (atomic on
 // POSIX within one file system), so that a reader never sees a half-written file and an
 // interrupted run leaves the previous file intact. false with one message on stderr.
@@ -74,6 +62,11 @@ inline bool write_text_whole(const std::filesystem::path& path, const std::strin
   return true;
 }
 
+// Every result file goes through here: whole or not at all.
+inline bool write_text(const std::filesystem::path& path, const std::string& text) {
+  return write_text_whole(path, text);
+}
+
 // Runs studies/<script> with Debian's python (where python3-matplotlib lives); a failure is
 // a warning (the numbers are written already), never an error.
 inline bool run_figure_script(const std::string& script, const std::vector<std::string>& arguments) {
@@ -82,8 +75,15 @@ inline bool run_figure_script(const std::string& script, const std::vector<std::
       std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   std::string cmd = python + " " + shell_word(path);
   for (const std::string& a : arguments) cmd += " " + shell_word(a);
-  if (std::system(cmd.c_str()) == 0) return true;
-  std::cerr << "railquake: warning: the figure was not made (needs python3-matplotlib): " << cmd << "\n";
+  const int status = std::system(cmd.c_str());
+  if (status == 0) return true;
+  // Blame matplotlib only when it is the cause: the script's own message is above.
+  const std::string probe = python + " -c 'import matplotlib' >/dev/null 2>&1";
+  const bool has_matplotlib = std::system(probe.c_str()) == 0;
+  std::cerr << "railquake: warning: the figure was not made ("
+            << (has_matplotlib ? "the figure script failed, see its message above"
+                               : "needs python3-matplotlib")
+            << "; the numbers are written): " << cmd << "\n";
   return false;
 }
 

@@ -79,7 +79,7 @@ ResultsWriter::ResultsWriter(const Model& model, std::filesystem::path directory
     throw ResultsError("cannot create the output directory '" + directory_.string() +
                        "': " + (ec ? ec.message() : "a file of that name exists"));
   }
-  const std::string path = history_path().string();
+  const std::string path = partial(history_path()).string();
   history_ = std::fopen(path.c_str(), "w");
   if (history_ == nullptr) {
     throw ResultsError("cannot create '" + path + "': " + errno_text());
@@ -98,12 +98,17 @@ ResultsWriter::ResultsWriter(const Model& model, std::filesystem::path directory
     const std::string reason = errno_text();
     std::fclose(history_);
     history_ = nullptr;
+    std::remove(path.c_str());
     throw ResultsError("cannot write '" + path + "': " + reason);
   }
 }
 
 ResultsWriter::~ResultsWriter() {
+  // Not finished (an exception, an abandoned run): nothing half-written stays behind.
   if (history_ != nullptr) std::fclose(history_);
+  std::error_code ignored;
+  std::filesystem::remove(partial(history_path()), ignored);
+  std::filesystem::remove(partial(summary_path()), ignored);
 }
 
 bool ResultsWriter::fail_write(const std::string& what) {
@@ -144,7 +149,7 @@ bool ResultsWriter::on_output(double t, std::span<const double> y,
     for (double x : extra_values_) ok = ok && std::fprintf(history_, ",%.17g", x) >= 0;
   }
   ok = ok && std::fputc('\n', history_) != EOF;
-  if (!ok) return fail_write("cannot write '" + history_path().string() + "': " + errno_text());
+  if (!ok) return fail_write("cannot write '" + partial(history_path()).string() + "': " + errno_text());
   ++rows_;
   return true;
 }
@@ -166,11 +171,11 @@ void ResultsWriter::finish(const RunSummary& run, const RunSummary* static_summa
     const bool closed = std::fclose(history_) == 0;
     history_ = nullptr;
     if (!flushed || !closed) {
-      fail_write("cannot write '" + history_path().string() + "': " +
+      fail_write("cannot write '" + partial(history_path()).string() + "': " +
                  (flushed ? errno_text() : reason));
     }
   }
-  if (!write_error_.empty()) throw ResultsError(write_error_);
+  if (!write_error_.empty()) throw ResultsError(write_error_);  // the destructor removes the partial files
 
   std::string json = "{\n";
   json += "  \"model\": {\"name\": " + json_string(model_name_) +
@@ -196,7 +201,7 @@ void ResultsWriter::finish(const RunSummary& run, const RunSummary* static_summa
   for (const auto& [key, value] : sections_) json += ",\n  " + json_string(key) + ": " + value;
   json += "\n}\n";
 
-  const std::string path = summary_path().string();
+  const std::string path = partial(summary_path()).string();
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) throw ResultsError("cannot create '" + path + "': " + errno_text());
   const bool written = std::fwrite(json.data(), 1, json.size(), f) == json.size() &&
@@ -205,6 +210,15 @@ void ResultsWriter::finish(const RunSummary& run, const RunSummary* static_summa
   const bool closed = std::fclose(f) == 0;
   if (!written || !closed) {
     throw ResultsError("cannot write '" + path + "': " + (written ? errno_text() : reason));
+  }
+  // Both whole: history first, so that a summary.json never names a history still partial.
+  for (const auto& final_path : {history_path(), summary_path()}) {
+    std::error_code ec;
+    std::filesystem::rename(partial(final_path), final_path, ec);
+    if (ec) {
+      throw ResultsError("cannot rename '" + partial(final_path).string() + "' to '" + final_path.string() +
+                         "': " + ec.message());
+    }
   }
 }
 

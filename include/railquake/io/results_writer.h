@@ -77,6 +77,9 @@ class ResultsWriter final : public Observer {
   const std::filesystem::path& directory() const { return directory_; }
   std::filesystem::path history_path() const { return directory_ / "history.csv"; }
   std::filesystem::path summary_path() const { return directory_ / "summary.json"; }
+  // Both files are written beside their final names with this suffix and renamed into
+  // place by finish() once whole; a run that throws or is abandoned leaves neither.
+  static constexpr const char* kPartialSuffix = ".partial";
   std::int64_t rows() const { return rows_; }
   // Per output DOF (outputs' order), over the recorded rows.
   const std::vector<double>& max_abs_displacement() const { return max_abs_q_; }
@@ -84,6 +87,11 @@ class ResultsWriter final : public Observer {
 
  private:
   bool fail_write(const std::string& what);
+  static std::filesystem::path partial(const std::filesystem::path& p) {
+    std::filesystem::path t = p;
+    t += kPartialSuffix;
+    return t;
+  }
 
   std::filesystem::path directory_;
   std::string model_name_, model_file_, integrator_;
