@@ -7,7 +7,7 @@ file(GLOB RAILQUAKE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*
 file(GLOB RAILQUAKE_SLOW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/slow/*_test.cpp)
 
 add_executable(railquake_tests ${RAILQUAKE_TEST_SOURCES})
-target_link_libraries(railquake_tests PRIVATE railquake GTest::gtest_main)
+target_link_libraries(railquake_tests PRIVATE railquake GTest::gtest_main SQLite::SQLite3)  # SQLite: foreign-file test
 target_compile_definitions(railquake_tests PRIVATE
   RAILQUAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   RAILQUAKE_CLI="$<TARGET_FILE:railquake_cli>")

@@ -13,6 +13,8 @@
 #include <sstream>
 #include <unistd.h>
 
+#include <sqlite3.h>
+
 #include "railquake/io/model_file.h"
 #include "railquake/study/study_engine.h"
 
@@ -195,6 +197,75 @@ TEST(StudyStore, AFileThatIsNotAStoreIsRefusedWithItsName) {
   } catch (const StoreError& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
   }
+}
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(StudyStore, AForeignSqliteFileIsRefusedUntouched) {
+  Dir d;
+  const std::string path = (d.dir / "other.sqlite").string();
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "CREATE TABLE birds(name TEXT); INSERT INTO birds VALUES('wren');", nullptr, nullptr,
+                           nullptr),
+              SQLITE_OK);
+    sqlite3_close(db);
+  }
+  const std::string before = file_bytes(path);
+  for (StudyStore::Mode mode : {StudyStore::Mode::read_write, StudyStore::Mode::read_only, StudyStore::Mode::run}) {
+    try {
+      StudyStore s(path, mode);
+      FAIL() << "opened another program's SQLite file as a store";
+    } catch (const StoreError& e) {
+      EXPECT_NE(std::string(e.what()).find("not a railquake study store"), std::string::npos) << e.what();
+    }
+  }
+  // Neither our tables nor WAL mode: the bytes are as they were, and no -wal file appeared.
+  EXPECT_EQ(file_bytes(path), before);
+  EXPECT_FALSE(fs::exists(path + "-wal"));
+}
+
+TEST(StudyStore, ReadOnlyCreatesNothingAndReadsWhatWasWritten) {
+  Dir d;
+  const std::string path = (d.dir / "study.sqlite").string();
+  EXPECT_THROW(StudyStore(path, StudyStore::Mode::read_only), StoreError);
+  EXPECT_FALSE(fs::exists(path)) << "a read-only open created the file";
+  {
+    StudyStore w(path);
+    w.set_meta("study", "x");
+  }
+  fs::permissions(path, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  StudyStore r(path, StudyStore::Mode::read_only);
+  EXPECT_EQ(r.meta("study").value_or(""), "x");
+  EXPECT_THROW(r.set_meta("study", "y"), StoreError);  // SQLITE_READONLY
+  fs::permissions(path, fs::perms::owner_read | fs::perms::owner_write);
+}
+
+TEST(StudyStore, TheRunLockRefusesASecondRunAndIsReleasedWithTheFirst) {
+  Dir d;
+  const std::string path = (d.dir / "study.sqlite").string();
+  {
+    StudyStore first(path, StudyStore::Mode::run);
+    try {
+      StudyStore second(path, StudyStore::Mode::run);
+      FAIL() << "two runs on one store";
+    } catch (const StoreError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("another railquake process is running this study"), std::string::npos) << what;
+      EXPECT_NE(what.find("pid " + std::to_string(::getpid())), std::string::npos) << what;
+    }
+    // Reading is not running: status and report still open it.
+    StudyStore reader(path, StudyStore::Mode::read_only);
+    EXPECT_TRUE(reader.meta("store").has_value());
+  }
+  StudyStore again(path, StudyStore::Mode::run);  // the first released it
+  SUCCEED();
 }
 
 // ---- Hashes, variants and composition from the study file ---------------------------------

@@ -86,7 +86,7 @@ int status(const StudyArguments& a) {
               << " case(s) planned)\n";
     return kOk;
   }
-  StudyStore store(store_path.string());
+  StudyStore store(store_path.string(), StudyStore::Mode::read_only);  // status changes nothing
   std::map<CaseState, int> count;
   double wall = 0.0;
   const auto rows = study_status(st, store);
@@ -151,7 +151,7 @@ int run(const StudyArguments& a) {
   const FragilityStudy st = load_study_for(a);
   const auto out = study_out_dir(a);
   if (!make_directory(out)) return kBadInput;
-  StudyStore store((out / "study.sqlite").string());
+  StudyStore store((out / "study.sqlite").string(), StudyStore::Mode::run);
   StudyRunOptions o;
   o.jobs = threads_of(a.jobs);
   o.retry_failed = a.retry_failed;

@@ -72,7 +72,7 @@ std::string receive_text(MPI_Status* st) {
 int writer(const FragilityStudy& st, const StudyArguments& a, int size) {
   const auto out = study_out_dir(a);
   if (!make_directory(out)) return 2;
-  StudyStore store((out / "study.sqlite").string());
+  StudyStore store((out / "study.sqlite").string(), StudyStore::Mode::run);
   store.set_meta("study", st.name);
   store.set_meta("study_file", st.file);
   const std::vector<StudyCase> plan = plan_study(st);

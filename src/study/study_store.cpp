@@ -7,7 +7,13 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
+#include <optional>
 #include <sstream>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include "railquake/git_info.h"
 #include "railquake/version.h"
@@ -145,33 +151,90 @@ std::string hash_hex(std::uint64_t h) {
   return buf;
 }
 
-StudyStore::StudyStore(const std::string& path) : path_(path) {
-  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX, nullptr) !=
-      SQLITE_OK) {
+StudyStore::StudyStore(const std::string& path, Mode mode) : path_(path) {
+  if (mode == Mode::run) take_run_lock();
+  const bool read_only = mode == Mode::read_only;
+  const int flags = (read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE) | SQLITE_OPEN_FULLMUTEX;
+  if (read_only && path != ":memory:" && !std::filesystem::exists(path)) {
+    throw StoreError("study store " + path + ": no such file");
+  }
+  if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
     const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
     db_ = nullptr;
+    if (lock_fd_ >= 0) ::close(lock_fd_);
     throw StoreError("study store " + path + ": cannot open: " + why);
   }
   sqlite3_busy_timeout(db_, 60000);
   try {
+    // What the file holds, read before anything is written: an SQLite file of another
+    // program (tables, no railquake meta) is refused untouched, neither given our tables
+    // nor switched to WAL.
+    bool has_meta = false;
+    int tables = 0;
+    {
+      Statement q(db_, path_, "SELECT name FROM sqlite_master WHERE type = 'table'");
+      while (q.step()) {
+        ++tables;
+        if (q.text(0) == "meta") has_meta = true;
+      }
+    }
+    std::optional<std::string> kind;
+    if (has_meta) kind = meta("store");
+    if (tables > 0 && !kind) {
+      throw StoreError("study store " + path + ": an SQLite file that is not a railquake study store (it has " +
+                       std::to_string(tables) + " table(s) and no railquake 'store' entry); it was not changed");
+    }
+    if (kind && *kind != "railquake study store 1") {
+      throw StoreError("study store " + path + ": not a railquake study store (meta 'store' is '" + *kind + "')");
+    }
+    if (read_only) {
+      if (!kind) throw StoreError("study store " + path + ": an empty file, not a railquake study store");
+      return;
+    }
     exec("PRAGMA journal_mode=WAL;");
     exec("PRAGMA synchronous=FULL;");
     exec(kSchema);
-    if (auto kind = meta("store"); !kind) {
-      set_meta("store", "railquake study store 1");
-    } else if (*kind != "railquake study store 1") {
-      throw StoreError("study store " + path + ": not a railquake study store (meta 'store' is '" + *kind + "')");
-    }
+    if (!kind) set_meta("store", "railquake study store 1");
   } catch (const StoreError& e) {
     sqlite3_close(db_);
     db_ = nullptr;
+    if (lock_fd_ >= 0) ::close(lock_fd_);
+    lock_fd_ = -1;
     // "file is not a database" and the like, with the file's name.
     throw;
   }
 }
 
-StudyStore::~StudyStore() { sqlite3_close(db_); }
+void StudyStore::take_run_lock() {
+  if (path_ == ":memory:") return;
+  const std::string lock_path = path_ + ".lock";
+  lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0) throw StoreError("study store " + path_ + ": cannot open the run lock " + lock_path + ": " + std::strerror(errno));
+  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int e = errno;
+    char holder[64] = {0};
+    const ssize_t got = ::pread(lock_fd_, holder, sizeof holder - 1, 0);
+    std::string who = got > 0 ? std::string(holder, static_cast<std::size_t>(got)) : std::string();
+    while (!who.empty() && (who.back() == '\n' || who.back() == ' ')) who.pop_back();
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+    if (e == EWOULDBLOCK) {
+      throw StoreError("study store " + path_ + ": another railquake process is running this study" +
+                       (who.empty() ? std::string() : " (" + who + ")") + "; wait for it, or stop it, and run again");
+    }
+    throw StoreError("study store " + path_ + ": cannot take the run lock " + lock_path + ": " + std::strerror(e));
+  }
+  const std::string me = "pid " + std::to_string(::getpid()) + "\n";
+  if (::ftruncate(lock_fd_, 0) != 0 || ::pwrite(lock_fd_, me.data(), me.size(), 0) < 0) {
+    // The lock is held all the same; only the message for a second process is poorer.
+  }
+}
+
+StudyStore::~StudyStore() {
+  sqlite3_close(db_);
+  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the run lock
+}
 
 void StudyStore::exec(const std::string& sql) const {
   char* err = nullptr;

@@ -78,8 +78,17 @@ std::string hash_hex(std::uint64_t h);
 class StudyStore {
  public:
   // Opens or creates the store at `path` (":memory:" for one in memory), WAL mode, full
-  // synchronous commits, a 60 s busy timeout. StoreError when it cannot.
-  explicit StudyStore(const std::string& path);
+  // synchronous commits, a 60 s busy timeout. StoreError when it cannot, and, before the
+  // file is touched, when it is an SQLite file of something else (it is never converted).
+  // Mode::run also takes the exclusive run lock "<path>.lock" (flock, released by the
+  // kernel when the process ends, even by SIGKILL): a second `study run` on the same store
+  // fails at once with a message naming the process that holds it.
+  enum class Mode {
+    read_write,  // creates the file and the tables where absent
+    read_only,   // an existing store only: nothing is created, converted or written
+    run,         // read_write, and the exclusive run lock held for the object's life
+  };
+  explicit StudyStore(const std::string& path, Mode mode = Mode::read_write);
   ~StudyStore();
   StudyStore(const StudyStore&) = delete;
   StudyStore& operator=(const StudyStore&) = delete;
@@ -108,8 +117,10 @@ class StudyStore {
 
  private:
   void exec(const std::string& sql) const;
+  void take_run_lock();
   sqlite3* db_ = nullptr;
   std::string path_;
+  int lock_fd_ = -1;
 };
 
 // A finished case as one self-delimiting text (exact doubles): what an MPI worker sends to
