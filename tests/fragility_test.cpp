@@ -312,3 +312,82 @@ TEST(FragilityTest, IsValidMessagesAndFitArguments) {
 
 }  // namespace
 }  // namespace railquake
+
+// ---- Issue 16: fits that must not be reported as converged, and units that must not matter
+
+namespace railquake {
+namespace issue16 {
+
+bool throws_separated(const FragilityCounts& c) {
+  try {
+    fit_maximum_likelihood(c);
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    if (what.find("perfectly separated") == std::string::npos) return false;
+    try {
+      fit_least_squares(c);
+    } catch (const std::invalid_argument& e2) {
+      return std::string(e2.what()).find("perfectly separated") != std::string::npos;
+    }
+  }
+  return false;
+}
+
+TEST(FragilityTest, PerfectlySeparatedCountsHaveNoFitAndSaySo) {
+  // 0/10 then 10/10: the likelihood grows without bound as zeta -> 0. It "converged" with
+  // zeta 0.043 before, and wrote inf into fit.json.
+  const FragilityCounts sep{{1.0, 2.0, 3.0, 4.0}, {10, 10, 10, 10}, {0, 0, 10, 10}};
+  EXPECT_TRUE(throws_separated(sep));
+  EXPECT_FALSE(fragility_counts_separation(sep).empty());
+  // One mixed level, or an all-failed level below an all-survived one: a finite maximum.
+  const FragilityCounts mixed{{1.0, 2.0, 3.0, 4.0}, {10, 10, 10, 10}, {0, 3, 10, 10}};
+  const FragilityCounts overlap{{1.0, 2.0, 3.0, 4.0}, {10, 10, 10, 10}, {0, 10, 0, 10}};
+  EXPECT_TRUE(fragility_counts_separation(mixed).empty());
+  EXPECT_TRUE(fragility_counts_separation(overlap).empty());
+  EXPECT_TRUE(fit_maximum_likelihood(mixed).converged);
+  EXPECT_TRUE(fit_maximum_likelihood(overlap).converged);
+}
+
+TEST(FragilityTest, TheFitDoesNotDependOnTheUnitsOfIm) {
+  // The same counts with im scaled by 1e-300 and 1e300: the median scales by the same
+  // factor and zeta is unchanged. Before, these "converged" in 0 iterations with R^2 = -31.
+  const FragilityCounts base = expected_counts(1.0, 0.5, geometric_levels(0.3, 3.0, 8), 40);
+  const LognormalFit ref = fit_maximum_likelihood(base);
+  const LognormalFit ref_lsq = fit_least_squares(base);
+  for (double factor : {1e-300, 1e300, 981.0}) {
+    FragilityCounts c = base;
+    for (double& x : c.im) x *= factor;
+    const LognormalFit f = fit_maximum_likelihood(c);
+    const LognormalFit g = fit_least_squares(c);
+    ASSERT_TRUE(f.converged) << factor << ": " << f.message;
+    ASSERT_TRUE(g.converged) << factor << ": " << g.message;
+    // 1e-6 relative: the optimiser's stopping tolerances (1e-12 on the gradient, 1e-14 on
+    // the parameters) on the standardised problem, far below the curvature interval.
+    EXPECT_NEAR(f.theta / factor, ref.theta, 1e-6 * ref.theta) << factor;
+    EXPECT_NEAR(f.beta, ref.beta, 1e-6 * ref.beta) << factor;
+    EXPECT_NEAR(g.theta / factor, ref_lsq.theta, 1e-6 * ref_lsq.theta) << factor;
+    EXPECT_NEAR(g.beta, ref_lsq.beta, 1e-6 * ref_lsq.beta) << factor;
+    EXPECT_NEAR(f.log_likelihood, ref.log_likelihood, 1e-8 * std::abs(ref.log_likelihood)) << factor;
+    EXPECT_NEAR(f.r_squared, ref.r_squared, 1e-8) << factor;
+  }
+}
+
+TEST(FragilityTest, TheBootstrapCountsItsDrawsAndCostsNothingPerCase) {
+  // n = 1e9 per level and 5 draws: a Bernoulli trial per case took minutes; one binomial
+  // draw per level takes microseconds (a regression would time this test out).
+  const FragilityCounts big{{1.0, 2.0, 3.0, 4.0}, {1000000000, 1000000000, 1000000000, 1000000000},
+                            {100000000, 400000000, 700000000, 900000000}};
+  FragilityFitOptions o;
+  o.bootstrap_samples = 5;
+  const LognormalFit f = fit_maximum_likelihood(big, o);
+  EXPECT_EQ(f.bootstrap_used + f.bootstrap_dropped, 5);
+  // Few cases near the edges: some draws have no failures and are left out, counted.
+  const FragilityCounts thin{{1.0, 2.0, 3.0}, {2, 2, 2}, {0, 1, 2}};
+  o.bootstrap_samples = 200;
+  const LognormalFit t = fit_maximum_likelihood(thin, o);
+  EXPECT_EQ(t.bootstrap_used + t.bootstrap_dropped, 200);
+  EXPECT_GT(t.bootstrap_dropped, 0) << "2 cases per level: many draws are separated";
+}
+
+}  // namespace issue16
+}  // namespace railquake

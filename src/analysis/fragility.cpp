@@ -127,11 +127,33 @@ double r_squared(const FragilityCounts& c, double theta, double beta) {
   mean /= static_cast<double>(f.size());
   double ss_res = 0.0, ss_tot = 0.0;
   for (std::size_t j = 0; j < f.size(); ++j) {
-    const double r = Phi(std::log(c.im[j] / theta) / beta) - f[j];
+    const double r = Phi((std::log(c.im[j]) - std::log(theta)) / beta) - f[j];  // no overflow of im / theta
     ss_res += r * r;
     ss_tot += (f[j] - mean) * (f[j] - mean);
   }
   return ss_tot > 0.0 ? 1.0 - ss_res / ss_tot : 0.0;
+}
+
+// Perfect separation: every level either all survived or all failed, and every
+// all-failed level lies above every all-survived one. The likelihood then grows without
+// bound as zeta -> 0 with the median anywhere in the gap: no finite fit exists, and an
+// optimiser stopping somewhere on the way would report a meaningless "converged" zeta.
+// Empty when the counts are not separated.
+std::string separation(const FragilityCounts& c) {
+  double highest_none = -std::numeric_limits<double>::infinity();
+  double lowest_all = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < c.im.size(); ++j) {
+    if (c.failures[j] > 0 && c.failures[j] < c.cases[j]) return "";
+    if (c.failures[j] == 0) highest_none = std::max(highest_none, c.im[j]);
+    else lowest_all = std::min(lowest_all, c.im[j]);
+  }
+  if (!(highest_none < lowest_all)) return "";
+  std::ostringstream s;
+  s.precision(6);
+  s << "the counts are perfectly separated (no failure up to im " << highest_none << ", every case fails from im "
+    << lowest_all << "): the likelihood has no maximum (zeta -> 0, the median anywhere between), so no finite fit "
+    << "exists; more levels between them, or more cases, are needed";
+  return s.str();
 }
 
 void validate(const FragilityCounts& c, const FragilityFitOptions& o, const char* who) {
@@ -150,6 +172,7 @@ void validate(const FragilityCounts& c, const FragilityFitOptions& o, const char
     throw std::invalid_argument(std::string(who) +
                                 ": the counts have no failures or no survivals: no finite fit exists");
   }
+  if (const std::string why = separation(c); !why.empty()) throw std::invalid_argument(std::string(who) + ": " + why);
 }
 
 ceres::GradientProblemSolver::Options gradient_options() {
@@ -280,6 +303,30 @@ LognormalFit lsq_core(const FragilityCounts& c, bool with_covariance) {
   return fit;
 }
 
+// Fits on standardised log-intensities, z = (ln im - centre) / scale with centre and scale
+// the middle and the half-range of ln im, and maps the result back: theta = exp(centre +
+// scale ln theta_z), zeta = scale zeta_z, the intervals alike. The likelihood is the same
+// function in other coordinates, so the optimum is the same; but the optimiser starts and
+// stops on a problem of unit size whatever the units of im (1e-300 or 1e300 would
+// otherwise "converge" in 0 iterations at a meaningless point).
+template <typename Core>
+LognormalFit standardised(const FragilityCounts& c, bool with_covariance, Core core) {
+  const double lo = std::log(c.im.front()), hi = std::log(c.im.back());
+  const double centre = 0.5 * (lo + hi), scale = 0.5 * (hi - lo);  // > 0: im strictly increasing
+  FragilityCounts z = c;
+  for (std::size_t j = 0; j < c.im.size(); ++j) z.im[j] = std::exp((std::log(c.im[j]) - centre) / scale);
+  LognormalFit f = core(z, with_covariance);
+  auto theta_back = [&](double t) { return t > 0.0 ? std::exp(centre + scale * std::log(t)) : 0.0; };
+  f.theta = theta_back(f.theta);
+  f.theta_low = theta_back(f.theta_low);
+  f.theta_high = theta_back(f.theta_high);
+  f.beta *= scale;
+  f.beta_low *= scale;
+  f.beta_high *= scale;
+  f.r_squared = r_squared(c, f.theta, f.beta);
+  return f;
+}
+
 // Linear interpolation between order statistics, 0-based position p (B - 1).
 double percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
@@ -294,26 +341,35 @@ void bootstrap(const FragilityCounts& c, const FragilityFitOptions& o, Lognormal
                Refit refit) {
   if (o.bootstrap_samples <= 0) return;
   std::mt19937_64 rng(o.seed);
-  auto uniform = [&rng]() { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
   std::vector<double> thetas, betas;
   FragilityCounts draw = c;
   for (int s = 0; s < o.bootstrap_samples; ++s) {
+    for (std::size_t j = 0; j < c.im.size(); ++j) {
+      // One binomial draw per level (libstdc++'s, deterministic for a seed): its cost does
+      // not grow with n_j (a trial per case took minutes at n = 1e9).
+      const double pj = std::clamp(fit.probability(c.im[j]), 0.0, 1.0);
+      draw.failures[j] = std::binomial_distribution<int>(c.cases[j], pj)(rng);
+    }
+    // A draw with no finite fit (no failures, no survivals, perfectly separated) or whose
+    // fit does not converge is left out, and counted.
     bool any_failure = false, any_survival = false;
     for (std::size_t j = 0; j < c.im.size(); ++j) {
-      const double pj = fit.probability(c.im[j]);
-      int z = 0;
-      for (int k = 0; k < c.cases[j]; ++k) z += uniform() < pj ? 1 : 0;
-      draw.failures[j] = z;
-      any_failure = any_failure || z > 0;
-      any_survival = any_survival || z < c.cases[j];
+      any_failure = any_failure || draw.failures[j] > 0;
+      any_survival = any_survival || draw.failures[j] < c.cases[j];
     }
-    // A draw with no failures (or no survivals) has no finite fit: it is left out.
-    if (!any_failure || !any_survival) continue;
+    if (!any_failure || !any_survival || !separation(draw).empty()) {
+      ++fit.bootstrap_dropped;
+      continue;
+    }
     const LognormalFit b = refit(draw);
-    if (!std::isfinite(b.theta) || !std::isfinite(b.beta) || b.theta <= 0.0 || b.beta <= 0.0) continue;
+    if (!b.converged || !std::isfinite(b.theta) || !std::isfinite(b.beta) || b.theta <= 0.0 || b.beta <= 0.0) {
+      ++fit.bootstrap_dropped;
+      continue;
+    }
     thetas.push_back(b.theta);
     betas.push_back(b.beta);
   }
+  fit.bootstrap_used = static_cast<int>(thetas.size());
   if (thetas.size() < 2) return;
   fit.theta_boot_low = percentile(thetas, 0.025);
   fit.theta_boot_high = percentile(thetas, 0.975);
@@ -353,6 +409,8 @@ bool FragilityCounts::IsValid(std::string* error) const {
   return true;
 }
 
+std::string fragility_counts_separation(const FragilityCounts& c) { return separation(c); }
+
 bool FragilityFitOptions::IsValid(std::string* error) const {
   if (bootstrap_samples < 0 || bootstrap_samples == 1) {
     if (error != nullptr) *error = "bootstrap_samples must be 0 (none) or >= 2";
@@ -363,20 +421,20 @@ bool FragilityFitOptions::IsValid(std::string* error) const {
 
 double LognormalFit::probability(double x) const {
   if (!(x > 0.0)) return 0.0;
-  return Phi(std::log(x / theta) / beta);
+  return Phi((std::log(x) - std::log(theta)) / beta);
 }
 
 LognormalFit fit_maximum_likelihood(const FragilityCounts& c, const FragilityFitOptions& o) {
   validate(c, o, "fit_maximum_likelihood");
-  LognormalFit fit = mle_core(c, true);
-  bootstrap(c, o, fit, [](const FragilityCounts& d) { return mle_core(d, false); });
+  LognormalFit fit = standardised(c, true, mle_core);
+  bootstrap(c, o, fit, [](const FragilityCounts& d) { return standardised(d, false, mle_core); });
   return fit;
 }
 
 LognormalFit fit_least_squares(const FragilityCounts& c, const FragilityFitOptions& o) {
   validate(c, o, "fit_least_squares");
-  LognormalFit fit = lsq_core(c, true);
-  bootstrap(c, o, fit, [](const FragilityCounts& d) { return lsq_core(d, false); });
+  LognormalFit fit = standardised(c, true, lsq_core);
+  bootstrap(c, o, fit, [](const FragilityCounts& d) { return standardised(d, false, lsq_core); });
   return fit;
 }
 

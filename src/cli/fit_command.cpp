@@ -1,5 +1,6 @@
 #include "fit_command.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -22,20 +23,41 @@ void print(const char* what, const LognormalFit& f, bool bootstrap) {
               f.log_likelihood, f.r_squared, f.converged ? "converged" : "NOT converged");
   if (f.theta_high > 0.0)
     std::printf("  95%% (curvature): median %.6g-%.6g, zeta %.6g-%.6g\n", f.theta_low, f.theta_high, f.beta_low, f.beta_high);
-  if (bootstrap && f.theta_boot_high > 0.0)
-    std::printf("  95%% (bootstrap): median %.6g-%.6g, zeta %.6g-%.6g\n", f.theta_boot_low, f.theta_boot_high,
-                f.beta_boot_low, f.beta_boot_high);
+  if (bootstrap) {
+    if (f.theta_boot_high > 0.0)
+      std::printf("  95%% (bootstrap): median %.6g-%.6g, zeta %.6g-%.6g\n", f.theta_boot_low, f.theta_boot_high,
+                  f.beta_boot_low, f.beta_boot_high);
+    else
+      std::printf("  95%% (bootstrap): none (fewer than 2 usable draws)\n");
+    std::printf("  bootstrap draws: %d used, %d left out (no finite fit or not converged)\n", f.bootstrap_used,
+                f.bootstrap_dropped);
+  }
+}
+
+// A JSON number, or null where it is not finite (JSON has neither inf nor nan).
+std::string num(double x) {
+  if (!std::isfinite(x)) return "null";
+  std::ostringstream s;
+  s.precision(10);
+  s << x;
+  return s.str();
+}
+// An interval, or null where it was not computed (both ends 0) or is not finite.
+std::string interval(double lo, double hi) {
+  if ((lo == 0.0 && hi == 0.0) || !std::isfinite(lo) || !std::isfinite(hi)) return "null";
+  return "[" + num(lo) + ", " + num(hi) + "]";
 }
 
 std::string json(const LognormalFit& f) {
   std::ostringstream s;
-  s.precision(10);
-  s << "{\"median\": " << f.theta << ", \"zeta\": " << f.beta << ", \"log_likelihood\": " << f.log_likelihood
-    << ", \"r_squared\": " << f.r_squared << ", \"converged\": " << (f.converged ? "true" : "false")
-    << ", \"median_95\": [" << f.theta_low << ", " << f.theta_high << "], \"zeta_95\": [" << f.beta_low << ", "
-    << f.beta_high << "], \"median_95_bootstrap\": [" << f.theta_boot_low << ", " << f.theta_boot_high
-    << "], \"zeta_95_bootstrap\": [" << f.beta_boot_low << ", " << f.beta_boot_high << "], \"iterations\": "
-    << f.iterations << ", \"message\": \"" << json_escape(f.message) << "\"}";
+  s << "{\"median\": " << num(f.theta) << ", \"zeta\": " << num(f.beta) << ", \"log_likelihood\": "
+    << num(f.log_likelihood) << ", \"r_squared\": " << num(f.r_squared)
+    << ", \"converged\": " << (f.converged ? "true" : "false")
+    << ", \"median_95\": " << interval(f.theta_low, f.theta_high) << ", \"zeta_95\": " << interval(f.beta_low, f.beta_high)
+    << ", \"median_95_bootstrap\": " << interval(f.theta_boot_low, f.theta_boot_high)
+    << ", \"zeta_95_bootstrap\": " << interval(f.beta_boot_low, f.beta_boot_high)
+    << ", \"bootstrap_used\": " << f.bootstrap_used << ", \"bootstrap_dropped\": " << f.bootstrap_dropped
+    << ", \"iterations\": " << f.iterations << ", \"message\": \"" << json_escape(f.message) << "\"}";
   return s.str();
 }
 

@@ -94,6 +94,7 @@ bool fittable(const FragilityCounts& c, std::string* why) {
   if (c.im.size() < 2) { *why = "fewer than 2 levels"; return false; }
   if (fail == 0) { *why = "no unit fails at any level"; return false; }
   if (survive == 0) { *why = "every unit fails at every level"; return false; }
+  if (std::string s = fragility_counts_separation(c); !s.empty()) { *why = s; return false; }
   return true;
 }
 
@@ -134,15 +135,20 @@ void fit_curve(const FragilityStudy& st, const std::vector<UnitLimit>& units, co
       for (auto& d : draw) d = valid[static_cast<std::size_t>(rng() % valid.size())];
       const FragilityCounts c = count_limits(draw, levels, deviation);
       std::string w;
-      if (!fittable(c, &w)) continue;
-      try {
-        const LognormalFit f = fit_maximum_likelihood(c);
-        if (f.converged) {
-          th.push_back(f.theta);
-          be.push_back(f.beta);
+      bool used = false;
+      if (fittable(c, &w)) {
+        try {
+          const LognormalFit f = fit_maximum_likelihood(c);
+          if (f.converged) {
+            th.push_back(f.theta);
+            be.push_back(f.beta);
+            used = true;
+          }
+        } catch (const std::exception&) {
         }
-      } catch (const std::exception&) {
       }
+      // A resample with no finite fit, or one that did not converge, is left out: counted.
+      ++(used ? out.mle.bootstrap_used : out.mle.bootstrap_dropped);
     }
     if (th.size() >= 2) {
       out.mle.theta_boot_low = percentile(th, 0.025);
@@ -188,12 +194,29 @@ std::string limit_text(double x) {
   return s.str();
 }
 
+// A JSON number, or null where the value is not finite (JSON has no inf or nan).
+std::string num(double x) {
+  if (!std::isfinite(x)) return "null";
+  std::ostringstream s;
+  s.precision(10);
+  s << x;
+  return s.str();
+}
+// An interval, or null where it was not computed (both ends 0) or is not finite.
+std::string interval(double lo, double hi, double scale) {
+  if ((lo == 0.0 && hi == 0.0) || !std::isfinite(lo * scale) || !std::isfinite(hi * scale)) return "null";
+  return "[" + num(lo * scale) + ", " + num(hi * scale) + "]";
+}
+
 void fit_json(std::ostringstream& s, const LognormalFit& f, double to_gal) {
-  s << "{\"median\": " << f.theta * to_gal << ", \"zeta\": " << f.beta << ", \"log_likelihood\": " << f.log_likelihood
-    << ", \"r_squared\": " << f.r_squared << ", \"median_ci\": [" << f.theta_low * to_gal << ", " << f.theta_high * to_gal
-    << "], \"zeta_ci\": [" << f.beta_low << ", " << f.beta_high << "], \"median_boot_ci\": [" << f.theta_boot_low * to_gal
-    << ", " << f.theta_boot_high * to_gal << "], \"zeta_boot_ci\": [" << f.beta_boot_low << ", " << f.beta_boot_high
-    << "], \"converged\": " << (f.converged ? "true" : "false") << "}";
+  s << "{\"median\": " << num(f.theta * to_gal) << ", \"zeta\": " << num(f.beta) << ", \"log_likelihood\": "
+    << num(f.log_likelihood) << ", \"r_squared\": " << num(f.r_squared)
+    << ", \"median_ci\": " << interval(f.theta_low, f.theta_high, to_gal)
+    << ", \"zeta_ci\": " << interval(f.beta_low, f.beta_high, 1.0)
+    << ", \"median_boot_ci\": " << interval(f.theta_boot_low, f.theta_boot_high, to_gal)
+    << ", \"zeta_boot_ci\": " << interval(f.beta_boot_low, f.beta_boot_high, 1.0)
+    << ", \"bootstrap_used\": " << f.bootstrap_used << ", \"bootstrap_dropped\": " << f.bootstrap_dropped
+    << ", \"converged\": " << (f.converged ? "true" : "false") << "}";
 }
 
 void curve_json(std::ostringstream& s, const FragilityCurve& c, double running_cars) {

@@ -40,6 +40,9 @@ struct LognormalFit {
   // from the bootstrap (2.5 and 97.5 percentiles); 0 when not computed.
   double theta_low = 0.0, theta_high = 0.0, beta_low = 0.0, beta_high = 0.0;
   double theta_boot_low = 0.0, theta_boot_high = 0.0, beta_boot_low = 0.0, beta_boot_high = 0.0;
+  // Parametric bootstrap: draws whose refit was used, and draws left out (no failure, no
+  // survival, perfectly separated, or a refit that did not converge).
+  int bootstrap_used = 0, bootstrap_dropped = 0;
   int iterations = 0;
   bool converged = false;
   std::string message;  // Ceres' report line
@@ -52,8 +55,14 @@ struct FragilityFitOptions {
   bool IsValid(std::string* error) const;
 };
 
-// std::invalid_argument for invalid counts/options, fewer than 2 levels, or counts with no
-// failures or no survivals (no finite fit).
+// Empty unless the counts are perfectly separated (each level all survived or all failed,
+// every all-failed level above every all-survived one), where no finite fit exists; then
+// the reason, for a message.
+std::string fragility_counts_separation(const FragilityCounts& c);
+
+// std::invalid_argument for invalid counts/options, fewer than 2 levels, counts with no
+// failures or no survivals, or perfectly separated counts (no finite fit). The fit runs on
+// standardised ln im, so it does not depend on the units of im.
 LognormalFit fit_maximum_likelihood(const FragilityCounts& c, const FragilityFitOptions& o = {});
 LognormalFit fit_least_squares(const FragilityCounts& c, const FragilityFitOptions& o = {});
 
