@@ -38,7 +38,9 @@ def main(argv):
             ax_g.plot(fi, gi, m, color=line.get_color())
         capped = [r for r in rows if float(r["speed_kmh"]) == v and r["status"] != "found"]
         for r in capped:
-            ax_a.annotate(r["status"], (float(r["frequency_hz"]), 1e3 * float(r["safe_amplitude_m"])),
+            # Empty where not known (no derailing or no safe amplitude was found).
+            at = r["safe_amplitude_m"] or r["limit_amplitude_m"] or "0"
+            ax_a.annotate(r["status"], (float(r["frequency_hz"]), 1e3 * float(at)),
                           fontsize=6, rotation=90)
     ax_a.set_xlabel("frequency [Hz]")
     ax_a.set_ylabel("limit amplitude [mm]")

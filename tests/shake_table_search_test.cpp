@@ -224,6 +224,31 @@ TEST(ShakeTableStudyFile, BadSweepPointsGiveFileAndLine) {
   EXPECT_NE(unknown.find("sweep"), std::string::npos) << unknown;
 }
 
+TEST(ShakeTableStudyFile, AResolutionTooFineAndASpeedPastAnyTrainAreRefused) {
+  // resolution 1e-300 never ended (the bisection halved for ever); 1e300 km/h ran and
+  // reported "no derailment" (issue 16).
+  const std::string fine = error_of(study_text("  amplitude_max: 0.2\n  resolution: 1.0e-300\n"));
+  EXPECT_EQ(fine.rfind("study.yaml:7:", 0), 0u) << fine;
+  EXPECT_NE(fine.find("resolution"), std::string::npos) << fine;
+  std::string fast_text = study_text("  amplitude_max: 0.2\n");
+  fast_text.replace(fast_text.find("speeds_kmh: [0]"), 15, "speeds_kmh: [1.0e300]");
+  const std::string fast = error_of(fast_text);
+  EXPECT_EQ(fast.rfind("study.yaml:3:", 0), 0u) << fast;
+  EXPECT_NE(fast.find("1000 km/h"), std::string::npos) << fast;
+}
+
+TEST(ShakeTableSearch, ARowWithoutALimitWritesNoLimit) {
+  // not_up_to_max has a safe amplitude and no limit: the CSV leaves the limit empty and the
+  // JSON writes null, where both wrote 0, which reads as "derails at 0 mm".
+  const ShakeTableLimit l = search_shake_table_limit(study(), 0.0, 1.0, fake([](double) { return false; }));
+  const std::string csv = shake_table_csv({l});
+  const std::string row = csv.substr(csv.find('\n') + 1);
+  EXPECT_EQ(row.rfind("0,1,no_derailment_up_to_max,,0.3,,", 0), 0u) << row;
+  const std::string json = shake_table_json(study(), {l});
+  EXPECT_NE(json.find("\"limit_amplitude_m\": null"), std::string::npos) << json;
+  EXPECT_EQ(json.find("\"safe_amplitude_m\": null"), std::string::npos) << json;
+}
+
 TEST(ShakeTableStudyFile, TheShippedStudyReads) {
   const ShakeTableStudy s = load_shake_table_study(std::string(RAILQUAKE_SOURCE_DIR) + "/studies/shake_table.yaml");
   EXPECT_EQ(s.sweep_points, 8);

@@ -308,6 +308,8 @@ void ModelBuilder::read_train(const MapReader& top) {
   }
   train.spec.speed = t.has("speed") ? t.number("speed", Bound::non_negative)
                                     : t.number("speed_kmh", Bound::non_negative) / 3.6;
+  if (train.spec.speed > kMaxTrainSpeed)
+    t.fail(t.has("speed") ? "speed" : "speed_kmh", "the train speed must be at most 1000 km/h (277.8 m/s)", "range");
   train.spec.heading =
       t.choice_or("direction", "forward", {"forward", "reverse"}) == "forward" ? 1 : -1;
   train.spec.x_front = t.number_or("x_front", 0.0);

@@ -374,6 +374,7 @@ FragilityStudy parse_fragility_study(const std::string& text, const std::string&
       t.integer_into("cars", run.cars, 1, 16);
       double kmh = run.speed * 3.6;
       t.number_into("speed_kmh", kmh, Bound::non_negative);
+      if (kmh > kMaxTrainSpeedKmh) t.fail("speed_kmh", "speed_kmh must be at most 1000 (km/h), got " + std::to_string(kmh), "range");
       run.speed = kmh / 3.6;
       run.heading = t.choice_or("direction", run.heading < 0 ? "reverse" : "forward", {"forward", "reverse"}) == "reverse" ? -1 : 1;
       if (t.has("vehicle")) {

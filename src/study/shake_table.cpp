@@ -23,7 +23,7 @@ bool ShakeTableStudy::IsValid(std::string* error) const {
   if (!vehicle.IsValid(&why)) return fail("vehicle: " + why);
   if (speeds_kmh.empty()) return fail("speeds_kmh must not be empty");
   for (double v : speeds_kmh)
-    if (!(v >= 0.0) || !std::isfinite(v)) return fail("speeds_kmh entries must be >= 0");
+    if (!(v >= 0.0) || !(v <= kMaxTrainSpeedKmh)) return fail("speeds_kmh entries must be in [0, 1000]");
   if (frequencies_hz.empty()) return fail("frequencies_hz must not be empty");
   for (double f : frequencies_hz)
     if (!(f > 0.0) || !std::isfinite(f)) return fail("frequencies_hz entries must be > 0");
@@ -33,6 +33,8 @@ bool ShakeTableStudy::IsValid(std::string* error) const {
   if (!(amplitude_min >= 0.0) || !(amplitude_max > amplitude_min) || !std::isfinite(amplitude_max))
     return fail("need 0 <= amplitude_min < amplitude_max");
   if (!(resolution > 0.0) || !std::isfinite(resolution)) return fail("resolution must be > 0");
+  if (!(resolution >= 1e-12 * (amplitude_max - amplitude_min)))
+    return fail("resolution must be at least 1e-12 of the amplitude range");
   if (sweep_points < 2) return fail("sweep_points must be >= 2 (both ends of the amplitude range)");
   if (!post.IsValid(&why)) return fail("post_derailment: " + why);
   IdaOptions o = ida;
@@ -251,6 +253,32 @@ std::string csv_field(const std::string& v) {
 
 }  // namespace
 
+namespace {
+// What a row knows: a limit where a derailing amplitude was found (found, derails_at_min),
+// a safe amplitude where a non-derailing one was (found, not_up_to_max). Otherwise the
+// field is empty (CSV) or null (JSON), never a 0 that reads as a limit.
+bool has_limit(const ShakeTableLimit& l) {
+  return l.status == ShakeTableLimit::Status::found || l.status == ShakeTableLimit::Status::derails_at_min;
+}
+bool has_safe(const ShakeTableLimit& l) {
+  return l.status == ShakeTableLimit::Status::found || l.status == ShakeTableLimit::Status::not_up_to_max;
+}
+std::string field(bool known, double x) {
+  if (!known || !std::isfinite(x)) return "";
+  std::ostringstream s;
+  s.precision(10);
+  s << x;
+  return s.str();
+}
+std::string json_value(bool known, double x) {
+  if (!known || !std::isfinite(x)) return "null";
+  std::ostringstream s;
+  s.precision(17);
+  s << x;
+  return s.str();
+}
+}  // namespace
+
 std::string shake_table_csv(const std::vector<ShakeTableLimit>& limits) {
   std::ostringstream s;
   s.precision(10);
@@ -258,7 +286,8 @@ std::string shake_table_csv(const std::vector<ShakeTableLimit>& limits) {
        "criterion,mechanism,non_monotonic,non_monotonic_amplitudes_m\n";
   for (const auto& l : limits)
     s << l.speed_kmh << "," << l.frequency_hz << "," << to_string(l.status) << ","
-      << l.limit_amplitude << "," << l.safe_amplitude << "," << 100.0 * l.limit_acceleration() << ","
+      << field(has_limit(l), l.limit_amplitude) << "," << field(has_safe(l), l.safe_amplitude) << ","
+      << field(has_limit(l), 100.0 * l.limit_acceleration()) << ","
       << to_string(l.mode) << "," << l.runs.size() << "," << l.wall_seconds << "," << to_string(l.criterion)
       << "," << to_string(l.mechanism) << "," << (l.non_monotonic ? 1 : 0) << ","
       << amplitude_list(l.non_monotonic_amplitudes, ";") << "\n";
@@ -298,8 +327,8 @@ std::string shake_table_json(const ShakeTableStudy& st, const std::vector<ShakeT
   for (std::size_t i = 0; i < limits.size(); ++i) {
     const auto& l = limits[i];
     s << "    {\"speed_kmh\": " << l.speed_kmh << ", \"frequency_hz\": " << l.frequency_hz
-      << ", \"status\": \"" << to_string(l.status) << "\", \"limit_amplitude_m\": " << l.limit_amplitude
-      << ", \"safe_amplitude_m\": " << l.safe_amplitude << ", \"mode\": \"" << to_string(l.mode)
+      << ", \"status\": \"" << to_string(l.status) << "\", \"limit_amplitude_m\": " << json_value(has_limit(l), l.limit_amplitude)
+      << ", \"safe_amplitude_m\": " << json_value(has_safe(l), l.safe_amplitude) << ", \"mode\": \"" << to_string(l.mode)
       << "\", \"criterion\": \"" << to_string(l.criterion) << "\", \"mechanism\": \"" << to_string(l.mechanism)
       << "\", \"non_monotonic\": " << (l.non_monotonic ? "true" : "false") << ", \"non_monotonic_amplitudes_m\": ["
       << amplitude_list(l.non_monotonic_amplitudes, ", ") << "]"

@@ -57,6 +57,12 @@ ShakeTableStudy parse_shake_table_study(const std::string& text, const std::stri
 
   st.speeds_kmh = top.number_list("speeds_kmh", Bound::non_negative);
   if (st.speeds_kmh.empty()) top.fail("speeds_kmh", "speeds_kmh must not be empty", "empty-list");
+  // Past any wheel-rail vehicle (the record is 575 km/h): 1e300 km/h ran and reported "no
+  // derailment".
+  for (double v : st.speeds_kmh)
+    if (v > kMaxTrainSpeedKmh)
+      top.fail("speeds_kmh", "speed " + std::to_string(v) + " km/h is above the " + std::to_string(int(kMaxTrainSpeedKmh)) +
+                                 " km/h a railway vehicle model is meant for", "range");
   st.frequencies_hz = read_frequencies(top);
 
   if (top.has("input")) {
@@ -77,6 +83,11 @@ ShakeTableStudy parse_shake_table_study(const std::string& text, const std::stri
     s.integer_into("sweep_points", st.sweep_points, 2, 1000);
     if (!(st.amplitude_max > st.amplitude_min))
       s.fail("amplitude_max", "amplitude_max must exceed amplitude_min", "range");
+    // The bisection halves the range down to the resolution: more than about 40 halvings
+    // is below what the integrator resolves (resolution 1e-300 never ended).
+    if (!(st.resolution >= 1e-12 * (st.amplitude_max - st.amplitude_min)))
+      s.fail("resolution", "resolution must be at least 1e-12 of the amplitude range (" +
+                               std::to_string(st.amplitude_max - st.amplitude_min) + " m)", "range");
   }
   st.ida.rtol = 1e-4;  // study default: maxima to ~0.1 % (tests/slow/vehicle_integrators_test)
   st.ida.atol = 1e-7;

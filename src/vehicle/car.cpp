@@ -102,6 +102,7 @@ bool TrainSpec::IsValid(std::string* error) const {
   auto fail = [&](const std::string& m) { if (error) *error = m; return false; };
   if (cars < 1 || cars > 16) return fail("cars (" + std::to_string(cars) + ") must be in 1..16");
   if (!(speed >= 0.0) || !std::isfinite(speed)) return fail("speed must be >= 0");
+  if (speed > kMaxTrainSpeed) return fail("speed must be at most 1000 km/h");
   if (heading != 1 && heading != -1) return fail("heading must be +1 (forward) or -1 (reverse)");
   if (!std::isfinite(x_front)) return fail("x_front must be finite");
   return true;

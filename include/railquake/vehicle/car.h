@@ -107,6 +107,11 @@ struct VehicleParameters {
   bool IsValid(std::string* error) const;
 };
 
+// The fastest train a model takes, 1000 km/h: above every wheel-rail vehicle (the record
+// is 575 km/h). A speed past it is an input error, not a case to run.
+inline constexpr double kMaxTrainSpeedKmh = 1000.0;
+inline constexpr double kMaxTrainSpeed = kMaxTrainSpeedKmh / 3.6;  // m/s
+
 struct TrainSpec {
   int cars = 1;               // 1..16
   double speed = 0.0;         // [m/s], >= 0
