@@ -464,6 +464,15 @@ HazardCurve parse_hazard_curve(const std::string& text, const std::string& file)
     if (!(*freq > 0.0)) {
       fail(l.number, f[1].column, "annual_frequency must be > 0, got " + std::string(f[1].text), "range");
     }
+    // An exceedance frequency above 1000 per year (about 3 a day) is no seismic hazard
+    // curve; 1e300 overflowed the integration into nan cars per year.
+    if (*freq > 1000.0) {
+      fail(l.number, f[1].column, "annual_frequency must be at most 1000 per year, got " + std::string(f[1].text),
+           "range");
+    }
+    if (!(*pga <= 1.0e5)) {
+      fail(l.number, f[0].column, "pga_gal must be at most 100000 (100 g), got " + std::string(f[0].text), "range");
+    }
     if (!h.annual_frequency.empty() && !(*freq < h.annual_frequency.back())) {
       fail(l.number, f[1].column, "annual_frequency must be strictly decreasing (an exceedance frequency), got " +
            std::string(f[1].text) + " after the previous row's value", "range");

@@ -54,12 +54,14 @@ std::pair<double, double> read_pair(const MapReader& m, const std::string& key) 
 
 }  // namespace
 
-MotionSpec read_motion_spec(const MapReader& parent, const std::string& key) {
+MotionSpec read_motion_spec(const MapReader& parent, const std::string& key,
+                            const std::vector<std::string>& also_allowed) {
   const SchemaContext& ctx = parent.context();
-  const MapReader m = parent.open(key, "motion of " + parent.field(key),
-                                  {"record", "synthesis", "seed", "format", "units", "pga_gal",
-                                   "baseline", "baseline_degree", "band_pass_hz", "quantity",
-                                   "delay", "dominance_time", "dominance"});
+  std::vector<std::string> allowed = {"record", "synthesis", "seed", "format", "units", "pga_gal",
+                                      "baseline", "baseline_degree", "band_pass_hz", "quantity",
+                                      "delay", "dominance_time", "dominance"};
+  allowed.insert(allowed.end(), also_allowed.begin(), also_allowed.end());
+  const MapReader m = parent.open(key, "motion of " + parent.field(key), allowed);
   MotionSpec s;
   if (m.has("record") == m.has("synthesis")) {
     ctx.fail(m.location(), m.what() + " must have exactly one of record, synthesis", "motion");
@@ -110,18 +112,26 @@ std::vector<std::pair<std::string, MotionSpec>> read_named_motions(const MapRead
   std::vector<std::pair<std::string, MotionSpec>> out;
   for (std::size_t i = 0; i < motions.size(); ++i) {
     const std::string what = key + "[" + std::to_string(i) + "]";
-    YAML::Node item = YAML::Clone(motions[i]);
+    // The item itself, not a clone: a clone loses the marks, and every message inside the
+    // item was located at 1:1.
+    const YAML::Node item = motions[i];
     if (!item.IsMap()) ctx.fail(top.item_location(key, motions[i]), what + " must be a map", "type");
     if (!item["name"]) ctx.fail(top.item_location(key, motions[i]), what + " needs a name", "required");
+    // A name goes into CSV rows, file names and case keys: one word of letters, digits,
+    // '_', '-' or '.' (a comma or a newline broke the CSVs; a list or an empty name was "").
+    if (!item["name"].IsScalar() || item["name"].Scalar().empty())
+      ctx.fail(top.item_location(key, motions[i]), what + ": 'name' must be a non-empty word", "name");
     const std::string name = item["name"].Scalar();
+    if (name.size() > 64 || name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-.") != std::string::npos)
+      ctx.fail(top.item_location(key, motions[i]),
+               what + ": motion name '" + name + "' must be at most 64 letters, digits, '_', '-' or '.'", "name");
     for (const auto& other : out)
       if (other.first == name)
         ctx.fail(top.item_location(key, motions[i]), "motion name '" + name + "' is used twice", "duplicate");
-    item.remove("name");
     YAML::Node holder;
     holder["motion"] = item;
     const MapReader h(ctx, holder, what + " '" + name + "'", {"motion"}, top.item_location(key, motions[i]));
-    out.emplace_back(name, read_motion_spec(h, "motion"));
+    out.emplace_back(name, read_motion_spec(h, "motion", {"name"}));
   }
   return out;
 }

@@ -193,7 +193,9 @@ VehicleParameters read_vehicle(const SchemaContext& ctx, const YAML::Node& node,
 
 // The `motion` map of parent's `key` (motion_spec.h), paths resolved against ctx's file;
 // record and target files are checked readable here (located at their key).
-MotionSpec read_motion_spec(const MapReader& parent, const std::string& key);
+// also_allowed: keys of the motion's map read by the caller (a named motion's 'name').
+MotionSpec read_motion_spec(const MapReader& parent, const std::string& key,
+                            const std::vector<std::string>& also_allowed = {});
 
 // A study's list of named motions under `key`: each item a map with a `name` (unique) and
 // the motion keys of read_motion_spec. Not empty.

@@ -412,6 +412,10 @@ FragilityStudy parse_fragility_study(const std::string& text, const std::string&
                                   "max_steps", "fallback"});
       r.number_into("lead_s", run.lead_time, Bound::non_negative);
       r.number_into("tail_s", run.tail_time, Bound::non_negative);
+      // A coupled window longer than an hour is no earthquake (1e300 passed and 'study
+      // plan' printed a negative wall time).
+      if (run.lead_time > 3600.0) r.fail("lead_s", "lead_s must be at most 3600 s", "range");
+      if (run.tail_time > 3600.0) r.fail("tail_s", "tail_s must be at most 3600 s", "range");
       run.integrator = r.choice_or("integrator", run.integrator == CoupledIntegrator::newmark ? "newmark" : "ida", {"ida", "newmark"}) == "newmark"
                            ? CoupledIntegrator::newmark : CoupledIntegrator::ida;
       r.number_into("rtol", run.ida.rtol, Bound::positive);
