@@ -70,6 +70,10 @@ std::vector<Probe> probes() {
        "--damping: must be a finite number in \\[0, 0.99\\]"},
       {"an AT2 header claiming 4e9 points", {{"big.AT2", "PEER\nheader\nACCELERATION IN G\nNPTS= 4000000000, DT= .0100 SEC\n0.1 0.2\n"}},
        "motion info {d}/big.AT2 --out {d}/out", 2, "big\\.AT2:4:\\d+: .*NPTS = 4000000000 is more than"},
+      {"an AT2 step of 1e-300 s", {{"dt.AT2", "PEER\nheader\nACCELERATION IN G\nNPTS= 3, DT= 1e-300 SEC\n0.1 0.2 0.1\n"}},
+       "motion info {d}/dt.AT2 --out {d}/out", 2, "dt\\.AT2:4:\\d+: .*DT must be between 1e-6 and 10 seconds"},
+      {"a sub case given twice on the command line", {}, "study plan " + kSource + "/studies/quick.yaml --sub-cases 8 8", 2,
+       "--sub-cases: sub case 8 is listed twice"},
       {"a sub case listed twice", {{"s.yaml", study("", "sub_cases: [8, 8]\n")}}, "study plan {d}/s.yaml", 2,
        "s\\.yaml:8:\\d+: error: sub case 8 is listed twice"},
       {"an empty sub case list", {{"s.yaml", study("", "sub_cases: []\n")}}, "study plan {d}/s.yaml", 2,
@@ -86,6 +90,14 @@ std::vector<Probe> probes() {
        "shake-table {d}/t.yaml --out {d}/out", 2, "t\\.yaml:7:\\d+: .*resolution must be at least"},
       {"a shake-table speed of 1e300 km/h", {{"t.yaml", shake_table("[1.0e300]", "")}},
        "shake-table {d}/t.yaml --out {d}/out", 2, "t\\.yaml:3:\\d+: .*1000 km/h"},
+      {"a seismic coefficient of 1e200", {}, "section --line " + kSource +
+       "/models/line_6300.csv --from 1000 --to 1100 --seismic-coefficient 1e200", 2,
+       "--seismic-coefficient: must be a finite number in \\[-10, 10\\]"},
+      {"a gravity of 1e300 with a static start",
+       {{"g.yaml", "name: g\ndofs: [{name: m}]\ncomponents:\n  - {type: point_mass, dof: m, mass: 2.0, gravity: 1.0e300}\n"
+                   "  - {type: spring_damper, a: m, b: ground, stiffness: 800, damping: 1}\n"
+                   "integrator: {method: ida, t_end: 0.1, output_interval: 0.01}\nstatic_start: true\n"}},
+       "run {d}/g.yaml --out {d}/out", 2, "g\\.yaml:4:\\d+: .*gravity must be in"},
   };
 }
 
@@ -110,7 +122,7 @@ TEST_F(BadInput, EveryProbeExitsTwoWithALocatedMessageAndWritesNothing) {
     fs::remove_all(dir_ / "out");
     ++rows;
   }
-  EXPECT_EQ(rows, 19);
+  EXPECT_EQ(rows, 23);
 }
 
 }  // namespace

@@ -5,6 +5,10 @@
 // and the fragility study's JSON (studies/risk.yaml).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
+#include <sstream>
+
 #include <unistd.h>
 
 #include <cmath>
@@ -473,13 +477,30 @@ TEST(Risk, StudyFileReadsTheFragilityStudysJson) {
   EXPECT_EQ(st.curves[0].motion, "spectrum_I");
   EXPECT_EQ(st.curves[0].variant, "");
   EXPECT_EQ(st.curves[0].fit, "joint");
-  // studies/results/fragility/fragility.json (the 2026-12-16 run): joint_gal medians
-  // 712.7743788 and 2144.904301 gal, common zeta 0.325697787; the JSON's 10 significant
-  // digits bound the comparison.
-  EXPECT_NEAR(st.curves[0].derailment.theta, 7.127743788, 1e-9);
+  // The values the reader must find, taken from the committed fragility.json by a plain
+  // text search (no YAML/JSON parser, and no number copied into this test, so that a re-run
+  // of the study does not break it): spectrum_I's derailment and deviation "joint_gal".
+  std::ifstream in(std::string(RAILQUAKE_SOURCE_DIR) + "/studies/results/fragility/fragility.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string json = text.str();
+  auto after = [&](std::size_t from, const std::string& key) {
+    const std::size_t at = json.find(key, from);
+    EXPECT_NE(at, std::string::npos) << key;
+    return at == std::string::npos ? json.size() : at + key.size();
+  };
+  const std::size_t motion = after(0, "\"name\": \"spectrum_I\"");
+  const std::size_t joint_d = after(after(motion, "\"state\": \"derailment\""), "\"joint_gal\": {\"median\": ");
+  const std::size_t joint_v = after(after(motion, "\"state\": \"deviation\""), "\"joint_gal\": {\"median\": ");
+  const double median_d = std::strtod(json.c_str() + joint_d, nullptr);
+  const double zeta_d = std::strtod(json.c_str() + after(joint_d, "\"zeta\": "), nullptr);
+  const double median_v = std::strtod(json.c_str() + joint_v, nullptr);
+  ASSERT_GT(median_d, 0.0);
+  // The JSON's 10 significant digits bound the comparison (gal -> m/s2 is exact x 0.01).
+  EXPECT_NEAR(st.curves[0].derailment.theta, median_d / 100.0, 1e-9 * median_d);
   ASSERT_TRUE(st.curves[0].deviation.has_value());
-  EXPECT_NEAR(st.curves[0].deviation->theta, 21.44904301, 1e-8);
-  EXPECT_NEAR(st.curves[0].derailment.beta, 0.325697787, 1e-9);
+  EXPECT_NEAR(st.curves[0].deviation->theta, median_v / 100.0, 1e-9 * median_v);
+  EXPECT_NEAR(st.curves[0].derailment.beta, zeta_d, 1e-9);
   EXPECT_EQ(st.curves[0].derailment.beta, st.curves[0].deviation->beta);
   EXPECT_EQ(st.units.size(), 502u);
   EXPECT_DOUBLE_EQ(st.options.costs.deviation, 10.0);

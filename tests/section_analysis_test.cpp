@@ -38,6 +38,19 @@ TEST(SectionAnalysis, AtItsYieldCoefficientEveryBlockStandsAtItsYieldDisplacemen
   }
 }
 
+// A coefficient of 1e200 overflows the residual: KINSOL's line search evaluated it without
+// end (issue 16). Now the statics fail, with the reason, in a bounded number of calls (a
+// regression would hang here until ctest's timeout).
+TEST(SectionAnalysis, AnOverflowingLoadFailsInsteadOfSpinning) {
+  SectionAnalysisOptions o;
+  o.seismic_coefficient = 1e200;
+  const SectionReport r = analyse_section(uniform(8), 60.0, 160.0, o);
+  EXPECT_EQ(r.statics.reason, TerminationReason::solver_failure) << r.statics.report();
+  EXPECT_TRUE(r.statics.message.find("not finite") != std::string::npos ||
+              r.statics.message.find("residual evaluations") != std::string::npos)
+      << r.statics.message;
+}
+
 // With the rails on a uniform section, every deck point moves the same: the rails follow
 // rigidly and add nothing; to KINSOL's tolerance (1e-6: the track adds 6000 DOFs whose
 // residual round-off sums into the blocks' rows).

@@ -127,7 +127,10 @@ void add_structure_commands(CLI::App& app, StructureArguments& a) {
   sec->add_option("--line", a.line_file, "Line CSV (e.g. models/line_6300.csv)")->required();
   sec->add_option("--from", a.x_from, "Section start x, m")->required();
   sec->add_option("--to", a.x_to, "Section end x, m")->required();
-  sec->add_option("--seismic-coefficient", a.seismic_coefficient, "Static lateral load c m g")->capture_default_str();
+  // |c| <= 10: ten times the weight sideways is past any design coefficient (1e200 ran KINSOL without end).
+  sec->add_option("--seismic-coefficient", a.seismic_coefficient, "Static lateral load c m g")
+      ->check(finite_in(-10.0, 10.0))
+      ->capture_default_str();
   sec->add_flag("--track", a.track, "Include the two rails on fasteners");
   sec->callback([&] { a.command = "section"; });
 

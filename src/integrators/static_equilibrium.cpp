@@ -41,6 +41,8 @@ struct KinUserData {
   std::vector<double> y, yp, F, full, reduced;
   std::string last_error;
   std::string callback_error;  // an exception caught in a callback, kept past SUNDIALS' own message
+  long evaluations = 0;         // residual evaluations so far
+  long evaluation_cap = 0;      // beyond it the solve is stopped (KINSOL's line search can spin)
 
   // y from the unknowns u = [q, z]; v = 0, y' = 0 (at rest).
   void expand(std::span<const double> u) {
@@ -50,12 +52,27 @@ struct KinUserData {
 };
 
 int function_body(N_Vector u, N_Vector fval, KinUserData* d) {
+  // KINSOL's line search on an overflowing residual (a seismic coefficient of 1e200, a
+  // gravity of 1e300) evaluated the residual without end: a cap on evaluations, and a
+  // residual that is not finite ends the solve with a message.
+  if (d->evaluation_cap > 0 && ++d->evaluations > d->evaluation_cap) {
+    d->callback_error = "more than " + std::to_string(d->evaluation_cap) +
+                        " residual evaluations without convergence (the line search makes no progress)";
+    return -1;
+  }
   d->expand(detail::data(u));
   const EvalStatus st = d->a->residual(d->t, d->y, d->yp, d->F);
   auto out = detail::data(fval);
   for (Assembler::Index i = 0; i < d->a->size(); ++i) {
     const auto r = d->red->reduced_row(i);
-    if (r >= 0) out[r] = d->F[i];
+    if (r >= 0) {
+      if (!std::isfinite(d->F[i])) {
+        d->callback_error = "the residual is not finite (row " + std::to_string(i) +
+                            "): a load or a parameter far out of range overflows";
+        return -1;
+      }
+      out[r] = d->F[i];
+    }
   }
   return static_cast<int>(st);
 }
@@ -135,6 +152,7 @@ RunSummary solve_static_equilibrium(Assembler& a, const StaticOptions& o, std::s
   user.kind = o.linear_solver;
   user.t = o.time;
   user.shift = o.jacobian_shift;
+  user.evaluation_cap = 100L * (static_cast<long>(o.max_iterations) + 1);
   user.y.assign(n, 0.0);
   user.yp.assign(n, 0.0);
   user.F.assign(n, 0.0);

@@ -633,6 +633,8 @@ void ModelBuilder::build_point_mass(const MapReader& m) {
   const DofId dof = dof_ref(m, "dof");
   const double mass = m.number("mass", Bound::positive);
   const double gravity = m.number_or("gravity", 0.0);
+  // |g| <= 1000 m/s2 (about 100 g): 1e300 overflowed the statics, which then never ended.
+  if (!(std::abs(gravity) <= 1000.0)) m.fail("gravity", "gravity must be in [-1000, 1000] m/s2", "range");
   add_component(m, [&] { return std::make_unique<PointMass>(dof, mass, gravity); });
   inertia_dofs_.push_back(dof);
 }

@@ -178,6 +178,11 @@ GroundMotion read_at2(const Reader& r) {
   if (!dt || !(*dt > 0.0)) {
     r.fail(nl.number, dt_col, "PEER AT2: DT must be a number > 0 (seconds), got '" + m.str(2) + "'", "dt");
   }
+  // A sampling step outside 1 us .. 10 s is no strong-motion record: DT = 1e-300 was blamed
+  // on "sample 0 is not finite" after the velocity overflowed.
+  if (!(*dt >= 1e-6 && *dt <= 10.0)) {
+    r.fail(nl.number, dt_col, "PEER AT2: DT must be between 1e-6 and 10 seconds, got '" + m.str(2) + "'", "dt");
+  }
   if (static_cast<std::uint64_t>(*npts) > kMaxMotionSamples) {
     r.fail(nl.number, npts_col,
            "PEER AT2: NPTS = " + m.str(1) + " is more than the " + std::to_string(kMaxMotionSamples) +

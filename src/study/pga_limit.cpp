@@ -142,7 +142,10 @@ SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, doubl
     };
     CoupledRunResult r = attempt(run);
     rec.integrator = run.integrator == CoupledIntegrator::ida ? "ida" : "newmark";
-    if (!r.summary.ok() && r.summary.reason == TerminationReason::solver_failure && r.summary.steps > 0 &&
+    // Any IDA failure is run again with Newmark, as the README says: also one before the
+    // first step (the consistent initial condition, an exception in setting up), which the
+    // retry skipped while it asked for steps > 0. Invalid options are not a failure of IDA.
+    if (!r.summary.ok() && r.summary.reason == TerminationReason::solver_failure &&
         run.integrator == CoupledIntegrator::ida && run.newmark_after_ida_failure) {
       rec.ida_failure = r.summary.message;
       const double ida_wall = r.wall_seconds;
