@@ -13,6 +13,7 @@ include(CMakePackageConfigHelpers)
 option(BUILD_TESTING "Build the GoogleTest suite" ON)
 option(BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
 option(RAILQUAKE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(RAILQUAKE_FUZZ "Build the libFuzzer harnesses of the readers (clang; tests/fuzz)" OFF)
 set(RAILQUAKE_SUNDIALS_PREFIX "/opt/railquake/sundials-6.4.1" CACHE PATH
     "Where scripts/build-sundials installed the optimised SUNDIALS 6.4.1")
 
@@ -22,6 +23,15 @@ endif()
 
 if(RAILQUAKE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(RAILQUAKE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "railquake: RAILQUAKE_FUZZ needs clang (libFuzzer): use the 'fuzz' preset")
+  endif()
+  # The library is instrumented for coverage and the sanitizers; the harnesses link libFuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -162,4 +172,7 @@ if(BUILD_TESTING)
 endif()
 if(BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(RAILQUAKE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

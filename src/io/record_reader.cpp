@@ -147,10 +147,15 @@ const std::regex& npts_dt_trailing() {
 }
 
 constexpr int kAt2HeaderSearch = 10;  // the NPTS/DT line comes within the first lines
+// libstdc++'s std::regex recurses once per character: a header line of tens of thousands
+// of characters overflowed the stack (found by fuzzing). No real header line is longer
+// than this, so longer lines are never handed to a regex.
+constexpr std::size_t kMaxHeaderLine = 512;
 
 std::optional<std::size_t> find_npts_line(const std::vector<Line>& lines) {
   for (std::size_t i = 0; i < lines.size() && i < kAt2HeaderSearch; ++i) {
     const std::string s(lines[i].text);
+    if (s.size() > kMaxHeaderLine) continue;
     if (std::regex_search(s, npts_dt_named()) || std::regex_search(s, npts_dt_trailing())) return i;
   }
   return std::nullopt;
@@ -290,9 +295,9 @@ GroundMotion read_knet(const Reader& r) {
   static const std::regex scale_re(R"(^([-+0-9.Ee]+)\s*\(([^)]*)\)\s*/\s*([-+0-9.Ee]+)$)");
   std::smatch sm;
   const std::string sv = scale.value;
-  if (!std::regex_match(sv, sm, scale_re)) {
+  if (sv.size() > kMaxHeaderLine || !std::regex_match(sv, sm, scale_re)) {
     r.fail(scale.line->number, scale.column,
-           "K-NET/KiK-net: Scale Factor must read 'N(gal)/D', got '" + sv + "'", "header");
+           "K-NET/KiK-net: Scale Factor must read 'N(gal)/D', got '" + sv.substr(0, 80) + (sv.size() > 80 ? "...'" : "'"), "header");
   }
   const auto num = to_number(sm.str(1)), den = to_number(sm.str(3));
   const auto unit = parse_acceleration_unit(sm.str(2));

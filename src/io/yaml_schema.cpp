@@ -11,6 +11,11 @@
 #include <stdexcept>
 #include <system_error>
 
+#include <yaml-cpp/anchor.h>
+#include <yaml-cpp/emitterstyle.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -413,29 +418,96 @@ void add_written_keys(const MapReader& m, const std::vector<std::string>& keys,
   }
 }
 
+namespace {
+
+// Walks the YAML stream's documents without building them, to count them and to see which
+// hold something. yaml-cpp 0.7's LoadAll loops without end (and without bound on memory) on
+// some malformed streams, e.g. a line that starts with ',' (yaml-cpp issue 1040, fixed
+// upstream after 0.8 in pull request 1319): the parser then reports an empty document
+// again and again without consuming its token. Here a cap on the documents ends that.
+class DocumentCounter final : public YAML::EventHandler {
+ public:
+  struct Document {
+    YAML::Mark start;
+    bool empty = true;
+  };
+  std::vector<Document> documents;
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    documents.push_back({mark, true});
+    depth_ = 0;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { node(m); }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    node(m);
+    ++depth_;
+  }
+  void OnSequenceEnd() override { --depth_; }
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    node(m);
+    ++depth_;
+  }
+  void OnMapEnd() override { --depth_; }
+
+ private:
+  // The document's root node: it is not empty, and messages point at the node itself.
+  void node(const YAML::Mark& m) {
+    if (depth_ == 0 && !documents.empty() && documents.back().empty) {
+      documents.back().empty = false;
+      documents.back().start = m;
+    }
+  }
+  int depth_ = 0;
+};
+
+// More documents than any file of ours holds: past it the parser is looping.
+constexpr std::size_t kMaxDocuments = 64;
+
+}  // namespace
+
 YAML::Node load_single_document(const SchemaContext& ctx, const std::string& text,
                                 const std::string& what) {
-  std::vector<YAML::Node> documents;
+  DocumentCounter counter;
   try {
-    documents = YAML::LoadAll(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    while (counter.documents.size() <= kMaxDocuments && parser.HandleNextDocument(counter)) {
+    }
   } catch (const YAML::Exception& e) {
-    ctx.fail(SourceLocation{e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg,
+    ctx.fail(SourceLocation{e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg, "yaml-syntax");
+  }
+  if (counter.documents.size() > kMaxDocuments) {
+    const YAML::Mark& m = counter.documents.back().start;
+    ctx.fail(SourceLocation{m.line + 1, m.column + 1},
+             "YAML syntax: the parser makes no progress here (a stray ',' or another token out of place?)",
              "yaml-syntax");
   }
   // A trailing "---" leaves an empty document: only non-empty ones count.
-  std::vector<YAML::Node> non_empty;
-  for (const auto& d : documents) {
-    if (d.IsDefined() && !d.IsNull()) non_empty.push_back(d);
-  }
+  std::vector<const DocumentCounter::Document*> non_empty;
+  for (const auto& d : counter.documents)
+    if (!d.empty) non_empty.push_back(&d);
   if (non_empty.empty()) {
     ctx.fail(SourceLocation{1, 1}, "the " + what + " is empty (no YAML document)", "empty-file");
   }
   if (non_empty.size() > 1) {
-    ctx.fail(non_empty[1], "the " + what + " holds " + std::to_string(non_empty.size()) +
-                               " YAML documents; one is expected",
+    ctx.fail(SourceLocation{non_empty[1]->start.line + 1, non_empty[1]->start.column + 1},
+             "the " + what + " holds " + std::to_string(non_empty.size()) + " YAML documents; one is expected",
              "multiple-documents");
   }
-  return non_empty.front();
+  if (non_empty.front() != &counter.documents.front()) {
+    const YAML::Mark& m = non_empty.front()->start;
+    ctx.fail(SourceLocation{m.line + 1, m.column + 1},
+             "the " + what + " starts with an empty YAML document ('---' before '---'); remove it", "multiple-documents");
+  }
+  // One document, the first: YAML::Load builds it (one call of the parser, no loop).
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    ctx.fail(SourceLocation{e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg, "yaml-syntax");
+  }
 }
 
 std::string read_file_bytes(const std::string& path, const std::string& what,

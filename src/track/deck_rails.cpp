@@ -39,8 +39,10 @@ void DeckRails::row_line(int row, std::vector<std::pair<DofId, std::array<double
   const DeckPoint p1 = viaduct_.deck_lateral(x1), p2 = viaduct_.deck_lateral(x2);
   out.clear();
   for (auto [d, c] : p1.terms) out.push_back({d, {c, 0.0}});
-  for (auto [d, c] : p2.terms) {
-    auto it = std::find_if(out.begin(), out.end(), [&](const auto& e) { return e.first == d; });
+  for (const auto& term : p2.terms) {
+    const DofId d = term.first;  // a plain variable: clang 14 cannot capture a structured binding
+    const double c = term.second;
+    auto it = std::find_if(out.begin(), out.end(), [d](const auto& e) { return e.first == d; });
     if (it == out.end()) {
       out.push_back({d, {0.0, c}});
     } else {
