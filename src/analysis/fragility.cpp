@@ -348,7 +348,8 @@ void bootstrap(const FragilityCounts& c, const FragilityFitOptions& o, Lognormal
       // One binomial draw per level (libstdc++'s, deterministic for a seed): its cost does
       // not grow with n_j (a trial per case took minutes at n = 1e9).
       const double pj = std::clamp(fit.probability(c.im[j]), 0.0, 1.0);
-      draw.failures[j] = std::binomial_distribution<int>(c.cases[j], pj)(rng);
+      // long long: libstdc++'s int version overflows (n 32) inside for n near 1e9 (UBSan).
+      draw.failures[j] = static_cast<int>(std::binomial_distribution<long long>(c.cases[j], pj)(rng));
     }
     // A draw with no finite fit (no failures, no survivals, perfectly separated) or whose
     // fit does not converge is left out, and counted.
