@@ -10,6 +10,7 @@
 
 #include "cli_support.h"
 #include "cli_validators.h"
+#include "railquake/io/results_writer.h"  // json_number
 #include "railquake/analysis/fragility.h"
 #include "railquake/integrators/run_summary.h"  // json_escape
 #include "railquake/io/model_file.h"
@@ -34,14 +35,8 @@ void print(const char* what, const LognormalFit& f, bool bootstrap) {
   }
 }
 
-// A JSON number, or null where it is not finite (JSON has neither inf nor nan).
-std::string num(double x) {
-  if (!std::isfinite(x)) return "null";
-  std::ostringstream s;
-  s.precision(10);
-  s << x;
-  return s.str();
-}
+// A JSON number with 10 significant digits; null for what JSON cannot hold.
+std::string num(double x) { return json_number(x, 10); }
 // An interval, or null where it was not computed (both ends 0) or is not finite.
 std::string interval(double lo, double hi) {
   if ((lo == 0.0 && hi == 0.0) || !std::isfinite(lo) || !std::isfinite(hi)) return "null";

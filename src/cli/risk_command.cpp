@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_support.h"
+#include "railquake/io/results_writer.h"  // json_number
 #include "railquake/analysis/risk.h"
 #include "railquake/integrators/run_summary.h"  // json_escape
 #include "railquake/io/model_file.h"
@@ -43,14 +44,8 @@ std::string label(const std::string& variant, const std::string& motion) {
   return variant.empty() ? motion : "variant '" + variant + "', " + motion;
 }
 
-// A JSON number; null for what JSON cannot hold.
-std::string num(double x) {
-  if (!std::isfinite(x)) return "null";
-  std::ostringstream s;
-  s.precision(10);
-  s << x;
-  return s.str();
-}
+// A JSON number with 10 significant digits; null for what JSON cannot hold.
+std::string num(double x) { return json_number(x, 10); }
 
 // A CSV number; empty for infinity (no limit), as the units file writes it.
 std::string cell(double x) { return std::isfinite(x) ? num(x) : std::string(); }

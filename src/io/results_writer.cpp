@@ -43,10 +43,10 @@ std::string json_string(const std::string& s) {
   return out + "\"";
 }
 
-std::string json_number(double x) {
+std::string json_number(double x, int significant_digits) {
   if (!std::isfinite(x)) return "null";  // JSON has no NaN or infinity
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", significant_digits, x);
   return buf;
 }
 

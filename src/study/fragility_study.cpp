@@ -1,3 +1,4 @@
+#include "railquake/io/results_writer.h"  // json_number
 #include "railquake/study/fragility_study.h"
 
 #include <algorithm>
@@ -194,14 +195,8 @@ std::string limit_text(double x) {
   return s.str();
 }
 
-// A JSON number, or null where the value is not finite (JSON has no inf or nan).
-std::string num(double x) {
-  if (!std::isfinite(x)) return "null";
-  std::ostringstream s;
-  s.precision(10);
-  s << x;
-  return s.str();
-}
+// A JSON number with 10 significant digits; null for what JSON cannot hold.
+std::string num(double x) { return json_number(x, 10); }
 // An interval, or null where it was not computed (both ends 0) or is not finite.
 std::string interval(double lo, double hi, double scale) {
   if ((lo == 0.0 && hi == 0.0) || !std::isfinite(lo * scale) || !std::isfinite(hi * scale)) return "null";

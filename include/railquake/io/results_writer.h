@@ -112,8 +112,9 @@ class ResultsWriter final : public Observer {
   std::vector<std::pair<std::string, std::string>> sections_;
 };
 
-// JSON string literal (quotes and escapes), and a number (%.17g; null when not finite).
+// JSON string literal (quotes and escapes), and a number (%.17g, or the digits asked for;
+// null when not finite, which JSON cannot hold).
 std::string json_string(const std::string& s);
-std::string json_number(double x);
+std::string json_number(double x, int significant_digits = 17);
 
 }  // namespace railquake
