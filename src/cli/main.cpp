@@ -142,18 +142,10 @@ int run_model(const RunArguments& args) {
                                  : solve_static_equilibrium(assembler, model.static_options, y, yp);
     std::cout << static_summary->report() << "\n";
     if (!static_summary->ok()) {
-      RunSummary not_run;
-      not_run.integrator = model.integrator;
-      not_run.reason = TerminationReason::solver_failure;
-      not_run.message = "not run: the static equilibrium failed";
-      try {
-        if (monitor) writer->add_summary_section("train", train_summary_json(*model.train, *monitor));
-        writer->finish(not_run, &*static_summary);
-      } catch (const ResultsError& e) {
-        std::cerr << "railquake: error: " << e.what() << "\n";
-      }
-      std::cerr << "railquake: error: static equilibrium failed: " << static_summary->message
-                << "\n";
+      // Nothing was run, so nothing is written: the writer's partial files go with it (a
+      // header-only history.csv was left behind). The report above and this line say why.
+      std::cerr << "railquake: error: static equilibrium failed, the run was not started: "
+                << static_summary->message << "\n";
       return kExitSolverFailure;
     }
   }

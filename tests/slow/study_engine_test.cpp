@@ -127,6 +127,42 @@ TEST_F(StudyRuns, KilledStudyResumesToTheUninterruptedResultAndThreadsAndRanksAg
   EXPECT_EQ(fits("mpi"), fits("ref"));
 }
 
+// A full disk in the middle of 'study run' (issue 16: a StoreError from a worker thread
+// aborted the program, exit 134). RLIMIT_FSIZE stands for the disk: with SIGXFSZ ignored,
+// every write past the limit fails with EFBIG, as one on a full disk fails with ENOSPC. At
+// each limit the run must exit 1 with the store's message (no crash), write no result
+// table, and a run with room must then end with the store and the counts of an
+// uninterrupted run. On one sub case the limits put the failure at the store's creation
+// (24 KiB), inside the case (120 KiB) and after the case was committed (140 KiB; measured
+// on this machine: the test holds wherever the failure falls, and asks only that one of
+// them resumed from a finished case).
+TEST_F(StudyRuns, AFullDiskStopsTheRunWithAMessageAndItResumesToTheSameResult) {
+  const std::string file = study("run: {lead_s: 0.5, tail_s: 0.5}\nsub_cases: [40]\n");
+  const auto ref = run("study run '" + file + "' --out '" + (dir_ / "ref").string() + "' --jobs 1 --no-plot");
+  ASSERT_EQ(ref.exit_code, 0) << ref.err;
+  const std::string reference = dump("ref");
+  const std::string counts = read_file(dir_ / "ref" / "fragility_counts.csv");
+  int resumed_from_store = 0;
+  for (int kib : {24, 120, 140}) {
+    SCOPED_TRACE("limit " + std::to_string(kib) + " KiB");
+    const std::string name = "full" + std::to_string(kib);
+    const fs::path out = dir_ / name;
+    const auto full = shell("bash -c \"trap '' XFSZ; ulimit -f " + std::to_string(kib) + "; exec '" +
+                            std::string(RAILQUAKE_CLI) + "' study run '" + file + "' --out '" + out.string() +
+                            "' --jobs 1 --no-plot\"");
+    EXPECT_EQ(full.exit_code, 1) << full.out << full.err;
+    EXPECT_NE(full.err.find("railquake: error: study store"), std::string::npos) << full.err;
+    for (const char* table : {"fragility_units.csv", "fragility_counts.csv", "fragility_runs.csv", "fragility.json"})
+      EXPECT_FALSE(fs::exists(out / table)) << table;
+    const auto again = run("study run '" + file + "' --out '" + out.string() + "' --jobs 1 --no-plot");
+    ASSERT_EQ(again.exit_code, 0) << again.err;
+    resumed_from_store += again.out.find(" 0 from the store") == std::string::npos ? 1 : 0;
+    EXPECT_EQ(dump(name), reference);  // none lost, none duplicated, the same numbers
+    EXPECT_EQ(read_file(out / "fragility_counts.csv"), counts);
+  }
+  EXPECT_GE(resumed_from_store, 1) << "no limit left a finished case to resume from";
+}
+
 TEST_F(StudyRuns, AFailedCaseIsStoredWithItsReasonAndTheStudyCompletes) {
   // 40 IDA steps cannot reach the end of a 1 s window; no Newmark retry: every run fails.
   const std::string file = study("run: {lead_s: 0.5, tail_s: 0.5, max_steps: 40, fallback: none}\nsub_cases: [40, 41]\n");

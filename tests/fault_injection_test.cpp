@@ -1,0 +1,80 @@
+// Fault injection (issue 16): a full disk under each command that writes results. The
+// temporary file a command writes before it renames it into place (write_text_whole's
+// "<file>.tmp", ResultsWriter's "<file>.partial") is made a symbolic link to /dev/full,
+// where every write fails with ENOSPC, as on a full disk. Each command must exit non-zero
+// with one message naming the file, leave no result file (whole or not at all) and no
+// temporary file, and write its results when run again on a disk with room. The study
+// store on a full disk is tested in tests/slow/study_engine_test.cpp (RLIMIT_FSIZE).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "cli_support.h"
+
+namespace railquake {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::CliFixture;
+using testing::CliResult;
+
+const std::string kSource = RAILQUAKE_SOURCE_DIR;
+
+class FullDisk : public CliFixture {
+ protected:
+  // Runs `args` with `victim` (a temporary file name in `out`) on /dev/full, then again
+  // with room; `results` are the files the command writes.
+  void check(const std::string& args, const fs::path& out, const std::string& victim,
+             const std::vector<std::string>& results) {
+    fs::create_directories(out);
+    fs::create_symlink("/dev/full", out / victim);
+    const CliResult full = run(args);
+    EXPECT_NE(full.exit_code, 0) << args << "\n" << full.out << full.err;
+    EXPECT_NE(full.exit_code, -1) << "a crash";
+    EXPECT_NE(full.err.find("railquake: error:"), std::string::npos) << full.err;
+    EXPECT_NE(full.err.find(victim), std::string::npos) << "the message names the file: " << full.err;
+    for (const std::string& r : results) EXPECT_FALSE(fs::exists(out / r)) << r << " written on a full disk";
+    EXPECT_FALSE(fs::is_symlink(out / victim)) << "the temporary file is left behind";
+    for (const auto& e : fs::directory_iterator(out)) {
+      const std::string name = e.path().filename().string();
+      EXPECT_TRUE(name.find(".tmp") == std::string::npos && name.find(".partial") == std::string::npos)
+          << "left behind: " << name;
+    }
+    // Room again: the same command writes every result.
+    const CliResult again = run(args);
+    EXPECT_EQ(again.exit_code, 0) << again.err;
+    for (const std::string& r : results) EXPECT_TRUE(fs::exists(out / r)) << r;
+  }
+};
+
+TEST_F(FullDisk, FitLeavesNoFitJson) {
+  std::ofstream(dir_ / "c.csv") << "im,n,failures\n1.0,10,1\n2.0,10,5\n3.0,10,9\n";
+  check("fit '" + (dir_ / "c.csv").string() + "' --out '" + (dir_ / "fit").string() + "'", dir_ / "fit",
+        "fit.json.tmp", {"fit.json"});
+}
+
+TEST_F(FullDisk, RiskLeavesNoRiskJson) {
+  check("risk '" + kSource + "/studies/risk.yaml' --out '" + (dir_ / "risk").string() + "'", dir_ / "risk",
+        "risk.json.tmp", {"risk.json"});
+}
+
+TEST_F(FullDisk, RunLeavesNoHistoryAndNoSummary) {
+  check("run '" + kSource + "/models/verification.yaml' --out '" + (dir_ / "run").string() + "'", dir_ / "run",
+        "history.csv.partial", {"history.csv", "summary.json"});
+}
+
+TEST_F(FullDisk, ShakeTableLeavesNoLimits) {
+  // One standing car at 2 Hz, two sweep amplitudes of 10 and 20 mm: a few runs.
+  std::ofstream(dir_ / "t.yaml") << "study: shake_table\nvehicle: " << kSource
+                                 << "/models/vehicle_shinkansen.yaml\nspeeds_kmh: [0]\nfrequencies_hz: [2.0]\n"
+                                    "input: {cycles: 3, ramp_cycles: 1, settle_time: 0.2}\n"
+                                    "search: {amplitude_min: 0.01, amplitude_max: 0.02, sweep_points: 2}\n";
+  check("shake-table '" + (dir_ / "t.yaml").string() + "' --out '" + (dir_ / "st").string() + "' --no-plot",
+        dir_ / "st", "shake_table.csv.tmp", {"shake_table.csv", "shake_table.json", "shake_table_runs.csv"});
+}
+
+}  // namespace
+}  // namespace railquake
