@@ -72,6 +72,8 @@ std::vector<Probe> probes() {
        "motion info {d}/big.AT2 --out {d}/out", 2, "big\\.AT2:4:\\d+: .*NPTS = 4000000000 is more than"},
       {"an AT2 step of 1e-300 s", {{"dt.AT2", "PEER\nheader\nACCELERATION IN G\nNPTS= 3, DT= 1e-300 SEC\n0.1 0.2 0.1\n"}},
        "motion info {d}/dt.AT2 --out {d}/out", 2, "dt\\.AT2:4:\\d+: .*DT must be between 1e-6 and 10 seconds"},
+      {"YAML nested 3000 deep", {{"deep.yaml", "name: x\ndofs: " + std::string(3000, '[') + std::string(3000, ']') + "\n"}},
+       "run {d}/deep.yaml --out {d}/out", 2, "deep\\.yaml:2:\\d+: error: YAML syntax: nested \\d+ levels deep, past the parser's limit"},
       {"a sub case given twice on the command line", {}, "study plan " + kSource + "/studies/quick.yaml --sub-cases 8 8", 2,
        "--sub-cases: sub case 8 is listed twice"},
       {"a sub case listed twice", {{"s.yaml", study("", "sub_cases: [8, 8]\n")}}, "study plan {d}/s.yaml", 2,
@@ -122,7 +124,7 @@ TEST_F(BadInput, EveryProbeExitsTwoWithALocatedMessageAndWritesNothing) {
     fs::remove_all(dir_ / "out");
     ++rows;
   }
-  EXPECT_EQ(rows, 23);
+  EXPECT_EQ(rows, 24);
 }
 
 }  // namespace

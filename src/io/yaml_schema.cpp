@@ -12,6 +12,7 @@
 #include <system_error>
 
 #include <yaml-cpp/anchor.h>
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/emitterstyle.h>
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/parser.h>
@@ -476,6 +477,12 @@ YAML::Node load_single_document(const SchemaContext& ctx, const std::string& tex
     YAML::Parser parser(in);
     while (counter.documents.size() <= kMaxDocuments && parser.HandleNextDocument(counter)) {
     }
+  } catch (const YAML::DeepRecursion& e) {
+    // yaml-cpp's depth guard says only "bad file": say what it is.
+    ctx.fail(SourceLocation{e.mark.line + 1, e.mark.column + 1},
+             "YAML syntax: nested " + std::to_string(e.depth()) +
+                 " levels deep, past the parser's limit (no railquake file needs more than a few)",
+             "yaml-syntax");
   } catch (const YAML::Exception& e) {
     ctx.fail(SourceLocation{e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg, "yaml-syntax");
   }
