@@ -26,7 +26,7 @@ class EnergyWatch final : public Observer {
   std::vector<double> energies;
 };
 
-double max_drift(double alpha) {
+EnergyWatch energy_history(double alpha) {
   System s;
   const DofId a = s.add_dof("a", 0.01), b = s.add_dof("b", -0.02, 0.3), c = s.add_dof("c", 0.0, -0.5);
   s.add<PointMass>(a, 1.0);
@@ -48,6 +48,11 @@ double max_drift(double alpha) {
   const RunSummary sum = NewmarkIntegrator(o).run(asmb, st.y, st.yp, &w);
   EXPECT_EQ(sum.reason, TerminationReason::completed) << sum.report();
   EXPECT_EQ(sum.steps, 5000);
+  return w;
+}
+
+double max_drift(double alpha) {
+  const EnergyWatch w = energy_history(alpha);
   double drift = 0.0;
   for (double E : w.energies) drift = std::max(drift, std::abs(E - w.E0) / w.E0);
   return drift;
@@ -59,8 +64,22 @@ TEST(Energy, AverageAccelerationConservesEnergy) {
 }
 
 TEST(Energy, HhtAlphaDissipates) {
-  // alpha = -0.3 damps the 17 Hz mode strongly over 10 s; measured loss 8 %.
-  EXPECT_GT(max_drift(-0.3), 1e-2);
+  // alpha = -0.3 damps the 17 Hz mode strongly over 10 s; measured loss 8 %. Dissipation,
+  // not growth: the energy never rises above its start (beyond Newton's 1e-10 N tolerance
+  // on ~100 N forces, 1e-9 relative), and the loss at the end lies within 2x of the
+  // measured 8 % (an |drift| test alone would pass a scheme that adds energy).
+  const EnergyWatch w = energy_history(-0.3);
+  ASSERT_FALSE(w.energies.empty());
+  double highest = 0.0;
+  for (double E : w.energies) highest = std::max(highest, (E - w.E0) / w.E0);
+  EXPECT_LT(highest, 1e-9);
+  const double loss = (w.E0 - w.energies.back()) / w.E0;
+  EXPECT_GT(loss, 0.04);
+  EXPECT_LT(loss, 0.16);
+  // Less dissipation for a smaller |alpha|: the loss grows with |alpha|.
+  const EnergyWatch mild = energy_history(-0.1);
+  EXPECT_LT((mild.E0 - mild.energies.back()) / mild.E0, loss);
+  EXPECT_GT((mild.E0 - mild.energies.back()) / mild.E0, 0.0);
 }
 
 }  // namespace

@@ -3,6 +3,10 @@
 // line, column and rule).
 #include <gtest/gtest.h>
 
+#include <vector>
+
+#include <fstream>
+
 #include <cmath>
 #include <string>
 
@@ -89,9 +93,27 @@ TEST(RecordReader, KnetAndKiknetMatchTheirHeaderPeak) {
 // Without the mean removal the peak would not match: the test above can fail.
 TEST(RecordReader, KnetPeakNeedsTheMeanRemoved) {
   const GroundMotion g = read_record(record("knet_AOM0170806140843.NS"));
-  // counts x 3920/6182761 gal: the first count -18464 is -11.7 gal before the mean is removed.
-  EXPECT_LT(std::abs(g.acceleration.front() * 100.0), 0.01);
-  EXPECT_GT(std::abs(-18464.0 * 3920.0 / 6182761.0), 11.0);
+  // The raw counts read here from the file itself (the 17 header lines, then integers),
+  // times the header's scale 3920/6182761 gal: the record as it is, with its offset.
+  std::ifstream in(record("knet_AOM0170806140843.NS"));
+  std::string line;
+  for (int i = 0; i < 17 && std::getline(in, line); ++i) {
+  }
+  std::vector<double> raw;
+  for (long long count = 0; in >> count;) raw.push_back(static_cast<double>(count) * 3920.0 / 6182761.0);
+  ASSERT_EQ(raw.size(), g.size());
+  double mean = 0.0, raw_peak = 0.0, demeaned_peak = 0.0;
+  for (double a : raw) mean += a / static_cast<double>(raw.size());
+  for (double a : raw) {
+    raw_peak = std::max(raw_peak, std::abs(a));
+    demeaned_peak = std::max(demeaned_peak, std::abs(a - mean));
+  }
+  // The offset is about 11.7 gal against the header's peak of 20.557 gal: without the mean
+  // removal the peak would be off by far more than the 0.0005 gal the test above allows.
+  EXPECT_GT(std::abs(raw_peak - 20.557), 1.0);
+  EXPECT_NEAR(demeaned_peak, 20.557, 0.0005);
+  // And the reader's samples are exactly the counts less their mean (round-off only).
+  for (std::size_t i = 0; i < raw.size(); i += 997) EXPECT_NEAR(g.acceleration[i] * 100.0, raw[i] - mean, 1e-9) << i;
 }
 
 // The same digitisation (Chopra's El Centro) in three formats: the CSV has a leading zero at
