@@ -94,6 +94,8 @@ TEST(Recoverable, ALimitBelowThePhysicalPeakFailsCleanly) {
   const RunSummary nm = NewmarkIntegrator(n).run(a2, st2.y, st2.yp);
   EXPECT_EQ(nm.reason, TerminationReason::solver_failure);
   EXPECT_NE(nm.message.find("recoverable"), std::string::npos) << nm.message;
+  // The failure names the component that rejected the state, with its index in the system.
+  EXPECT_NE(nm.message.find("(hertz_spring #"), std::string::npos) << nm.message;
 }
 
 }  // namespace

@@ -292,8 +292,12 @@ RunSummary NewmarkIntegrator::run(Assembler& a, std::span<double> y_io, std::spa
       if (r == StepResult::fatal || halvings >= options_.max_halvings) {
         copy_out();
         return finish(TerminationReason::solver_failure,
-                      std::string(describe(r)) + " at t = " + std::to_string(t) +
-                          ", step " + std::to_string(h) +
+                      std::string(describe(r)) +
+                          ((r == StepResult::recoverable || r == StepResult::fatal) &&
+                                   !a.last_rejecting_component().empty()
+                               ? " (" + a.last_rejecting_component() + ")"
+                               : std::string()) +
+                          " at t = " + std::to_string(t) + ", step " + std::to_string(h) +
                           (options_.max_halvings > 0 ? " after " + std::to_string(halvings) + " halvings" : ""));
       }
       h *= 0.5;

@@ -180,13 +180,22 @@ EvalStatus Assembler::residual(double t, std::span<const double> y, std::span<co
   std::fill(F.begin(), F.end(), 0.0);
   for (DofId d = 0; d < num_dofs_; ++d) F[q_index(d)] = yp[q_index(d)] - y[v_index(d)];
   EvalStatus status = EvalStatus::ok;
+  last_rejecting_ = -1;
   for (Slot& s : slots_) {
     const LocalState st = gather(s, t, y, yp);
-    status = worst(status, s.component->residual(st, s.r_loc));
+    const EvalStatus own = s.component->residual(st, s.r_loc);
+    if (own != EvalStatus::ok && last_rejecting_ < 0) last_rejecting_ = static_cast<int>(&s - slots_.data());
+    status = worst(status, own);
     if (status == EvalStatus::fatal) return status;
     for (std::size_t r = 0; r < s.rows.size(); ++r) F[s.rows[r]] += s.r_loc[r];
   }
   return status;
+}
+
+std::string Assembler::last_rejecting_component() const {
+  if (last_rejecting_ < 0) return "";
+  const Component& c = *slots_[static_cast<std::size_t>(last_rejecting_)].component;
+  return std::string(c.type_name()) + " #" + std::to_string(last_rejecting_);
 }
 
 EvalStatus Assembler::jacobian(double t, std::span<const double> y, std::span<const double> yp,
