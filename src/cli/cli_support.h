@@ -36,7 +36,8 @@ inline bool make_directory(const std::filesystem::path& dir) {
 // Writes `text` whole: into "<path>.tmp" beside it, then renamed over `path` (atomic on
 // POSIX within one file system), so that a reader never sees a half-written file and an
 // interrupted run leaves the previous file intact. false with one message on stderr.
-inline bool write_text_whole(const std::filesystem::path& path, const std::string& text) {
+// Every result file of every command goes through here.
+inline bool write_text(const std::filesystem::path& path, const std::string& text) {
   std::filesystem::path tmp = path;
   tmp += ".tmp";
   {
@@ -60,11 +61,6 @@ inline bool write_text_whole(const std::filesystem::path& path, const std::strin
     return false;
   }
   return true;
-}
-
-// Every result file goes through here: whole or not at all.
-inline bool write_text(const std::filesystem::path& path, const std::string& text) {
-  return write_text_whole(path, text);
 }
 
 // Runs studies/<script> with Debian's python (where python3-matplotlib lives); a failure is

@@ -1,6 +1,5 @@
 #include "fit_command.h"
 
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -37,11 +36,7 @@ void print(const char* what, const LognormalFit& f, bool bootstrap) {
 
 // A JSON number with 10 significant digits; null for what JSON cannot hold.
 std::string num(double x) { return json_number(x, 10); }
-// An interval, or null where it was not computed (both ends 0) or is not finite.
-std::string interval(double lo, double hi) {
-  if ((lo == 0.0 && hi == 0.0) || !std::isfinite(lo) || !std::isfinite(hi)) return "null";
-  return "[" + num(lo) + ", " + num(hi) + "]";
-}
+std::string interval(double lo, double hi) { return json_interval(lo, hi, 10); }
 
 std::string json(const LognormalFit& f) {
   std::ostringstream s;

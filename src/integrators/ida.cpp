@@ -151,17 +151,10 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
   int flag = IDAInit(m, residual_fn, options_.t_start, y.get(), yp.get());
   if (flag != IDA_SUCCESS) return finish(TerminationReason::solver_failure, flag, "IDAInit failed");
   // Every setter's flag is checked: the first that fails ends the run with its name.
-  std::string setter_failed;
-  int setter_flag = IDA_SUCCESS;
-  auto set = [&](int f, const char* what) {
-    if (f != IDA_SUCCESS && setter_failed.empty()) {
-      setter_failed = what;
-      setter_flag = f;
-    }
-  };
+  detail::FirstFailedSetter set;
   auto setters_failed = [&] {
-    return finish(TerminationReason::solver_failure, setter_flag,
-                  setter_failed + " failed: " + detail::take_flag_name(IDAGetReturnFlagName(setter_flag)) +
+    return finish(TerminationReason::solver_failure, set.flag,
+                  set.name + " failed: " + detail::take_flag_name(IDAGetReturnFlagName(set.flag)) +
                       (user.last_error.empty() ? "" : " (" + user.last_error + ")"));
   };
   set(IDASetErrHandlerFn(m, error_fn, &user), "IDASetErrHandlerFn");
@@ -173,7 +166,7 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
   if (options_.min_step > 0.0) set(IDASetMinStep(m, options_.min_step), "IDASetMinStep");
   set(IDASetMaxNumSteps(m, options_.max_steps), "IDASetMaxNumSteps");
   set(IDASetStopTime(m, options_.t_end), "IDASetStopTime");
-  if (!setter_failed.empty()) return setters_failed();
+  if (set.failed()) return setters_failed();
 
   detail::MatrixPtr A;
   detail::SolverPtr LS;
@@ -198,7 +191,7 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
   a.differential_mask(id_values);
   auto id = detail::make_vector(id_values, ctx);
   set(IDASetId(m, id.get()), "IDASetId");
-  if (!setter_failed.empty()) return setters_failed();
+  if (set.failed()) return setters_failed();
   if (options_.calc_initial_derivative) {
     const double tout1 = options_.t_start + std::min(options_.output_interval, options_.t_end - options_.t_start);
     flag = IDACalcIC(m, IDA_YA_YDP_INIT, tout1);
@@ -217,7 +210,7 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
   if (options_.error_test == ErrorTestScope::displacements_only) {
     set(IDASetId(m, idq.get()), "IDASetId");
     set(IDASetSuppressAlg(m, SUNTRUE), "IDASetSuppressAlg");
-    if (!setter_failed.empty()) return setters_failed();
+    if (set.failed()) return setters_failed();
   }
   // A component switched its law on an accepted step (Component::request_restart, e.g. a
   // wheel to its post-derailment contact): restart BDF there with y' made consistent with

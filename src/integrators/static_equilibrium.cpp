@@ -168,17 +168,10 @@ RunSummary solve_static_equilibrium(Assembler& a, const StaticOptions& o, std::s
   int flag = KINInit(m, function_fn, u.get());
   if (flag != KIN_SUCCESS) return finish(TerminationReason::solver_failure, flag, "KINInit failed");
   // Every setter's flag is checked: the first that fails ends the solve with its name.
-  std::string setter_failed;
-  int setter_flag = KIN_SUCCESS;
-  auto set = [&](int f, const char* what) {
-    if (f != KIN_SUCCESS && setter_failed.empty()) {
-      setter_failed = what;
-      setter_flag = f;
-    }
-  };
+  detail::FirstFailedSetter set;
   auto setters_failed = [&] {
-    return finish(TerminationReason::solver_failure, setter_flag,
-                  setter_failed + " failed: " + detail::take_flag_name(KINGetReturnFlagName(setter_flag)) +
+    return finish(TerminationReason::solver_failure, set.flag,
+                  set.name + " failed: " + detail::take_flag_name(KINGetReturnFlagName(set.flag)) +
                       (user.last_error.empty() ? "" : " (" + user.last_error + ")"));
   };
   set(KINSetErrHandlerFn(m, error_fn, &user), "KINSetErrHandlerFn");
@@ -187,7 +180,7 @@ RunSummary solve_static_equilibrium(Assembler& a, const StaticOptions& o, std::s
   set(KINSetScaledStepTol(m, o.step_tolerance), "KINSetScaledStepTol");
   set(KINSetNumMaxIters(m, o.max_iterations), "KINSetNumMaxIters");
   set(KINSetMaxSetupCalls(m, 1), "KINSetMaxSetupCalls");  // exact Newton: a fresh Jacobian every iteration
-  if (!setter_failed.empty()) return setters_failed();
+  if (set.failed()) return setters_failed();
 
   detail::MatrixPtr A;
   detail::SolverPtr LS;
@@ -203,7 +196,7 @@ RunSummary solve_static_equilibrium(Assembler& a, const StaticOptions& o, std::s
   if (!A || !LS) return finish(TerminationReason::solver_failure, 0, "could not create the linear solver");
   set(KINSetLinearSolver(m, LS.get(), A.get()), "KINSetLinearSolver");
   set(KINSetJacFn(m, jacobian_fn), "KINSetJacFn");
-  if (!setter_failed.empty()) return setters_failed();
+  if (set.failed()) return setters_failed();
 
   flag = KINSol(m, u.get(), o.line_search ? KIN_LINESEARCH : KIN_NONE, scale.get(), scale.get());
   long v = 0;

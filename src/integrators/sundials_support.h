@@ -64,6 +64,20 @@ int guarded_callback(const char* where, std::string& last_error, F&& body) noexc
   return -1;
 }
 
+// The first SUNDIALS setter that failed (IDA_SUCCESS and KIN_SUCCESS are both 0): each
+// setter's flag is passed through, the first non-zero one is kept with its name.
+struct FirstFailedSetter {
+  std::string name;
+  int flag = 0;
+  void operator()(int f, const char* setter) {
+    if (f != 0 && name.empty()) {
+      name = setter;
+      flag = f;
+    }
+  }
+  bool failed() const { return !name.empty(); }
+};
+
 // IDAGetReturnFlagName / KINGetReturnFlagName return a malloc'd string the caller owns:
 // copy it and free it.
 std::string take_flag_name(char* name);

@@ -50,6 +50,11 @@ std::string json_number(double x, int significant_digits) {
   return buf;
 }
 
+std::string json_interval(double lo, double hi, int significant_digits) {
+  if ((lo == 0.0 && hi == 0.0) || !std::isfinite(lo) || !std::isfinite(hi)) return "null";
+  return "[" + json_number(lo, significant_digits) + ", " + json_number(hi, significant_digits) + "]";
+}
+
 ResultsWriter::ResultsWriter(const Model& model, std::filesystem::path directory,
                              std::shared_ptr<HistoryColumns> extra)
     : directory_(std::move(directory)),

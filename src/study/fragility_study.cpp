@@ -197,11 +197,8 @@ std::string limit_text(double x) {
 
 // A JSON number with 10 significant digits; null for what JSON cannot hold.
 std::string num(double x) { return json_number(x, 10); }
-// An interval, or null where it was not computed (both ends 0) or is not finite.
-std::string interval(double lo, double hi, double scale) {
-  if ((lo == 0.0 && hi == 0.0) || !std::isfinite(lo * scale) || !std::isfinite(hi * scale)) return "null";
-  return "[" + num(lo * scale) + ", " + num(hi * scale) + "]";
-}
+// An interval in the output's unit (scale), or null where it was not computed.
+std::string interval(double lo, double hi, double scale) { return json_interval(lo * scale, hi * scale, 10); }
 
 void fit_json(std::ostringstream& s, const LognormalFit& f, double to_gal) {
   s << "{\"median\": " << num(f.theta * to_gal) << ", \"zeta\": " << num(f.beta) << ", \"log_likelihood\": "

@@ -13,6 +13,7 @@
 
 #include "railquake/integrators/static_equilibrium.h"
 #include "railquake/integrators/sundials_library.h"
+#include "railquake/io/results_writer.h"  // json_number
 #include "railquake/version.h"
 
 namespace railquake {
@@ -270,13 +271,7 @@ std::string field(bool known, double x) {
   s << x;
   return s.str();
 }
-std::string json_value(bool known, double x) {
-  if (!known || !std::isfinite(x)) return "null";
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
+std::string json_value(bool known, double x) { return known ? json_number(x) : "null"; }
 }  // namespace
 
 std::string shake_table_csv(const std::vector<ShakeTableLimit>& limits) {

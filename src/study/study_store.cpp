@@ -160,9 +160,7 @@ StudyStore::StudyStore(const std::string& path, Mode mode) : path_(path) {
   }
   if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
     const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
-    sqlite3_close(db_);
-    db_ = nullptr;
-    if (lock_fd_ >= 0) ::close(lock_fd_);
+    close_all();
     throw StoreError("study store " + path + ": cannot open: " + why);
   }
   sqlite3_busy_timeout(db_, 60000);
@@ -197,10 +195,7 @@ StudyStore::StudyStore(const std::string& path, Mode mode) : path_(path) {
     exec(kSchema);
     if (!kind) set_meta("store", "railquake study store 1");
   } catch (const StoreError& e) {
-    sqlite3_close(db_);
-    db_ = nullptr;
-    if (lock_fd_ >= 0) ::close(lock_fd_);
-    lock_fd_ = -1;
+    close_all();  // a constructor that throws runs no destructor
     // "file is not a database" and the like, with the file's name.
     throw;
   }
@@ -231,10 +226,14 @@ void StudyStore::take_run_lock() {
   }
 }
 
-StudyStore::~StudyStore() {
+void StudyStore::close_all() {
   sqlite3_close(db_);
+  db_ = nullptr;
   if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the run lock
+  lock_fd_ = -1;
 }
+
+StudyStore::~StudyStore() { close_all(); }
 
 void StudyStore::exec(const std::string& sql) const {
   char* err = nullptr;

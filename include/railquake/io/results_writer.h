@@ -116,5 +116,7 @@ class ResultsWriter final : public Observer {
 // null when not finite, which JSON cannot hold).
 std::string json_string(const std::string& s);
 std::string json_number(double x, int significant_digits = 17);
+// "[lo, hi]", or null for an interval not computed (both ends 0) or not finite.
+std::string json_interval(double lo, double hi, int significant_digits = 17);
 
 }  // namespace railquake

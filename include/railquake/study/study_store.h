@@ -118,6 +118,7 @@ class StudyStore {
  private:
   void exec(const std::string& sql) const;
   void take_run_lock();
+  void close_all();  // the connection and the run lock, each once
   sqlite3* db_ = nullptr;
   std::string path_;
   int lock_fd_ = -1;
