@@ -339,6 +339,10 @@ TEST(FragilityTest, PerfectlySeparatedCountsHaveNoFitAndSaySo) {
   const FragilityCounts sep{{1.0, 2.0, 3.0, 4.0}, {10, 10, 10, 10}, {0, 0, 10, 10}};
   EXPECT_TRUE(throws_separated(sep));
   EXPECT_FALSE(fragility_counts_separation(sep).empty());
+  // No failure at all, or no survival at all: the limiting cases, separated too (the
+  // bootstrap leaves such draws out through this one check).
+  EXPECT_FALSE(fragility_counts_separation({{1.0, 2.0}, {10, 10}, {0, 0}}).empty());
+  EXPECT_FALSE(fragility_counts_separation({{1.0, 2.0}, {10, 10}, {10, 10}}).empty());
   // One mixed level, or an all-failed level below an all-survived one: a finite maximum.
   const FragilityCounts mixed{{1.0, 2.0, 3.0, 4.0}, {10, 10, 10, 10}, {0, 3, 10, 10}};
   const FragilityCounts overlap{{1.0, 2.0, 3.0, 4.0}, {10, 10, 10, 10}, {0, 10, 0, 10}};

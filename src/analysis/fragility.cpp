@@ -135,7 +135,8 @@ double r_squared(const FragilityCounts& c, double theta, double beta) {
 }
 
 // Perfect separation: every level either all survived or all failed, and every
-// all-failed level lies above every all-survived one. The likelihood then grows without
+// all-failed level lies above every all-survived one (counts with no failure at all, or no
+// survival at all, are the limiting cases and count as separated too). The likelihood then grows without
 // bound as zeta -> 0 with the median anywhere in the gap: no finite fit exists, and an
 // optimiser stopping somewhere on the way would report a meaningless "converged" zeta.
 // Empty when the counts are not separated.
@@ -353,12 +354,8 @@ void bootstrap(const FragilityCounts& c, const FragilityFitOptions& o, Lognormal
     }
     // A draw with no finite fit (no failures, no survivals, perfectly separated) or whose
     // fit does not converge is left out, and counted.
-    bool any_failure = false, any_survival = false;
-    for (std::size_t j = 0; j < c.im.size(); ++j) {
-      any_failure = any_failure || draw.failures[j] > 0;
-      any_survival = any_survival || draw.failures[j] < c.cases[j];
-    }
-    if (!any_failure || !any_survival || !separation(draw).empty()) {
+    // (separation() also holds for a draw with no failure or no survival.)
+    if (!separation(draw).empty()) {
       ++fit.bootstrap_dropped;
       continue;
     }

@@ -56,8 +56,8 @@ struct FragilityFitOptions {
 };
 
 // Empty unless the counts are perfectly separated (each level all survived or all failed,
-// every all-failed level above every all-survived one), where no finite fit exists; then
-// the reason, for a message.
+// every all-failed level above every all-survived one; no failure at all or no survival
+// at all included), where no finite fit exists; then the reason, for a message.
 std::string fragility_counts_separation(const FragilityCounts& c);
 
 // std::invalid_argument for invalid counts/options, fewer than 2 levels, counts with no
