@@ -353,6 +353,14 @@ std::vector<Setting> settings_for(const Problem& p, bool quick) {
         if (!restart) e.name += "_norestart";
         out.push_back(e);
       }
+  // IDA as it was before the fresh Jacobian after coupling changes (issue 16): the old
+  // coupling's Jacobian kept until Newton fails on it.
+  for (double r : {1e-3, 1e-4}) {
+    Setting e = ida_setting(r, 2, true, false, LinearSolverKind::klu, p.atol_scale);
+    e.ida.fresh_jacobian_after_coupling_change = false;
+    e.name += "_stalejac";
+    out.push_back(e);
+  }
   if (p.dense)
     for (double r : {1e-3, 1e-4, 1e-5}) out.push_back(ida_setting(r, 2, true, false, LinearSolverKind::dense, p.atol_scale));
   for (double h : p.steps) out.push_back(newmark_setting(h, true, 0.0));
@@ -369,7 +377,7 @@ double median(std::vector<double> v) {
 
 void header(std::ostream& os) {
   os << "problem,method,setting,dofs,simulated_s,cpu_s,cpu_per_sim_s,realtime_x,runs,err_peak_mm,err_hist_mm,"
-        "err_final_mm,peak_mm,steps,res_evals,jac_evals,lin_setups,nl_iters,nl_fails,step_solve_fails,"
+        "err_final_mm,peak_mm,steps,res_evals,jac_evals,lin_setups,forced_setups,nl_iters,nl_fails,step_solve_fails,"
         "err_test_fails,root_stops,restarts,pattern_rebuilds,coupling_changes,step_halvings,status\n";
 }
 
@@ -388,7 +396,7 @@ void row(std::ostream& os, const std::string& problem, const Setting& s, const O
   os << problem << ',' << s.name << ',' << s.value << ',' << o.dofs << ',' << num(o.simulated) << ',' << num(o.cpu)
      << ',' << num(o.cpu / o.simulated) << ',' << num(o.simulated / o.cpu) << ',' << runs << ',' << num(1e3 * e.peak)
      << ',' << num(1e3 * e.hist) << ',' << num(1e3 * e.final_) << ',' << num(1e3 * peak) << ',' << m.steps << ','
-     << m.residual_evaluations << ',' << m.jacobian_evaluations << ',' << m.linear_setups << ','
+     << m.residual_evaluations << ',' << m.jacobian_evaluations << ',' << m.linear_setups << ',' << m.forced_setups << ','
      << m.nonlinear_iterations << ',' << m.nonlinear_failures << ',' << m.step_solve_failures << ','
      << m.error_test_failures << ',' << m.root_stops << ',' << m.restarts << ',' << m.pattern_rebuilds << ','
      << m.coupling_changes << ',' << m.step_halvings << ',' << status << '\n';

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "railquake/elements/point_mass.h"
+#include "railquake/integrators/ida.h"
 #include "railquake/integrators/newmark.h"
 #include "railquake/elements/spring_damper.h"
 #include "railquake/system/assembler.h"
@@ -26,6 +27,9 @@ class Hopper final : public Component {
   Hopper(DofId a, DofId b, double k, double c) : Component({a, b}, 0), k_(k), c_(c) {}
   std::string_view type_name() const override { return "hopper"; }
   void hop(DofId b) { set_dofs({dofs()[0], b}); }
+  // Each evaluation in order: 'r' residual or 'j' Jacobian, and the DOF the spring then
+  // ends on.
+  mutable std::vector<std::pair<char, DofId>> log;
   // Hops to `b_at` at t >= t_hop (once), from accept_step, as a moving contact does.
   void hop_at(double t_hop, DofId b_at) { t_hop_ = t_hop; b_at_ = b_at; }
   void accept_step(const LocalState& s) override {
@@ -37,12 +41,14 @@ class Hopper final : public Component {
 
  private:
   EvalStatus DoResidual(const LocalState& s, LocalVector r) const override {
+    log.emplace_back('r', dofs()[1]);
     const double f = k_ * (s.q[0] - s.q[1]) + c_ * (s.v[0] - s.v[1]);
     r[0] = f;
     r[1] = -f;
     return EvalStatus::ok;
   }
   EvalStatus DoJacobian(const LocalState&, double, LocalMatrix J) const override {
+    log.emplace_back('j', dofs()[1]);
     // Columns: q_a, q_b, v_a, v_b.
     J(0, 0) = k_; J(0, 1) = -k_; J(0, 2) = c_; J(0, 3) = -c_;
     J(1, 0) = -k_; J(1, 1) = k_; J(1, 2) = -c_; J(1, 3) = c_;
@@ -56,7 +62,7 @@ class Hopper final : public Component {
 struct Chain {
   System s;
   Hopper* hopper = nullptr;
-  Chain() {
+  explicit Chain(double hopper_k = 7.0) {
     std::vector<DofId> d;
     for (int i = 0; i < 5; ++i) {
       d.push_back(s.add_dof("x" + std::to_string(i)));
@@ -64,7 +70,7 @@ struct Chain {
     }
     for (int i = 0; i + 1 < 5; ++i) s.add<SpringDamper>(EndPoint::at(d[i]), EndPoint::at(d[i + 1]), 100.0 * (i + 1), 1.0 + i);
     s.add<SpringDamper>(EndPoint::at(d[0]), EndPoint::fixed(), 50.0, 0.5);
-    hopper = &s.add<Hopper>(d[0], d[1], 7.0, 0.3);
+    hopper = &s.add<Hopper>(d[0], d[1], hopper_k, 0.3);
   }
 };
 
@@ -188,6 +194,57 @@ TEST(AssemblerPattern, NewmarkRefactorsAfterEveryCouplingChange) {
   EXPECT_EQ(still.coupling_changes, 0);
   // The same two runs, and one refresh after each change.
   EXPECT_EQ(moving.jacobian_evaluations, still.jacobian_evaluations + 2) << moving.report() << still.report();
+}
+
+// IDA decides by itself when to refresh its Jacobian (first step, a large change of cj, a
+// Newton failure); after a coupling change on an accepted step it must refresh at once
+// (IdaOptions::fresh_jacobian_after_coupling_change), as Newmark does above. The hopping
+// spring is stiff (1e5 N/m against chain springs of 100-400 N/m), so the old coupling's
+// matrix is far from the new one. SUNDIALS' Newton evaluates the residual at the predictor,
+// then sets up the linear solver if asked: so with the refresh exactly one residual of the
+// new coupling comes before its first Jacobian. Without it the Newton iterations run on
+// the old matrix first (at least two residuals), which is the check that makes this test
+// able to fail.
+TEST(AssemblerPattern, IdaRefreshesItsJacobianAtTheStepAfterACouplingChange) {
+  struct Result {
+    RunSummary summary;
+    long residuals_before_fresh_jacobian = -1;  // -1: no Jacobian of the new coupling
+  };
+  auto run = [](bool fresh) {
+    Chain c(1e5);
+    Assembler a(c.s);
+    std::vector<double> y(static_cast<std::size_t>(a.size()), 0.0), yp(y.size(), 0.0);
+    a.initial_state(y, yp);
+    y[static_cast<std::size_t>(a.q_index(0))] = 0.01;
+    IdaOptions o;
+    o.t_end = 0.2;
+    o.output_interval = 0.01;
+    o.rtol = 1e-6;
+    o.atol = 1e-9;
+    o.fresh_jacobian_after_coupling_change = fresh;
+    c.hopper->hop_at(0.05, 2);
+    Result r;
+    r.summary = IdaIntegrator(o).run(a, y, yp);
+    long residuals = 0;
+    for (const auto& [kind, b] : c.hopper->log) {
+      if (b != 2) continue;
+      if (kind == 'j') {
+        r.residuals_before_fresh_jacobian = residuals;
+        break;
+      }
+      ++residuals;
+    }
+    return r;
+  };
+  const Result fresh = run(true), stale = run(false);
+  ASSERT_TRUE(fresh.summary.ok()) << fresh.summary.report();
+  ASSERT_TRUE(stale.summary.ok()) << stale.summary.report();
+  EXPECT_EQ(fresh.summary.coupling_changes, 1);
+  EXPECT_EQ(fresh.residuals_before_fresh_jacobian, 1) << fresh.summary.report();
+  EXPECT_EQ(fresh.summary.forced_setups, 1);
+  EXPECT_TRUE(stale.residuals_before_fresh_jacobian < 0 || stale.residuals_before_fresh_jacobian >= 2)
+      << stale.residuals_before_fresh_jacobian << "\n" << stale.summary.report();
+  EXPECT_EQ(stale.summary.forced_setups, 0);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
+#include "forced_setup_newton.h"
 #include "sundials_support.h"
 
 namespace railquake {
@@ -143,6 +144,8 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
   detail::SunContext ctx;
   a.reset_to_time(options_.t_start);
   auto y = detail::make_vector(y_io, ctx), yp = detail::make_vector(yp_io, ctx);
+  // Declared before the IDA memory, so that it outlives it.
+  detail::ForcedSetupNewton newton(y.get(), ctx);
   std::unique_ptr<void, IdaMemDeleter> mem(IDACreate(ctx));
   IdaUserData user;
   user.assembler = &a;
@@ -166,6 +169,8 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
   if (options_.min_step > 0.0) set(IDASetMinStep(m, options_.min_step), "IDASetMinStep");
   set(IDASetMaxNumSteps(m, options_.max_steps), "IDASetMaxNumSteps");
   set(IDASetStopTime(m, options_.t_end), "IDASetStopTime");
+  if (!newton.get()) return finish(TerminationReason::solver_failure, 0, "could not create the Newton solver");
+  set(IDASetNonlinearSolver(m, newton.get()), "IDASetNonlinearSolver");
   if (set.failed()) return setters_failed();
 
   detail::MatrixPtr A;
@@ -284,7 +289,10 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
       if (!stop && !observer->on_step(tret, data(y.get()))) stop = true;
     }
     t = tret;
+    const auto couplings_before = a.coupling_changes();
     a.accept_step(tret, data(y.get()), data(yp.get()));
+    if (options_.fresh_jacobian_after_coupling_change && a.coupling_changes() != couplings_before)
+      newton.request_setup();  // a new pattern, or other couplings in the same one
     const bool switched = a.take_restart_request();
     if (stop) { reason = TerminationReason::stopped_by_observer; break; }
     if (flag == IDA_TSTOP_RETURN || tret >= options_.t_end - eps_t) break;
@@ -321,6 +329,7 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
     }
   }
   add_counters(m, sum);
+  sum.forced_setups = newton.forced_setups();
   sum.t_final = t;
   std::copy(data(y.get()).begin(), data(y.get()).end(), y_io.begin());
   std::copy(data(yp.get()).begin(), data(yp.get()).end(), yp_io.begin());

@@ -325,10 +325,13 @@ RunSummary NewmarkIntegrator::run(Assembler& a, std::span<double> y_io, std::spa
     ypn.swap(yp1);
     t = t1;
     const auto couplings_before = a.coupling_changes();
-    if (a.accept_step(t, yn, ypn) || a.pattern_generation() != driver.reduced_generation())
+    if (a.accept_step(t, yn, ypn) || a.pattern_generation() != driver.reduced_generation()) {
       driver.pattern_changed();
-    else if (a.coupling_changes() != couplings_before)
+      ++sum.forced_setups;
+    } else if (a.coupling_changes() != couplings_before) {
       driver.invalidate();  // same pattern, other couplings: the factorisation is stale
+      ++sum.forced_setups;
+    }
     if (a.take_restart_request()) {
       // A law switched (Component::request_restart): the stored acceleration belongs to the
       // old law; the predictor needs the new one, as at t_start.

@@ -36,7 +36,7 @@ std::string RunSummary::report() const {
     << "\n  steps           " << steps << " (last step " << last_step << " s)"
     << "\n  residual evals  " << residual_evaluations
     << "\n  Jacobian evals  " << jacobian_evaluations
-    << "\n  linear setups   " << linear_setups
+    << "\n  linear setups   " << linear_setups << " (" << forced_setups << " after coupling changes)"
     << "\n  Newton iters    " << nonlinear_iterations << ", failures " << nonlinear_failures
     << " (" << step_solve_failures << " cut the step)"
     << "\n  error-test fails " << error_test_failures
@@ -74,7 +74,7 @@ std::string RunSummary::to_json() const {
     << "\",\"t_start\":" << t_start << ",\"t_final\":" << t_final << ",\"steps\":" << steps
     << ",\"residual_evaluations\":" << residual_evaluations
     << ",\"jacobian_evaluations\":" << jacobian_evaluations
-    << ",\"linear_setups\":" << linear_setups
+    << ",\"linear_setups\":" << linear_setups << ",\"forced_setups\":" << forced_setups
     << ",\"nonlinear_iterations\":" << nonlinear_iterations
     << ",\"nonlinear_failures\":" << nonlinear_failures
     << ",\"step_solve_failures\":" << step_solve_failures

@@ -55,6 +55,12 @@ struct IdaOptions {
   // error test (numerics.md, prototype: about 15x fewer steps).
   ErrorTestScope error_test = ErrorTestScope::displacements_only;
   LinearSolverKind linear_solver = LinearSolverKind::klu;
+  // After an accepted step on which a component changed its coupling (Assembler::
+  // accept_step: a wheel onto the next rail element, a contact into or out of a regime),
+  // start the next step's Newton iteration from a fresh Jacobian and factorisation. IDA by
+  // itself keeps the old coupling's Jacobian until Newton fails on it (the same step is
+  // then retried with a fresh one, or cut). Newmark does the same (driver.invalidate).
+  bool fresh_jacobian_after_coupling_change = true;
   // Compute consistent y' at t_start with IDACalcIC (y given, y' solved).
   bool calc_initial_derivative = true;
 

@@ -32,6 +32,10 @@ struct RunSummary {
   std::int64_t residual_evaluations = 0;       // counted by the assembler, all callers
   std::int64_t jacobian_evaluations = 0;
   std::int64_t linear_setups = 0;              // factorisations
+  // IDA: setups made at the first step after a coupling change (a wheel onto another rail
+  // element, a flange regime), which IDA would otherwise have skipped (IdaOptions::
+  // fresh_jacobian_after_coupling_change); Newmark: refactorisations for the same reason.
+  std::int64_t forced_setups = 0;
   std::int64_t nonlinear_iterations = 0;
   // Newton convergence failures, those that the nonlinear solver recovered from by a fresh
   // Jacobian at the same step included (SUNDIALS' count).

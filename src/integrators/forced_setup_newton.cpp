@@ -1,0 +1,77 @@
+#include "forced_setup_newton.h"
+
+#include <sunnonlinsol/sunnonlinsol_newton.h>
+
+namespace railquake::detail {
+namespace {
+
+using State = ForcedSetupNewton::State;
+
+State& state(SUNNonlinearSolver s) { return *static_cast<State*>(s->content); }
+SUNNonlinearSolver inner(SUNNonlinearSolver s) { return state(s).inner; }
+
+SUNNonlinearSolver_Type get_type(SUNNonlinearSolver s) { return SUNNonlinSolGetType(inner(s)); }
+int initialize(SUNNonlinearSolver s) { return SUNNonlinSolInitialize(inner(s)); }
+int setup(SUNNonlinearSolver s, N_Vector y, void* mem) { return SUNNonlinSolSetup(inner(s), y, mem); }
+int solve(SUNNonlinearSolver s, N_Vector y0, N_Vector y, N_Vector w, realtype tol,
+          booleantype call_setup, void* mem) {
+  State& st = state(s);
+  if (st.pending) {
+    if (!call_setup) ++st.forced;
+    call_setup = SUNTRUE;
+    st.pending = false;
+  }
+  return SUNNonlinSolSolve(st.inner, y0, y, w, tol, call_setup, mem);
+}
+// The wrapper is freed by ForcedSetupNewton, never by the integrator (it does not own a
+// solver it was given); this only satisfies the interface.
+int free_op(SUNNonlinearSolver) { return SUN_NLS_SUCCESS; }
+int set_sys(SUNNonlinearSolver s, SUNNonlinSolSysFn f) { return SUNNonlinSolSetSysFn(inner(s), f); }
+int set_lsetup(SUNNonlinearSolver s, SUNNonlinSolLSetupFn f) { return SUNNonlinSolSetLSetupFn(inner(s), f); }
+int set_lsolve(SUNNonlinearSolver s, SUNNonlinSolLSolveFn f) { return SUNNonlinSolSetLSolveFn(inner(s), f); }
+int set_ctest(SUNNonlinearSolver s, SUNNonlinSolConvTestFn f, void* d) {
+  return SUNNonlinSolSetConvTestFn(inner(s), f, d);
+}
+int set_max_iters(SUNNonlinearSolver s, int m) { return SUNNonlinSolSetMaxIters(inner(s), m); }
+int num_iters(SUNNonlinearSolver s, long* n) { return SUNNonlinSolGetNumIters(inner(s), n); }
+int cur_iter(SUNNonlinearSolver s, int* i) { return SUNNonlinSolGetCurIter(inner(s), i); }
+int num_conv_fails(SUNNonlinearSolver s, long* n) { return SUNNonlinSolGetNumConvFails(inner(s), n); }
+
+}  // namespace
+
+ForcedSetupNewton::ForcedSetupNewton(N_Vector y_template, SUNContext ctx) {
+  state_.inner = SUNNonlinSol_Newton(y_template, ctx);
+  if (!state_.inner) return;
+  outer_ = SUNNonlinSolNewEmpty(ctx);
+  if (!outer_) return;
+  outer_->content = &state_;
+  SUNNonlinearSolver_Ops ops = outer_->ops;
+  const SUNNonlinearSolver_Ops in = state_.inner->ops;
+  // Only the operations the Newton solver has: the integrator tests for null ones.
+  ops->gettype = get_type;
+  ops->initialize = in->initialize ? initialize : nullptr;
+  ops->setup = in->setup ? setup : nullptr;
+  ops->solve = solve;
+  ops->free = free_op;
+  ops->setsysfn = set_sys;
+  ops->setlsetupfn = in->setlsetupfn ? set_lsetup : nullptr;
+  ops->setlsolvefn = in->setlsolvefn ? set_lsolve : nullptr;
+  ops->setctestfn = in->setctestfn ? set_ctest : nullptr;
+  ops->setmaxiters = in->setmaxiters ? set_max_iters : nullptr;
+  ops->getnumiters = in->getnumiters ? num_iters : nullptr;
+  ops->getcuriter = in->getcuriter ? cur_iter : nullptr;
+  ops->getnumconvfails = in->getnumconvfails ? num_conv_fails : nullptr;
+}
+
+ForcedSetupNewton::~ForcedSetupNewton() {
+  if (outer_) {
+    outer_->content = nullptr;
+    SUNNonlinSolFreeEmpty(outer_);
+  }
+  if (state_.inner) SUNNonlinSolFree(state_.inner);
+}
+
+void ForcedSetupNewton::request_setup() { state_.pending = true; }
+long ForcedSetupNewton::forced_setups() const { return state_.forced; }
+
+}  // namespace railquake::detail

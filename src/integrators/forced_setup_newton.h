@@ -1,0 +1,43 @@
+// Internal: SUNDIALS' Newton nonlinear solver behind a thin wrapper that can demand a
+// fresh Jacobian at the next solve. IDA itself decides when to call the linear solver's
+// setup (first step, cj ratio outside (1 - dcj)/(1 + dcj) .. its inverse, a convergence
+// failure); it has no public call that says "the system changed, refactor". A wheel that
+// changes its coupling (a rail element, a flange regime) on an accepted step leaves IDA
+// with the Jacobian of the old coupling until Newton fails on it. The wrapper passes
+// callLSetup = true to the Newton solver on the first solve after request_setup(), which
+// is the same path IDA takes on its own first step (idaNlsLSetup: the Jacobian function,
+// then the factorisation).
+#pragma once
+
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_nonlinearsolver.h>
+#include <sundials/sundials_nvector.h>
+
+namespace railquake::detail {
+
+class ForcedSetupNewton {
+ public:
+  ForcedSetupNewton(N_Vector y_template, SUNContext ctx);
+  ~ForcedSetupNewton();
+  ForcedSetupNewton(const ForcedSetupNewton&) = delete;
+  ForcedSetupNewton& operator=(const ForcedSetupNewton&) = delete;
+
+  // Null if SUNDIALS could not create the solver.
+  SUNNonlinearSolver get() const { return outer_; }
+  // The next solve starts with a fresh Jacobian and factorisation.
+  void request_setup();
+  // Solves that were made to start with a setup they would not have had otherwise.
+  long forced_setups() const;
+
+  struct State {
+    SUNNonlinearSolver inner = nullptr;
+    bool pending = false;
+    long forced = 0;
+  };
+
+ private:
+  SUNNonlinearSolver outer_ = nullptr;
+  State state_;
+};
+
+}  // namespace railquake::detail
