@@ -336,6 +336,43 @@ TEST(PostDerailment, InactiveIsExactlyZero) {
   EXPECT_TRUE(evaluate(c, x).on_guide);  // the state still reports (for the switch)
 }
 
+// A wheel that dropped beside its rail on the field side and is driven back against the
+// rail's field face: the lateral push keeps the side it took at first touch. Without that
+// memory, past the middle of the flange's overlap with the rail box (dl+ = dl-: at 48.75 mm
+// for the defaults, in the air) the flange would be pushed on through the rail, inwards.
+// Static law (no rates), in the air 10 mm above the surface; depth d of the back face into
+// the rail's field face. At d = 50 mm: flange dl+ = 50 mm, dl- = 41.5 mm; the tread piece's
+// inner edge 23.5 mm into the rail from the field side (outwards either way).
+TEST(PostDerailment, ALateralPushKeepsItsSideUntilThePairSeparates) {
+  PostDerailmentParameters p = kDefaults;
+  p.max_penetration = 0.2;  // the depths here are beyond the default guard; the law is checked
+  const double k = p.rail_lateral_stiffness;
+  for (int s : {1, -1}) {
+    PostDerailmentContact c = make(s, p);
+    const double rise = on_surface(-0.010);
+    auto x_at = [&](double d) { return at(s, 0.0975 - d, rise); };
+    // Fresh (no history) at 50 mm: the flange is pushed inwards, through the rail.
+    c.reset_to_time(0.0);
+    PostDerailmentState st = evaluate(c, x_at(0.050));
+    EXPECT_EQ(st.push_sides[0], -1);
+    EXPECT_NEAR(st.lateral_force_outward, k * (0.0235 - 0.0415), 1e-9 * k * 0.05);
+    // Driven in from first touch, accepting each step: still pushed outwards at 50 mm.
+    c.reset_to_time(0.0);
+    for (double d = 0.002; d < 0.0495; d += 0.004) c.accept_step(local(x_at(d), 4, 0.0));
+    st = evaluate(c, x_at(0.050));
+    EXPECT_EQ(st.push_sides[0], 1);
+    EXPECT_EQ(st.push_sides[2], 1);
+    EXPECT_NEAR(st.lateral_force_outward, k * (0.050 + 0.0235), 1e-9 * k * 0.05);
+    // Residual and state agree (the residual reads the same kept side).
+    const Eigen::VectorXd r = residual(c, x_at(0.050));
+    EXPECT_NEAR(-s * r[0], st.lateral_force_outward, 1e-9 * k * 0.05);
+    // Clear of the rail (and accepted there): the side is forgotten.
+    c.accept_step(local(at(s, 0.12, rise), 4, 0.0));
+    EXPECT_EQ(evaluate(c, at(s, 0.12, rise)).push_sides, (std::array<int, 4>{}));
+    EXPECT_EQ(evaluate(c, x_at(0.050)).push_sides[0], -1);
+  }
+}
+
 TEST(PostDerailment, TooDeepIsRecoverable) {
   const PostDerailmentContact c = make(1);
   Eigen::VectorXd r(4);

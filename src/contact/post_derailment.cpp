@@ -210,8 +210,16 @@ void PostDerailmentContact::update_piece(double t) {
   set_dofs(std::move(d));
 }
 
-void PostDerailmentContact::accept_step(const LocalState& s) { update_piece(s.t); }
-void PostDerailmentContact::reset_to_time(double t) { update_piece(t); }
+void PostDerailmentContact::accept_step(const LocalState& s) {
+  // The sides the pushes took at this accepted step (the state of the old deck piece, with
+  // the DOFs s was gathered for), then the piece.
+  push_sides_ = active_ ? state(s).push_sides : std::array<int, 4>{};
+  update_piece(s.t);
+}
+void PostDerailmentContact::reset_to_time(double t) {
+  push_sides_ = {};
+  update_piece(t);
+}
 
 RailPointMotion PostDerailmentContact::rail(double t) const {
   const double x = x_at(t);
@@ -284,6 +292,7 @@ EvalStatus PostDerailmentContact::evaluate(double t, const T* q, const T* v, std
   std::array<double, 3> normal{0.0, 0.0, 0.0}, depth{0.0, 0.0, 0.0};
   double surface_signed = -kInf;
   double worst_depth = 0.0;
+  std::array<int, 4>* sides = out ? &out->push_sides : nullptr;  // filled for state() only
   const double mu = p_.friction, vreg = p_.slip_speed;
 
   // A force (Fe, Fh) in the rail frame at the rail-frame point (ec, hc) on the wheel.
@@ -318,7 +327,11 @@ EvalStatus PostDerailmentContact::evaluate(double t, const T* q, const T* v, std
     if (!range_in_strip(P.e.data(), P.h.data(), P.n, B.h0, B.h1, emin, emax)) return;
     const T dlp = B.e1 - emin, dlm = emax - B.e0;
     if (value_of(dlp) <= 0.0 || value_of(dlm) <= 0.0) return;
-    const bool outwards = value_of(dlp) <= value_of(dlm);
+    // The side kept from first touch (rail and guide; the surface is a half-space), else
+    // the side of the smaller depth.
+    const int pair = B.group == surface_group ? -1 : (&P == pieces[0] ? 0 : 2) + (B.group == guide_group ? 1 : 0);
+    const int kept = pair >= 0 ? push_sides_[static_cast<std::size_t>(pair)] : 0;
+    const bool outwards = kept != 0 ? kept > 0 : value_of(dlp) <= value_of(dlm);
     const T dl = outwards ? dlp : dlm;
     const double dmin = std::min(value_of(dv), value_of(dl));
     depth[B.group] = std::max(depth[B.group], dmin);
@@ -330,6 +343,7 @@ EvalStatus PostDerailmentContact::evaluate(double t, const T* q, const T* v, std
       wv = T(value_of(dv) <= value_of(dl) ? 1.0 : 0.0);
     }
     const double wv0 = value_of(wv);
+    if (pair >= 0 && sides) (*sides)[static_cast<std::size_t>(pair)] = wv0 < 1.0 ? (outwards ? 1 : -1) : 0;
     if (wv0 > 0.0) {  // vertical push, at the middle of P's part below the top
       T a, c;
       range_in_strip(P.e.data(), P.h.data(), P.n, -kInf, B.h1, a, c);

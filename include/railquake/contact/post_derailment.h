@@ -93,6 +93,13 @@
 // spin DOF (the wheel is assumed to roll without longitudinal slip at whatever touches), so
 // the yaw row gets nothing; the surface, guide and rail all move with the rail input at the
 // wheel's x (its irregularity included: millimetres next to these depths) and the deck.
+// The lateral push keeps the side it took when the pair first touched (the side of the
+// smaller lateral depth then), until the pair separates: without that memory, a flange
+// driven into the rail box from the field side past the box's middle (at 56 mm for the
+// defaults) would be pushed on through to the gauge side, the force flipping from +k dl to
+// -k dl at once; a wheel cannot pass through a rail. The side changes only in accept_step
+// (reset_to_time forgets it). Measured: the full fragility study's failed runs were wheels
+// swung back against the field face of their rail after they had dropped beside it.
 // A depth beyond max_penetration is non-physical: EvalStatus::recoverable (the step is cut).
 //
 // Generalised forces from a force (F_y, F_z) = (s F_e, F_h) at the contact point, offset
@@ -231,6 +238,10 @@ struct PostDerailmentState {
   // "deviation without a guide" is defined the same way); internal: its whole outline
   // inwards beyond the internal guide's far face.
   bool past_guide = false;
+  // The side each lateral push acts towards, per pair [flange-rail, flange-guide,
+  // tread-rail, tread-guide]: +1 outwards (+e), -1 inwards, 0 when the pair is apart or the
+  // push is vertical only. Kept from the step a pair first touches until it separates.
+  std::array<int, 4> push_sides{};
 };
 
 class PostDerailmentContact final : public Component {
@@ -281,6 +292,7 @@ class PostDerailmentContact final : public Component {
   const DeckRails* deck_ = nullptr;
   DeckFollower follower_;
   bool active_ = true;
+  std::array<int, 4> push_sides_{};  // PostDerailmentState::push_sides of the last accepted step
 };
 
 }  // namespace railquake
