@@ -88,13 +88,19 @@ def main(argv):
                 x = [float(r["x_centre_m"]) for r in rows if r[key]]
                 y = [float(r[key]) for r in rows if r[key]]
                 ax.step(x, y, where="mid", color=colours[state], lw=1.0, label=f"PGA_L {state}")
-                none = [float(r["x_centre_m"]) for r in rows if not r[key] and r["failed"] == "0"]
+                # failed: 0 a full result, 1 none, 2 a derailment limit without a deviation one.
+                known = ("0",) if state == "deviation" else ("0", "2")
+                none = [float(r["x_centre_m"]) for r in rows if not r[key] and r["failed"] in known]
                 if none:
                     ax.plot(none, [0] * len(none), "|", color=colours[state], ms=6,
                             label=f"{state}: none up to the top level")
             failed = [float(r["x_centre_m"]) for r in rows if r["failed"] == "1"]
             if failed:
                 ax.plot(failed, [0] * len(failed), "x", color="k", ms=4, label="no result (solver)")
+            partial = [float(r["x_centre_m"]) for r in rows if r["failed"] == "2"]
+            if partial:
+                ax.plot(partial, [0] * len(partial), "+", color=colours["deviation"], ms=5,
+                        label="deviation: no result (solver)")
             ax.set_ylabel(f"{name}\nPGA_L [gal]")
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7, loc="upper right")

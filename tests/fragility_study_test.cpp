@@ -78,6 +78,83 @@ TEST(FragilityCounting, ShareOfUnitsAtOrBelowEachLevel) {
   EXPECT_EQ(d.failures, (std::vector<int>{0, 0, 0, 1}));
 }
 
+// A unit with a derailment limit but no deviation one counts for derailment only.
+TEST(FragilityCounting, AUnitWithoutADeviationResultCountsForDerailmentOnly) {
+  std::vector<UnitLimit> u(3);
+  u[0].pga_derailment = 2.0;
+  u[0].pga_deviation = 3.0;
+  u[1].pga_derailment = 2.0;
+  u[1].deviation_failed = true;
+  u[2].failed = true;
+  const FragilityCounts c = count_limits(u, {2.0, 3.0}, false);
+  EXPECT_EQ(c.cases, (std::vector<int>{2, 2}));
+  EXPECT_EQ(c.failures, (std::vector<int>{2, 2}));
+  const FragilityCounts d = count_limits(u, {2.0, 3.0}, true);
+  EXPECT_EQ(d.cases, (std::vector<int>{1, 1}));
+  EXPECT_EQ(d.failures, (std::vector<int>{0, 1}));
+  EXPECT_EQ(u[1].failure_code(), 2);
+  EXPECT_EQ(u[2].failure_code(), 1);
+  UnitLimit back;
+  back.set_failure_code(2);
+  EXPECT_TRUE(back.deviation_failed);
+  EXPECT_FALSE(back.failed);
+}
+
+// One run's verdicts in the search (settle_unit). A verdict that happened settles its level
+// even if the run failed afterwards (a derailment is never taken back); "did not happen" needs
+// a complete run. Levels are indices; brackets not containing m are left alone.
+TEST(PgaSearchStep, AFailedRunSettlesWhatHappenedBeforeItStopped) {
+  const int K = 15;
+  auto fresh = [&] { return std::pair<PgaBracket, PgaBracket>{{-1, K}, {-1, K}}; };
+  {  // complete, nothing happened: both brackets rise
+    auto [der, dev] = fresh();
+    UnitLimit u;
+    EXPECT_FALSE(settle_unit(der, dev, u, 7, true, false, false));
+    EXPECT_EQ(der.lo, 7);
+    EXPECT_EQ(dev.lo, 7);
+    EXPECT_FALSE(u.failed || u.deviation_failed);
+  }
+  {  // failed after the car derailed, not deviated: derailment settled, deviation unknown
+    auto [der, dev] = fresh();
+    UnitLimit u;
+    EXPECT_TRUE(settle_unit(der, dev, u, 14, false, true, false));
+    EXPECT_EQ(der.hi, 14);
+    EXPECT_EQ(dev.hi, K);
+    EXPECT_FALSE(u.failed);
+    EXPECT_TRUE(u.deviation_failed);
+    // A later complete run at another level leaves the deviation unknown (it is not searched).
+    EXPECT_FALSE(settle_unit(der, dev, u, 6, true, false, false));
+    EXPECT_EQ(der.lo, 6);
+    EXPECT_EQ(dev.lo, -1);
+  }
+  {  // failed after the car derailed and deviated: both settled, nothing unknown
+    auto [der, dev] = fresh();
+    UnitLimit u;
+    EXPECT_FALSE(settle_unit(der, dev, u, 14, false, true, true));
+    EXPECT_EQ(der.hi, 14);
+    EXPECT_EQ(dev.hi, 14);
+    EXPECT_FALSE(u.failed || u.deviation_failed);
+  }
+  {  // failed before the car derailed: no result for the unit
+    auto [der, dev] = fresh();
+    UnitLimit u;
+    EXPECT_TRUE(settle_unit(der, dev, u, 14, false, false, false));
+    EXPECT_TRUE(u.failed);
+    EXPECT_EQ(der.lo, -1);
+    EXPECT_EQ(der.hi, K);
+  }
+  {  // a failed run at a level outside both brackets changes nothing
+    PgaBracket der{3, 5}, dev{8, 10};
+    UnitLimit u;
+    EXPECT_FALSE(settle_unit(der, dev, u, 12, false, false, false));
+    EXPECT_EQ(der.lo, 3);
+    EXPECT_EQ(der.hi, 5);
+    EXPECT_EQ(dev.lo, 8);
+    EXPECT_EQ(dev.hi, 10);
+    EXPECT_FALSE(u.failed || u.deviation_failed);
+  }
+}
+
 // 252 units whose limits are a lognormal sample (median 4 m/s2, zeta 0.35) rounded up to the
 // 50 gal grid, as a search would report them; deviation at 1.6 x the derailment limit.
 FragilityMotionResult synthetic_result(const FragilityStudy& st, std::uint64_t seed) {

@@ -449,7 +449,9 @@ TEST(Risk, UnitsCsvWithAndWithoutVariant) {
   EXPECT_EQ(below.line, 2);
   EXPECT_EQ(below.column, 15);
   EXPECT_EQ(error(kUnitsHeader + "sI,0,12.5,6x0,,500,m,0,0\n").column, 11);
-  EXPECT_EQ(error(kUnitsHeader + "sI,0,12.5,600,,500,m,0,2\n").rule, "range");
+  EXPECT_EQ(error(kUnitsHeader + "sI,0,12.5,600,,500,m,0,3\n").rule, "range");
+  // 2: a derailment limit without a deviation one: left out, as a unit without a result.
+  EXPECT_TRUE(parse_unit_limits(kUnitsHeader + "sI,0,12.5,600,,500,m,0,2\n", "u.csv")[0].failed);
   EXPECT_EQ(error(kUnitsHeader + ",0,12.5,600,,500,m,0,0\n").rule, "empty");
   EXPECT_EQ(error(kUnitsHeader + "sI,0,12.5,600,,500,m,0\n").rule, "format");
 }

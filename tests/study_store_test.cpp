@@ -58,9 +58,11 @@ StoredCase sample_case(const std::string& key, int sub_case) {
     u.pga_derailment = k == 2 ? kNoLimit : 0.1 * (k + 7);
     u.pga_deviation = k == 0 ? 0.1 * 13 : kNoLimit;
     u.safe_derailment = std::nextafter(6.0, 7.0);
-    u.mode = k == 0 ? DerailmentMode::lower_centre_rolling : DerailmentMode::none;
+    // The last mode of the enum (the text form once refused any mode past the third).
+    u.mode = k == 0 ? DerailmentMode::lower_centre_rolling : k == 2 ? DerailmentMode::overturning : DerailmentMode::none;
     u.max_surface_force = 1.0e6 / 3.0;
     u.failed = k == 1;
+    u.deviation_failed = k == 2;  // a derailment limit without a deviation one
     c.result.units.push_back(u);
   }
   for (int k = 0; k < 2; ++k) {
@@ -100,6 +102,7 @@ void expect_same(const StoredCase& a, const StoredCase& b) {
     EXPECT_EQ(x.mode, y.mode);
     EXPECT_EQ(x.max_surface_force, y.max_surface_force);
     EXPECT_EQ(x.failed, y.failed);
+    EXPECT_EQ(x.deviation_failed, y.deviation_failed);
   }
   ASSERT_EQ(a.result.runs.size(), b.result.runs.size());
   for (std::size_t k = 0; k < a.result.runs.size(); ++k) {

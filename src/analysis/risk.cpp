@@ -539,11 +539,12 @@ std::vector<UnitLimitRow> parse_unit_limits(const std::string& text, const std::
       if (!f[k].text.empty()) number(k);
     }
     const std::optional<int> failed = parse_int(f[o + 8].text);
-    if (!failed) fail(l.number, f[o + 8].column, "failed must be 0 or 1, got " + quoted(f[o + 8].text), "number");
-    if (*failed != 0 && *failed != 1) {
-      fail(l.number, f[o + 8].column, "failed must be 0 or 1, got " + std::to_string(*failed), "range");
+    if (!failed) fail(l.number, f[o + 8].column, "failed must be 0, 1 or 2, got " + quoted(f[o + 8].text), "number");
+    if (*failed < 0 || *failed > 2) {
+      fail(l.number, f[o + 8].column, "failed must be 0, 1 or 2, got " + std::to_string(*failed), "range");
     }
-    row.failed = *failed == 1;
+    // 1: no result; 2: a derailment limit without a deviation one, which the event tree needs.
+    row.failed = *failed != 0;
     if (!row.failed) {
       row.limits.pga_derailment = limit(o + 3);
       row.limits.pga_deviation = limit(o + 4);

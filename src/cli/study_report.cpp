@@ -21,11 +21,12 @@ int write_study_report(const FragilityStudy& st, const StudyStore& store, const 
   if (!write_text(units, fragility_units_csv(c.results)) || !write_text(counts, fragility_counts_csv(c.results)) ||
       !write_text(runs, fragility_runs_csv(c.results)) || !write_text(json, fragility_json(st, c.results, wall, jobs)))
     return 1;
-  int failed = 0;
+  int failed = 0, deviation_failed = 0;
   std::cout << "variant  motion  state  median_gal (95% curvature; bootstrap)  zeta  R2(lsq)  median_lsq_gal  zeta_lsq  "
                "median_pgv_m_s\n";
   for (const auto& r : c.results) {
     failed += r.failed_units;
+    deviation_failed += r.deviation_failed_units;
     const std::string v = r.variant.empty() ? "-" : r.variant;
     for (const FragilityCurve* k : {&r.derailment, &r.deviation}) {
       if (k->state.empty()) continue;
@@ -39,7 +40,8 @@ int write_study_report(const FragilityStudy& st, const StudyStore& store, const 
                   100 * k->lsq.theta, k->lsq.beta, k->median_pgv);
     }
   }
-  std::printf("%d unit(s) without a result; %zu case(s) missing from the store\n", failed, c.missing.size());
+  std::printf("%d unit(s) without a result, %d with a derailment limit but no deviation limit; %zu case(s) missing "
+              "from the store\n", failed, deviation_failed, c.missing.size());
   for (std::size_t k = 0; k < c.missing.size() && k < 10; ++k) std::printf("  missing: %s\n", c.missing[k].c_str());
   std::cout << "results: " << units.string() << ", " << counts.string() << ", " << runs.string() << ", "
             << json.string() << "\n";
@@ -47,7 +49,7 @@ int write_study_report(const FragilityStudy& st, const StudyStore& store, const 
                                                         (out / "fragility").string()}))
     std::cout << "figures: " << (out / "fragility").string() << ".png, .svg, " << (out / "fragility").string()
               << "_pga_l.png, .svg" << (st.variants.size() > 1 ? ", _variants.png, .svg" : "") << "\n";
-  return failed == 0 && c.missing.empty() ? 0 : 1;
+  return failed == 0 && deviation_failed == 0 && c.missing.empty() ? 0 : 1;
 }
 
 int write_series_outputs(const FragilityStudy& st, StudyStore& store, const std::filesystem::path& out, bool plot) {

@@ -71,7 +71,7 @@ FragilityCounts count_limits(const std::vector<UnitLimit>& units, const std::vec
   for (double x : levels) {
     int n = 0, z = 0;
     for (const UnitLimit& u : units) {
-      if (u.failed) continue;
+      if (u.failed || (deviation && u.deviation_failed)) continue;
       ++n;
       const double lim = deviation ? u.pga_deviation : u.pga_derailment;
       if (lim <= x * (1.0 + 1e-12)) ++z;
@@ -129,7 +129,7 @@ void fit_curve(const FragilityStudy& st, const std::vector<UnitLimit>& units, co
     std::mt19937_64 rng(st.seed + (deviation ? 0x9e3779b97f4a7c15ULL : 0ULL));
     std::vector<UnitLimit> valid;
     for (const UnitLimit& u : units)
-      if (!u.failed) valid.push_back(u);
+      if (!u.failed && !(deviation && u.deviation_failed)) valid.push_back(u);
     std::vector<double> th, be;
     std::vector<UnitLimit> draw(valid.size());
     for (int b = 0; b < st.bootstrap_samples; ++b) {
@@ -168,7 +168,11 @@ void compose_fragility(const FragilityStudy& st, FragilityMotionResult& r) {
     for (const UnitLimit& u : s.units) r.units.push_back(u);
   std::sort(r.units.begin(), r.units.end(), [](const UnitLimit& a, const UnitLimit& b) { return a.unit < b.unit; });
   r.failed_units = 0;
-  for (const UnitLimit& u : r.units) r.failed_units += u.failed ? 1 : 0;
+  r.deviation_failed_units = 0;
+  for (const UnitLimit& u : r.units) {
+    r.failed_units += u.failed ? 1 : 0;
+    r.deviation_failed_units += u.deviation_failed ? 1 : 0;
+  }
   std::vector<double> levels;
   for (int k = 0; k < st.search.num_levels(); ++k) levels.push_back(st.search.level(k));
   const double pgv_per_pga = r.pga > 0.0 ? r.pgv / r.pga : 0.0;
@@ -245,7 +249,7 @@ std::string fragility_units_csv(const std::vector<FragilityMotionResult>& result
     for (const auto& u : r.units)
       s << r.variant << "," << r.name << "," << u.unit << "," << u.x_centre << "," << limit_text(u.pga_derailment) << ","
         << limit_text(u.pga_deviation) << "," << u.safe_derailment * 100.0 << "," << to_string(u.mode) << ","
-        << u.max_surface_force * 1e-3 << "," << (u.failed ? 1 : 0) << "\n";
+        << u.max_surface_force * 1e-3 << "," << u.failure_code() << "\n";
   return s.str();
 }
 
@@ -304,6 +308,7 @@ std::string fragility_json(const FragilityStudy& st, const std::vector<Fragility
     s << "    {\"variant\": \"" << json_escape(r.variant) << "\", \"name\": \"" << json_escape(r.name) << "\", \"pga_gal\": " << r.pga * 100.0 << ", \"pgv_m_s\": " << r.pgv
       << ", \"dominance_time_s\": " << r.dominance_time << ", \"sub_cases\": " << r.sub_cases.size()
       << ", \"runs\": " << runs << ", \"failed_units\": " << r.failed_units
+      << ", \"deviation_failed_units\": " << r.deviation_failed_units
       << ", \"sum_of_sub_case_wall_s\": " << r.wall_seconds << ", \"longest_sub_case_wall_s\": " << sub_wall
       << ",\n     \"derailment\": ";
     curve_json(s, r.derailment, st.expected_running_cars);

@@ -69,14 +69,34 @@ std::vector<SubCase> plan_sub_cases(const Line& line, double unit_length, int ca
   return out;
 }
 
+bool settle_unit(PgaBracket& der, PgaBracket& dev, UnitLimit& u, int m, bool complete, bool derailed,
+                 bool deviated) {
+  if (u.failed) return false;
+  if (der.lo < m && m < der.hi) {
+    if (derailed) {
+      der.hi = m;
+    } else if (complete) {
+      der.lo = m;
+    } else {
+      u.failed = true;
+      return true;
+    }
+  }
+  if (!u.deviation_failed && dev.lo < m && m < dev.hi) {
+    if (deviated) {
+      dev.hi = m;
+    } else if (complete) {
+      dev.lo = m;
+    } else {
+      u.deviation_failed = true;
+      return true;
+    }
+  }
+  return false;
+}
+
 namespace {
-
-struct Bracket {
-  int lo = -1;  // highest level index known safe (-1: zero PGA)
-  int hi = 0;   // lowest level index known to fail (K: none known up to pga_max)
-  bool open() const { return hi - lo > 1; }
-};
-
+using Bracket = PgaBracket;
 }  // namespace
 
 SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, double t_d, const SubCase& sc,
@@ -122,8 +142,9 @@ SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, doubl
     cc.watch.assign(static_cast<std::size_t>(run.cars), false);
     for (int j = 0; j < n; ++j) {
       const auto J = static_cast<std::size_t>(j);
-      if (out.units[J].failed) continue;
-      const bool need = (der[J].lo < m && m < der[J].hi) || (dev[J].lo < m && m < dev[J].hi);
+      const UnitLimit& u = out.units[J];
+      if (u.failed) continue;
+      const bool need = (der[J].lo < m && m < der[J].hi) || (!u.deviation_failed && dev[J].lo < m && m < dev[J].hi);
       if (need) cc.watch[static_cast<std::size_t>(car_of[J])] = true;
     }
     cc.watch_deviation = search.deviation;
@@ -167,42 +188,33 @@ SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, doubl
     }
     out.runs.push_back(rec);
     if (on_run) on_run(rec);
-    if (!rec.ok) {
-      if (out.failure.empty())
-        out.failure = "PGA " + std::to_string(pga) + " m/s2: " + to_string(r.summary.reason) + ": " + r.summary.message;
-      for (int j = 0; j < n; ++j)
-        if (cc.watch[static_cast<std::size_t>(car_of[static_cast<std::size_t>(j)])]) out.units[static_cast<std::size_t>(j)].failed = true;
-      return false;
-    }
+    // A failed run still settles what happened before it stopped: a car that had derailed
+    // (deviated) has derailed (deviated) at this level. "Not derailed" is known only from a
+    // run that completed (or stopped once everything watched was settled).
+    const bool complete = rec.ok;
+    bool unsettled = false;
     for (int j = 0; j < n; ++j) {
       const auto J = static_cast<std::size_t>(j);
       UnitLimit& u = out.units[J];
       if (u.failed) continue;
-      const CarVerdict& v = r.cars[static_cast<std::size_t>(car_of[J])];
-      if (der[J].lo < m && m < der[J].hi) {
-        if (v.derailed) {
-          der[J].hi = m;
-          u.mode = v.mode;
-        } else {
-          der[J].lo = m;
-        }
-      }
-      if (dev[J].lo < m && m < dev[J].hi) {
-        if (v.deviated) {
-          dev[J].hi = m;
-          u.max_surface_force = v.max_surface_force;
-        } else {
-          dev[J].lo = m;
-        }
-      }
+      const auto car = static_cast<std::size_t>(car_of[J]);
+      const bool have = car < r.cars.size();
+      const bool derailed = have && r.cars[car].derailed, deviated = have && r.cars[car].deviated;
+      const int der_hi = der[J].hi, dev_hi = dev[J].hi;
+      if (settle_unit(der[J], dev[J], u, m, complete, derailed, deviated)) unsettled = true;
+      if (der[J].hi != der_hi) u.mode = r.cars[car].mode;
+      if (dev[J].hi != dev_hi) u.max_surface_force = r.cars[car].max_surface_force;
     }
-    return true;
+    if (unsettled && out.failure.empty())
+      out.failure = "PGA " + std::to_string(pga) + " m/s2: " + to_string(r.summary.reason) + ": " + r.summary.message;
+    return complete;
   };
 
   auto any_open = [&] {
     for (int j = 0; j < n; ++j) {
       const auto J = static_cast<std::size_t>(j);
-      if (!out.units[J].failed && (der[J].open() || dev[J].open())) return true;
+      const UnitLimit& u = out.units[J];
+      if (!u.failed && (der[J].open() || (!u.deviation_failed && dev[J].open()))) return true;
     }
     return false;
   };
@@ -227,8 +239,10 @@ SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, doubl
       int best = -1, width = 0;
       for (int j = 0; j < n; ++j) {
         const auto J = static_cast<std::size_t>(j);
-        if (out.units[J].failed) continue;
+        const UnitLimit& u = out.units[J];
+        if (u.failed) continue;
         for (const Bracket* b : {&der[J], &dev[J]}) {
+          if (b == &dev[J] && u.deviation_failed) continue;
           const int w = b->hi - b->lo;
           if (b->open() && w > width) {
             width = w;
@@ -246,7 +260,7 @@ SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, doubl
     if (u.failed) continue;
     u.pga_derailment = der[J].hi < K ? search.level(der[J].hi) : kNoLimit;
     u.safe_derailment = der[J].lo >= 0 ? search.level(der[J].lo) : 0.0;
-    u.pga_deviation = search.deviation && dev[J].hi < K ? search.level(dev[J].hi) : kNoLimit;
+    u.pga_deviation = search.deviation && !u.deviation_failed && dev[J].hi < K ? search.level(dev[J].hi) : kNoLimit;
   }
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return out;

@@ -38,8 +38,9 @@ CaseStatus status_from(const std::string& s) {
 }
 
 DerailmentMode mode_from(const std::string& s) {
-  for (DerailmentMode m : {DerailmentMode::none, DerailmentMode::lower_centre_rolling, DerailmentMode::upper_centre_rolling})
-    if (s == to_string(m)) return m;
+  // Every mode of the enum, none .. overturning (a store written after issue 15 holds all).
+  for (int k = 0; k <= static_cast<int>(DerailmentMode::overturning); ++k)
+    if (s == to_string(static_cast<DerailmentMode>(k))) return static_cast<DerailmentMode>(k);
   throw std::invalid_argument("unknown derailment mode '" + s + "'");
 }
 
@@ -315,7 +316,9 @@ std::optional<StoredCase> StudyStore::find(const std::string& key) const {
     l.safe_derailment = u.real(4);
     l.mode = mode_from(u.text(5));
     l.max_surface_force = u.real(6);
-    l.failed = u.integer(7) != 0;
+    const long long code = u.integer(7);
+    if (code < 0 || code > 2) throw StoreError("study store " + path_ + ": unit " + std::to_string(l.unit) + " of case " + key + " has failed = " + std::to_string(code) + " (0, 1 or 2)");
+    l.set_failure_code(static_cast<int>(code));
     c.result.units.push_back(l);
   }
   Statement r(db_, path_,
@@ -411,7 +414,7 @@ void StudyStore::commit(const StoredCase& c) {
                 "max_surface_force, failed) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?)");
     for (const UnitLimit& l : c.result.units) {
       u.bind(1, c.key).bind(2, l.unit).bind(3, l.x_centre).bind(4, l.pga_derailment).bind(5, l.pga_deviation)
-          .bind(6, l.safe_derailment).bind(7, to_string(l.mode)).bind(8, l.max_surface_force).bind(9, l.failed).run();
+          .bind(6, l.safe_derailment).bind(7, to_string(l.mode)).bind(8, l.max_surface_force).bind(9, l.failure_code()).run();
     }
     Statement s(db_, path_,
                 "INSERT INTO runs(case_key, seq, pga, ok, stopped_early, steps, derailed, deviated, integrator, message, "
@@ -565,7 +568,7 @@ std::string encode_case(const StoredCase& c) {
     put(o, u.safe_derailment);
     put(o, static_cast<long long>(u.mode));
     put(o, u.max_surface_force);
-    put(o, static_cast<long long>(u.failed));
+    put(o, static_cast<long long>(u.failure_code()));
   }
   put(o, static_cast<long long>(c.result.runs.size()));
   for (const SearchRun& r : c.result.runs) {
@@ -616,10 +619,12 @@ StoredCase decode_case(const std::string& text) {
     u.pga_deviation = r.real();
     u.safe_derailment = r.real();
     const long long m = r.integer();
-    if (m < 0 || m > 2) r.bad();
+    if (m < 0 || m > static_cast<long long>(DerailmentMode::overturning)) r.bad();
     u.mode = static_cast<DerailmentMode>(m);
     u.max_surface_force = r.real();
-    u.failed = r.integer() != 0;
+    const long long code = r.integer();
+    if (code < 0 || code > 2) r.bad();
+    u.set_failure_code(static_cast<int>(code));
     c.result.units.push_back(u);
   }
   const long long nr = r.integer();

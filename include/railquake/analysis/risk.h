@@ -158,12 +158,13 @@ HazardCurve load_hazard_curve(const std::string& path);
 // "motion,unit,x_centre_m,pga_l_derailment_gal,pga_l_deviation_gal,safe_derailment_gal,mode,
 // max_surface_force_kn,failed", optionally with "variant" as the first column; an empty limit
 // is infinity. Rules: header, format, number, range (unit < 0, limit <= 0, deviation below
-// derailment, failed not 0 or 1), empty (no motion name).
+// derailment, failed not 0, 1 or 2), empty (no motion name). failed 2 (a derailment limit
+// without a deviation limit) is left out as 1 is: the event tree needs both.
 struct UnitLimitRow {
   std::string variant;  // "" without the column
   std::string motion;
   RiskUnit limits;      // m/s^2
-  bool failed = false;  // the unit has no result (its limits are not read)
+  bool failed = false;  // the unit has no full result (its limits are not read)
 };
 std::vector<UnitLimitRow> parse_unit_limits(const std::string& text, const std::string& file);
 std::vector<UnitLimitRow> load_unit_limits(const std::string& path);

@@ -97,7 +97,8 @@ struct FragilityMotionResult {
   std::vector<SubCaseResult> sub_cases;
   std::vector<UnitLimit> units;   // along the line
   FragilityCurve derailment, deviation;
-  int failed_units = 0;
+  int failed_units = 0;            // units without a result
+  int deviation_failed_units = 0;  // units with a derailment limit but no deviation one
   double wall_seconds = 0.0;      // sum over its sub cases (CPU-ish when run in parallel)
 };
 

@@ -102,8 +102,35 @@ struct UnitLimit {
   double safe_derailment = 0.0;      // highest level known not to derail (0: none known)
   DerailmentMode mode = DerailmentMode::none;  // at the limit
   double max_surface_force = 0.0;    // at the deviation/derailment limit run [N]
-  bool failed = false;               // a run it needed failed: no limit is claimed
+  // A run it needed failed before the car's verdict was known: no limit is claimed. A run
+  // that fails after the car has derailed (or deviated) still settles that verdict at its
+  // level: both are for good once they happen (the monitor never takes one back).
+  bool failed = false;               // no derailment limit (and so no deviation limit)
+  bool deviation_failed = false;     // the derailment limit stands, the deviation one is unknown
+  // Both flags in one number (the store's units.failed column and the units CSV's failed
+  // column): 0 a full result, 1 none, 2 the derailment limit only.
+  int failure_code() const { return failed ? 1 : (deviation_failed ? 2 : 0); }
+  void set_failure_code(int code) {
+    failed = code == 1;
+    deviation_failed = code == 2;
+  }
 };
+
+// One unit's bracket of PGA level indices in the search.
+struct PgaBracket {
+  int lo = -1;  // highest level index known safe (-1: zero PGA)
+  int hi = 0;   // lowest level index known to fail (K: none known up to pga_max)
+  bool open() const { return hi - lo > 1; }
+};
+
+// What one run at level index m says of one unit (the search's step, public for its test):
+// `derailed` / `deviated` are the unit's car's verdicts when the run ended, `complete` that
+// it ended normally (or once all it watched was settled). A verdict that happened settles
+// the level even in a run that failed later; "did not happen" needs a complete run, else
+// u.failed (derailment unknown) or u.deviation_failed is set. Only brackets that contain m
+// change. Returns true when the run left something the unit needed at m unknown.
+bool settle_unit(PgaBracket& derailment, PgaBracket& deviation, UnitLimit& u, int m, bool complete,
+                 bool derailed, bool deviated);
 
 struct SubCaseResult {
   SubCase sub_case;
@@ -118,9 +145,10 @@ struct SubCaseResult {
 // each level (PGV scales with it). A run whose IDA integration fails (the corrector does not
 // converge down to the minimum step: a wheel in a non-smooth contact state) is run again,
 // once, with Newmark on the same residual (CoupledRunOptions::newmark, fixed step with
-// halving), and the run records both. Runs that still fail are recorded and make the units that needed
-// them failed; they are never counted as either verdict. `on_run`, when set, is called after
-// each run (progress reports).
+// halving), and the run records both. A run that still fails is recorded; what its cars did
+// before it stopped counts (derailed, deviated: see settle_unit), what it left unknown makes
+// the units that needed it failed (or deviation_failed); "not derailed" is never taken from
+// a failed run. `on_run`, when set, is called after each run (progress reports).
 SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, double dominance_time,
                                const SubCase& sub_case, const CoupledRunOptions& run,
                                const PgaSearchOptions& search,
