@@ -49,11 +49,18 @@ TEST(Recoverable, IdaRetriesShorterStepsNearTheLimit) {
   o.atol = 1e-12;
   o.max_order = 5;
   o.error_test = ErrorTestScope::all;
-  o.initial_step = 1e-4;  // a first try far too long for the contact: must be cut
+  // A first try as long as the whole impact: its predictor q0 + h v0 = 0.1 - 1.0 mm is
+  // 0.9 mm into the spring, past the 0.52 mm limit, so the spring rejects it and IDA must
+  // cut the step (a first try of 0.1 mm / 0.5 m/s = 0.2 ms or less never reaches the limit:
+  // with 1e-4 s this test once passed without a single rejection).
+  o.initial_step = 2e-3;
   Peak peak;
   const RunSummary sum = IdaIntegrator(o).run(a, st.y, st.yp, &peak);
   ASSERT_TRUE(sum.ok()) << sum.report();
+  // The spring did reject states (recoverable), and IDA went on past them to the end.
+  EXPECT_GT(sum.rejected_residuals, 0) << sum.report();
   EXPECT_GT(sum.nonlinear_failures + sum.error_test_failures, 0) << sum.report();
+  EXPECT_DOUBLE_EQ(sum.t_final, o.t_end);
   // The closed form of the energy balance: rtol 1e-8 gives 1e-6 relative on the peak.
   EXPECT_NEAR(-peak.min_q, dmax, 1e-6 * dmax);
 }
@@ -70,6 +77,7 @@ TEST(Recoverable, NewmarkHalvesOnRecoverableFailure) {
   o.force_tolerance = 1e-3;
   const RunSummary sum = NewmarkIntegrator(o).run(a, st.y, st.yp);
   ASSERT_TRUE(sum.ok()) << sum.report();
+  EXPECT_GT(sum.rejected_residuals, 0) << sum.report();
   EXPECT_GT(sum.step_halvings, 0) << sum.report();
 }
 

@@ -34,7 +34,7 @@ std::string RunSummary::report() const {
   if (!message.empty()) s << ": " << message;
   s << "\n  time            " << t_start << " -> " << t_final << " s"
     << "\n  steps           " << steps << " (last step " << last_step << " s)"
-    << "\n  residual evals  " << residual_evaluations
+    << "\n  residual evals  " << residual_evaluations << " (" << rejected_residuals << " rejected)"
     << "\n  Jacobian evals  " << jacobian_evaluations
     << "\n  linear setups   " << linear_setups << " (" << forced_setups << " after coupling changes)"
     << "\n  Newton iters    " << nonlinear_iterations << ", failures " << nonlinear_failures
@@ -72,7 +72,7 @@ std::string RunSummary::to_json() const {
   s << "{\"integrator\":\"" << json_escape(integrator) << "\",\"termination\":\"" << to_string(reason)
     << "\",\"solver_flag\":" << solver_flag << ",\"message\":\"" << json_escape(message)
     << "\",\"t_start\":" << t_start << ",\"t_final\":" << t_final << ",\"steps\":" << steps
-    << ",\"residual_evaluations\":" << residual_evaluations
+    << ",\"residual_evaluations\":" << residual_evaluations << ",\"rejected_residuals\":" << rejected_residuals
     << ",\"jacobian_evaluations\":" << jacobian_evaluations
     << ",\"linear_setups\":" << linear_setups << ",\"forced_setups\":" << forced_setups
     << ",\"nonlinear_iterations\":" << nonlinear_iterations

@@ -189,6 +189,7 @@ EvalStatus Assembler::residual(double t, std::span<const double> y, std::span<co
     if (status == EvalStatus::fatal) return status;
     for (std::size_t r = 0; r < s.rows.size(); ++r) F[s.rows[r]] += s.r_loc[r];
   }
+  if (status == EvalStatus::recoverable) ++rejected_residuals_;
   return status;
 }
 

@@ -30,6 +30,7 @@ struct RunSummary {
 
   std::int64_t steps = 0;
   std::int64_t residual_evaluations = 0;       // counted by the assembler, all callers
+  std::int64_t rejected_residuals = 0;         // of those, rejected by a component (recoverable)
   std::int64_t jacobian_evaluations = 0;
   std::int64_t linear_setups = 0;              // factorisations
   // IDA: setups made at the first step after a coupling change (a wheel onto another rail

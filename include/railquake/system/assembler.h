@@ -82,6 +82,9 @@ class Assembler {
                          std::span<const double> yp);
 
   std::int64_t residual_evaluations() const { return residual_evaluations_; }
+  // Residual evaluations that some component rejected as recoverable (a state past a
+  // physical limit: the integrator must retry with a shorter step).
+  std::int64_t rejected_residuals() const { return rejected_residuals_; }
   // The first component whose residual was not ok in the last evaluation (its type and
   // index in the system), or "" when all were: what an integrator's failure names.
   std::string last_rejecting_component() const;
@@ -123,6 +126,7 @@ class Assembler {
   std::vector<Index> fq_pos_q_, fq_pos_v_;  // positions of the F_q entries (cj and -1)
   std::uint64_t pattern_generation_ = 0;
   std::int64_t residual_evaluations_ = 0, jacobian_evaluations_ = 0, pattern_rebuilds_ = 0;
+  std::int64_t rejected_residuals_ = 0;
   int last_rejecting_ = -1;  // slot of the first non-ok residual in the last evaluation
   std::int64_t coupling_changes_ = 0;
   std::vector<Index> scratch_count_, scratch_rows_, scratch_fill_;  // build_pattern's buffers
