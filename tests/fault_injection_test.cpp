@@ -12,7 +12,13 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "cli_support.h"
+#ifndef RAILQUAKE_STUDIES_DIR
+#define RAILQUAKE_STUDIES_DIR RAILQUAKE_SOURCE_DIR "/studies"  // the CLI's figure scripts (unused here)
+#endif
+#include "../src/cli/cli_support.h"  // write_texts (the CLI's own helper of that name)
 
 namespace railquake {
 namespace {
@@ -74,6 +80,39 @@ TEST_F(FullDisk, ShakeTableLeavesNoLimits) {
                                     "search: {amplitude_min: 0.01, amplitude_max: 0.02, sweep_points: 2}\n";
   check("shake-table '" + (dir_ / "t.yaml").string() + "' --out '" + (dir_ / "st").string() + "' --no-plot",
         dir_ / "st", "shake_table.csv.tmp", {"shake_table.csv", "shake_table.json", "shake_table_runs.csv"});
+}
+
+// The last of the three files on the full disk: none of the three may be renamed into
+// place (written one by one, the first two would have been).
+TEST_F(FullDisk, ShakeTableWritesItsThreeFilesAsASet) {
+  std::ofstream(dir_ / "t.yaml") << "study: shake_table\nvehicle: " << kSource
+                                 << "/models/vehicle_shinkansen.yaml\nspeeds_kmh: [0]\nfrequencies_hz: [2.0]\n"
+                                    "input: {cycles: 3, ramp_cycles: 1, settle_time: 0.2}\n"
+                                    "search: {amplitude_min: 0.01, amplitude_max: 0.02, sweep_points: 2}\n";
+  check("shake-table '" + (dir_ / "t.yaml").string() + "' --out '" + (dir_ / "st").string() + "' --no-plot",
+        dir_ / "st", "shake_table.json.tmp", {"shake_table.csv", "shake_table.json", "shake_table_runs.csv"});
+}
+
+// write_texts itself: an old set on disk, the third new file's write fails; the old set is
+// left byte for byte, and no temporary file stays.
+TEST(WriteTexts, AFailedWriteLeavesThePreviousSetAsItWas) {
+  const fs::path d = fs::temp_directory_path() / ("rq_write_texts_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  for (const char* n : {"a.csv", "b.csv", "c.json"}) std::ofstream(d / n) << "old " << n;
+  fs::create_symlink("/dev/full", d / "c.json.tmp");
+  EXPECT_FALSE(cli::write_texts({{d / "a.csv", "new a"}, {d / "b.csv", "new b"}, {d / "c.json", "new c"}}));
+  for (const char* n : {"a.csv", "b.csv", "c.json"}) {
+    std::ifstream in(d / n);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(text, std::string("old ") + n);
+  }
+  for (const auto& e : fs::directory_iterator(d))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  EXPECT_TRUE(cli::write_texts({{d / "a.csv", "new a"}, {d / "b.csv", "new b"}, {d / "c.json", "new c"}}));
+  std::ifstream in(d / "c.json");
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), "new c");
+  fs::remove_all(d);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <string>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include "railquake/io/model_file.h"  // ModelError
@@ -33,34 +34,51 @@ inline bool make_directory(const std::filesystem::path& dir) {
   return true;
 }
 
-// Writes `text` whole: into "<path>.tmp" beside it, then renamed over `path` (atomic on
-// POSIX within one file system), so that a reader never sees a half-written file and an
-// interrupted run leaves the previous file intact. false with one message on stderr.
-// Every result file of every command goes through here.
-inline bool write_text(const std::filesystem::path& path, const std::string& text) {
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  {
+// Writes a set of result files whole: every text into "<path>.tmp" beside its file first;
+// only when all of them are on disk are they renamed over their paths (each rename atomic
+// on POSIX within one file system). A write that fails (a full disk) removes every
+// temporary file and leaves all the previous files as they were, so a set is never half
+// old and half new; only a rename failing between two renames could split it (it names the
+// file). false with one message on stderr. Every result file of every command goes
+// through here.
+inline bool write_texts(const std::vector<std::pair<std::filesystem::path, std::string>>& files) {
+  auto tmp_of = [](std::filesystem::path p) { return p += ".tmp"; };
+  auto remove_temps = [&](std::size_t upto) {
+    for (std::size_t k = 0; k < upto; ++k) {
+      std::error_code ignored;
+      std::filesystem::remove(tmp_of(files[k].first), ignored);
+    }
+  };
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    const std::filesystem::path tmp = tmp_of(files[k].first);
     std::ofstream out(tmp, std::ios::binary);
-    out << text;
+    out << files[k].second;
     out.close();
     if (!out) {
       std::cerr << "railquake: error: could not write " << tmp.string() << "\n";
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
+      remove_temps(k + 1);
       return false;
     }
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::cerr << "railquake: error: could not rename " << tmp.string() << " to " << path.string() << ": "
-              << ec.message() << "\n";
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    return false;
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    std::error_code ec;
+    std::filesystem::rename(tmp_of(files[k].first), files[k].first, ec);
+    if (ec) {
+      std::cerr << "railquake: error: could not rename " << tmp_of(files[k].first).string() << " to "
+                << files[k].first.string() << ": " << ec.message() << "\n";
+      for (std::size_t m = k; m < files.size(); ++m) {
+        std::error_code ignored;
+        std::filesystem::remove(tmp_of(files[m].first), ignored);
+      }
+      return false;
+    }
   }
   return true;
+}
+
+// One file: write_texts of a set of one.
+inline bool write_text(const std::filesystem::path& path, const std::string& text) {
+  return write_texts({{path, text}});
 }
 
 // Runs studies/<script> with Debian's python (where python3-matplotlib lives); a failure is

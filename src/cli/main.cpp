@@ -219,10 +219,10 @@ int run_shake_table_command(const ShakeTableArguments& args) {
   const std::filesystem::path out(args.out_dir);
   const std::string csv = (out / "shake_table.csv").string(), json = (out / "shake_table.json").string(),
                     runs_csv = (out / "shake_table_runs.csv").string();
-  // Each file written whole (temp file, then rename): a reader never sees half of one.
-  if (!railquake::cli::write_text(csv, shake_table_csv(limits)) ||
-      !railquake::cli::write_text(runs_csv, shake_table_runs_csv(limits)) ||
-      !railquake::cli::write_text(json, shake_table_json(study, limits)))
+  // The three files written whole and as a set (all temp files, then the renames).
+  if (!railquake::cli::write_texts({{csv, shake_table_csv(limits)},
+                                    {runs_csv, shake_table_runs_csv(limits)},
+                                    {json, shake_table_json(study, limits)}}))
     return kExitSolverFailure;
   int failures = 0;
   std::cout << "speed_kmh  frequency_hz  limit_mm  acceleration_gal  criterion  mechanism  mode  status\n";

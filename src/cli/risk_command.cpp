@@ -253,8 +253,9 @@ int run_risk_command(const RiskArguments& a) {
       if (!make_directory(a.out_dir)) return 2;
       const auto json = std::filesystem::path(a.out_dir) / "risk.json";
       const auto csv = std::filesystem::path(a.out_dir) / "risk_units.csv";
-      if (!write_text(json, risk_json(st, motions, groups))) return 1;
-      if (!groups.empty() && !write_text(csv, risk_units_csv(groups))) return 1;
+      std::vector<std::pair<std::filesystem::path, std::string>> files{{json, risk_json(st, motions, groups)}};
+      if (!groups.empty()) files.emplace_back(csv, risk_units_csv(groups));
+      if (!write_texts(files)) return 1;
       std::cout << "results: " << json.string() << (groups.empty() ? "" : ", " + csv.string()) << "\n";
     }
     return missing == 0 ? 0 : 1;

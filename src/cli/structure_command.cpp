@@ -70,8 +70,9 @@ int line_response(const StructureArguments& a) {
   const std::filesystem::path out(a.out_dir);
   const auto blocks = out / "line_response_blocks.csv", joints = out / "line_response_joints.csv",
              json = out / "line_response.json";
-  if (!write_text(blocks, line_response_blocks_csv(results)) || !write_text(joints, line_response_joints_csv(results)) ||
-      !write_text(json, line_response_json(study, results)))
+  if (!write_texts({{blocks, line_response_blocks_csv(results)},
+                    {joints, line_response_joints_csv(results)},
+                    {json, line_response_json(study, results)}}))
     return kFailure;
   int failures = 0;
   std::cout << "motion  PGA_gal  PGV_m_s  max_disp_mm  max_ductility  max_joint_angle_mrad  steps  wall_s  status\n";

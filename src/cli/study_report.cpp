@@ -18,8 +18,10 @@ int write_study_report(const FragilityStudy& st, const StudyStore& store, const 
   if (auto j = store.meta("last_run_jobs")) jobs = std::stoi(*j);
   const auto units = out / "fragility_units.csv", counts = out / "fragility_counts.csv", runs = out / "fragility_runs.csv",
              json = out / "fragility.json";
-  if (!write_text(units, fragility_units_csv(c.results)) || !write_text(counts, fragility_counts_csv(c.results)) ||
-      !write_text(runs, fragility_runs_csv(c.results)) || !write_text(json, fragility_json(st, c.results, wall, jobs)))
+  if (!write_texts({{units, fragility_units_csv(c.results)},
+                    {counts, fragility_counts_csv(c.results)},
+                    {runs, fragility_runs_csv(c.results)},
+                    {json, fragility_json(st, c.results, wall, jobs)}}))
     return 1;
   int failed = 0, deviation_failed = 0;
   std::cout << "variant  motion  state  median_gal (95% curvature; bootstrap)  zeta  R2(lsq)  median_lsq_gal  zeta_lsq  "
