@@ -433,7 +433,7 @@ TEST(ModelFileError, EveryTruncationOfTheShippedModelIsHandled) {
   const std::string text = read_file(source_dir() + "/models/verification.yaml");
   ASSERT_GT(text.size(), 1000u);
   int errors = 0;
-  for (std::size_t n = 0; n < text.size(); n += 7) {
+  for (std::size_t n = 0; n <= text.size(); ++n) {
     try {
       parse_model(text.substr(0, n), "cut.yaml");
     } catch (const ModelError& e) {

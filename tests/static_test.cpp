@@ -1,10 +1,9 @@
-// KINSOL static equilibrium: a linear system against K^-1 f (Eigen dense LU), and a mass
+// KINSOL static equilibrium: a beam on two pins with a sprung mass and a point load against
+// the closed form of the simply supported beam, and a mass
 // resting on a Hertz spring under gravity against the closed form d = G (m g)^(2/3).
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include <Eigen/Dense>
 
 #include "railquake/contact/hertz_spring.h"
 #include "railquake/elements/external_force.h"
@@ -35,25 +34,27 @@ TEST(Static, LinearSystemEqualsKInverseF) {
     const RunSummary sum = solve_static_equilibrium(a, o, st.y, st.yp);
     ASSERT_EQ(sum.reason, TerminationReason::completed) << sum.report();
 
-    // Independent: K and f from the element matrices by hand, dense solve.
-    const int n = s.num_dofs();
-    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n, n);
-    Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
-    const Eigen::Matrix4d Ke = BeamElement::stiffness_matrix(0.5, 1e6);
-    for (int e = 0; e < 10; ++e) {
-      const auto d = beam.element_dofs(e);
-      for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j)
-          if (d[i] >= 0 && d[j] >= 0) K(d[i], d[j]) += Ke(i, j);
-    }
-    const DofId w4 = beam.deflection_dof(4);
-    K(m, m) += 2e5; K(w4, w4) += 2e5; K(m, w4) -= 2e5; K(w4, m) -= 2e5;
-    f[m] = -100.0 * 9.81;
-    f[beam.deflection_dof(7)] = -3e3;
-    const Eigen::VectorXd q = K.fullPivLu().solve(f);
+    // Independent: the closed form of a simply supported Euler-Bernoulli beam (L = 5 m,
+    // EI = 1e6 N m2) under point loads, which cubic Hermite elements reproduce exactly at
+    // the nodes. In equilibrium the spring passes the mass's whole weight to node 4
+    // (x = 2 m): loads m g = 981 N there and 3 kN at node 7 (x = 3.5 m). Downward deflection
+    // under a downward P at a (b = L - a): P b x (L^2 - b^2 - x^2) / (6 L EI) for x <= a,
+    // P a (L - x)(2 L x - x^2 - a^2) / (6 L EI) beyond. The mass sits m g / k below node 4.
+    const double L = 5.0, EI = 1e6, mg = 100.0 * 9.81;
+    auto down = [&](double P, double at, double x) {
+      const double b = L - at;
+      return x <= at ? P * b * x * (L * L - b * b - x * x) / (6.0 * L * EI)
+                     : P * at * (L - x) * (2.0 * L * x - x * x - at * at) / (6.0 * L * EI);
+    };
+    auto w = [&](double x) { return -(down(mg, 2.0, x) + down(3e3, 3.5, x)); };
+    double scale = 0.0;
+    for (int i = 1; i < 10; ++i) scale = std::max(scale, std::abs(w(0.5 * i)));
+    ASSERT_GT(scale, 1e-4);  // millimetres: the check is not on zeros
     // Newton on a linear problem: exact to the linear solve's round-off; cond(K) ~ 1e6,
     // so 1e-9 relative.
-    for (int i = 0; i < n; ++i) EXPECT_NEAR(st.y[a.q_index(i)], q[i], 1e-9 * q.cwiseAbs().maxCoeff());
+    for (int i = 1; i < 10; ++i)
+      EXPECT_NEAR(st.y[a.q_index(beam.deflection_dof(i))], w(0.5 * i), 1e-9 * scale) << "node " << i;
+    EXPECT_NEAR(st.y[a.q_index(m)], w(2.0) - mg / 2e5, 1e-9 * scale);
     EXPECT_LE(sum.nonlinear_iterations, 3);
   }
 }

@@ -251,7 +251,7 @@ TEST(TrainModelVehicle, BadInputsArePinned) {
 }
 
 TEST(TrainModelVehicle, EveryTruncationOfTheShippedFilesIsHandled) {
-  // Cut the vehicle file and the shake-table model (which names it) after every 5th byte,
+  // Cut the vehicle file and the shake-table model (which names it) after every byte,
   // and drop each line in turn: each cut reads or gives one ModelError, never a crash or
   // another exception.
   const std::string models = source_dir() + "/models/";
@@ -274,7 +274,7 @@ TEST(TrainModelVehicle, EveryTruncationOfTheShippedFilesIsHandled) {
       }
     };
     ASSERT_GT(text.size(), 1000u) << name;
-    for (std::size_t n = 0; n < text.size(); n += 5) parse(text.substr(0, n), "prefix " + std::to_string(n));
+    for (std::size_t n = 0; n <= text.size(); ++n) parse(text.substr(0, n), "prefix " + std::to_string(n));
     std::vector<std::string> lines;
     std::istringstream in(text);
     for (std::string l; std::getline(in, l);) lines.push_back(l);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "railquake/integrators/ida.h"
 #include "railquake/integrators/newmark.h"
@@ -47,6 +48,9 @@ TEST(VehicleIntegrators, IdaAndNewmarkAgreeOnAShakenCar) {
   nm.modified_newton = true;
   nm.max_halvings = 6;
   const Maxima a = run<IdaIntegrator>(ida), b = run<NewmarkIntegrator>(nm);
+  // The values the README quotes are these lines' output.
+  std::printf("IDA: lateral %.4f mm, flange %.3f kN; Newmark: lateral %.4f mm, flange %.3f kN\n", 1e3 * a.lateral,
+              1e-3 * a.flange, 1e3 * b.lateral, 1e-3 * b.flange);
   EXPECT_GT(a.flange, 0.0);  // the flange was reached: the comparison covers the contact
   EXPECT_NEAR(a.lateral, b.lateral, 3e-3 * a.lateral);
   EXPECT_NEAR(a.flange, b.flange, 1e-2 * a.flange);
