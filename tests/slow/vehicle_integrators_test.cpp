@@ -1,9 +1,9 @@
 // IDA and Newmark on the same car shaken laterally (1 Hz, 50 mm ramped over half a cycle,
-// 270 km/h, 2 s: flange contact every half cycle) agree on the maxima. Measured with a plain
-// 1 Hz sine over 3 s: max wheel lateral displacement 8.2912 mm (IDA rtol 1e-6) vs 8.2916 mm
-// (Newmark h = 2e-4 s) vs 8.2909 mm (h = 1e-4 s); max flange force 68.735 vs 68.748 kN.
-// Bounds: 0.3 % on the displacement and 1 % on the flange force (a stiff 30 MN/m contact
-// sampled by different steps).
+// 270 km/h, 2 s: flange contact every half cycle) agree on the maxima. Measured by this
+// test (it prints them; 2026-12-24, the finite-rotation car of issue 15): max wheel lateral
+// displacement 7.8065 mm (IDA rtol 1e-6) vs 7.8063 mm (Newmark h = 2e-4 s); max flange
+// force 54.195 vs 54.186 kN. Bounds: 0.3 % on the displacement and 1 % on the flange force
+// (a stiff 30 MN/m contact sampled by different steps; measured 0.003 % and 0.02 %).
 #include <gtest/gtest.h>
 
 #include <cmath>
