@@ -30,7 +30,7 @@ using testing::CliResult;
 const std::string kSource = RAILQUAKE_SOURCE_DIR;
 
 class FullDisk : public CliFixture {
- protected:
+ public:
   // Runs `args` with `victim` (a temporary file name in `out`) on /dev/full, then again
   // with room; `results` are the files the command writes.
   void check(const std::string& args, const fs::path& out, const std::string& victim,
@@ -72,26 +72,22 @@ TEST_F(FullDisk, RunLeavesNoHistoryAndNoSummary) {
         "history.csv.partial", {"history.csv", "summary.json"});
 }
 
-TEST_F(FullDisk, ShakeTableLeavesNoLimits) {
-  // One standing car at 2 Hz, two sweep amplitudes of 10 and 20 mm: a few runs.
-  std::ofstream(dir_ / "t.yaml") << "study: shake_table\nvehicle: " << kSource
-                                 << "/models/vehicle_shinkansen.yaml\nspeeds_kmh: [0]\nfrequencies_hz: [2.0]\n"
-                                    "input: {cycles: 3, ramp_cycles: 1, settle_time: 0.2}\n"
-                                    "search: {amplitude_min: 0.01, amplitude_max: 0.02, sweep_points: 2}\n";
-  check("shake-table '" + (dir_ / "t.yaml").string() + "' --out '" + (dir_ / "st").string() + "' --no-plot",
-        dir_ / "st", "shake_table.csv.tmp", {"shake_table.csv", "shake_table.json", "shake_table_runs.csv"});
+// One standing car at 2 Hz, two sweep amplitudes of 10 and 20 mm: a few runs; `victim` is
+// the temporary file on the full disk.
+void shake_table_on_full_disk(FullDisk& t, const fs::path& dir, const std::string& victim) {
+  std::ofstream(dir / "t.yaml") << "study: shake_table\nvehicle: " << kSource
+                                << "/models/vehicle_shinkansen.yaml\nspeeds_kmh: [0]\nfrequencies_hz: [2.0]\n"
+                                   "input: {cycles: 3, ramp_cycles: 1, settle_time: 0.2}\n"
+                                   "search: {amplitude_min: 0.01, amplitude_max: 0.02, sweep_points: 2}\n";
+  t.check("shake-table '" + (dir / "t.yaml").string() + "' --out '" + (dir / "st").string() + "' --no-plot",
+          dir / "st", victim, {"shake_table.csv", "shake_table.json", "shake_table_runs.csv"});
 }
+
+TEST_F(FullDisk, ShakeTableLeavesNoLimits) { shake_table_on_full_disk(*this, dir_, "shake_table.csv.tmp"); }
 
 // The last of the three files on the full disk: none of the three may be renamed into
 // place (written one by one, the first two would have been).
-TEST_F(FullDisk, ShakeTableWritesItsThreeFilesAsASet) {
-  std::ofstream(dir_ / "t.yaml") << "study: shake_table\nvehicle: " << kSource
-                                 << "/models/vehicle_shinkansen.yaml\nspeeds_kmh: [0]\nfrequencies_hz: [2.0]\n"
-                                    "input: {cycles: 3, ramp_cycles: 1, settle_time: 0.2}\n"
-                                    "search: {amplitude_min: 0.01, amplitude_max: 0.02, sweep_points: 2}\n";
-  check("shake-table '" + (dir_ / "t.yaml").string() + "' --out '" + (dir_ / "st").string() + "' --no-plot",
-        dir_ / "st", "shake_table.json.tmp", {"shake_table.csv", "shake_table.json", "shake_table_runs.csv"});
-}
+TEST_F(FullDisk, ShakeTableWritesItsThreeFilesAsASet) { shake_table_on_full_disk(*this, dir_, "shake_table.json.tmp"); }
 
 // write_texts itself: an old set on disk, the third new file's write fails; the old set is
 // left byte for byte, and no temporary file stays.
