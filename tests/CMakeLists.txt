@@ -10,6 +10,7 @@ add_executable(railquake_tests ${RAILQUAKE_TEST_SOURCES})
 target_link_libraries(railquake_tests PRIVATE railquake GTest::gtest_main SQLite::SQLite3)  # SQLite: foreign-file test
 target_compile_definitions(railquake_tests PRIVATE
   RAILQUAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  RAILQUAKE_STUDIES_DIR="${PROJECT_SOURCE_DIR}/studies"  # src/cli/cli_support.h, as the CLI has it
   RAILQUAKE_CLI="$<TARGET_FILE:railquake_cli>")
 add_dependencies(railquake_tests railquake_cli)
 gtest_discover_tests(railquake_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -15,9 +15,6 @@
 #include <unistd.h>
 
 #include "cli_support.h"
-#ifndef RAILQUAKE_STUDIES_DIR
-#define RAILQUAKE_STUDIES_DIR RAILQUAKE_SOURCE_DIR "/studies"  // the CLI's figure scripts (unused here)
-#endif
 #include "../src/cli/cli_support.h"  // write_texts (the CLI's own helper of that name)
 
 namespace railquake {

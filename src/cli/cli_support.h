@@ -43,8 +43,8 @@ inline bool make_directory(const std::filesystem::path& dir) {
 // through here.
 inline bool write_texts(const std::vector<std::pair<std::filesystem::path, std::string>>& files) {
   auto tmp_of = [](std::filesystem::path p) { return p += ".tmp"; };
-  auto remove_temps = [&](std::size_t upto) {
-    for (std::size_t k = 0; k < upto; ++k) {
+  auto remove_temps = [&](std::size_t from, std::size_t to) {  // files [from, to)
+    for (std::size_t k = from; k < to; ++k) {
       std::error_code ignored;
       std::filesystem::remove(tmp_of(files[k].first), ignored);
     }
@@ -56,7 +56,7 @@ inline bool write_texts(const std::vector<std::pair<std::filesystem::path, std::
     out.close();
     if (!out) {
       std::cerr << "railquake: error: could not write " << tmp.string() << "\n";
-      remove_temps(k + 1);
+      remove_temps(0, k + 1);
       return false;
     }
   }
@@ -66,10 +66,7 @@ inline bool write_texts(const std::vector<std::pair<std::filesystem::path, std::
     if (ec) {
       std::cerr << "railquake: error: could not rename " << tmp_of(files[k].first).string() << " to "
                 << files[k].first.string() << ": " << ec.message() << "\n";
-      for (std::size_t m = k; m < files.size(); ++m) {
-        std::error_code ignored;
-        std::filesystem::remove(tmp_of(files[m].first), ignored);
-      }
+      remove_temps(k, files.size());  // those before k are in place already
       return false;
     }
   }

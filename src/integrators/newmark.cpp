@@ -227,16 +227,11 @@ RunSummary NewmarkIntegrator::run(Assembler& a, std::span<double> y_io, std::spa
   RunSummary sum;
   sum.integrator = options_.hht_alpha != 0.0 ? "newmark-hht" : "newmark";
   sum.t_start = sum.t_final = options_.t_start;
-  const auto res0 = a.residual_evaluations(), rej0 = a.rejected_residuals(), jac0 = a.jacobian_evaluations(),
-             pat0 = a.pattern_rebuilds(), cc0 = a.coupling_changes();
+  const detail::AssemblerCounts counts0(a);
   auto finish = [&](TerminationReason r, std::string msg) {
     sum.reason = r;
     sum.message = std::move(msg);
-    sum.residual_evaluations = a.residual_evaluations() - res0;
-    sum.rejected_residuals = a.rejected_residuals() - rej0;
-    sum.jacobian_evaluations = a.jacobian_evaluations() - jac0;
-    sum.pattern_rebuilds = a.pattern_rebuilds() - pat0;
-    sum.coupling_changes = a.coupling_changes() - cc0;
+    counts0.record(a, sum);
     sum.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     sum.cpu_seconds = thread_cpu_seconds() - cpu0;

@@ -126,14 +126,12 @@ RunSummary solve_static_equilibrium(Assembler& a, const StaticOptions& o, std::s
   RunSummary sum;
   sum.integrator = "kinsol";
   sum.t_start = sum.t_final = o.time;
-  const auto res0 = a.residual_evaluations(), rej0 = a.rejected_residuals(), jac0 = a.jacobian_evaluations();
+  const detail::AssemblerCounts counts0(a);
   auto finish = [&](TerminationReason r, int flag, std::string msg) {
     sum.reason = r;
     sum.solver_flag = flag;
     sum.message = std::move(msg);
-    sum.residual_evaluations = a.residual_evaluations() - res0;
-    sum.rejected_residuals = a.rejected_residuals() - rej0;
-    sum.jacobian_evaluations = a.jacobian_evaluations() - jac0;
+    counts0.record(a, sum, /*with_coupling=*/false);
     sum.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     sum.cpu_seconds = thread_cpu_seconds() - cpu0;
     return sum;

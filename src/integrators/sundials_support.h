@@ -16,6 +16,7 @@
 #include <sundials/sundials_matrix.h>
 
 #include "railquake/integrators/linear_solver.h"
+#include "railquake/integrators/run_summary.h"
 #include "railquake/system/assembler.h"
 
 namespace railquake::detail {
@@ -63,6 +64,27 @@ int guarded_callback(const char* where, std::string& last_error, F&& body) noexc
   }
   return -1;
 }
+
+// The assembler's counters when a run starts; record() writes what the run added to them
+// into its summary (the pattern and coupling counts only for a time integration: a static
+// solve reports neither).
+class AssemblerCounts {
+ public:
+  explicit AssemblerCounts(const Assembler& a)
+      : residuals_(a.residual_evaluations()), rejected_(a.rejected_residuals()), jacobians_(a.jacobian_evaluations()),
+        patterns_(a.pattern_rebuilds()), couplings_(a.coupling_changes()) {}
+  void record(const Assembler& a, RunSummary& s, bool with_coupling = true) const {
+    s.residual_evaluations = a.residual_evaluations() - residuals_;
+    s.rejected_residuals = a.rejected_residuals() - rejected_;
+    s.jacobian_evaluations = a.jacobian_evaluations() - jacobians_;
+    if (!with_coupling) return;
+    s.pattern_rebuilds = a.pattern_rebuilds() - patterns_;
+    s.coupling_changes = a.coupling_changes() - couplings_;
+  }
+
+ private:
+  std::int64_t residuals_, rejected_, jacobians_, patterns_, couplings_;
+};
 
 // The first SUNDIALS setter that failed (IDA_SUCCESS and KIN_SUCCESS are both 0): each
 // setter's flag is passed through, the first non-zero one is kept with its name.

@@ -69,35 +69,37 @@ std::vector<SubCase> plan_sub_cases(const Line& line, double unit_length, int ca
   return out;
 }
 
-bool settle_unit(PgaBracket& der, PgaBracket& dev, UnitLimit& u, int m, bool complete, bool derailed,
-                 bool deviated) {
-  if (u.failed) return false;
-  if (der.lo < m && m < der.hi) {
-    if (derailed) {
-      der.hi = m;
-    } else if (complete) {
-      der.lo = m;
-    } else {
-      u.failed = true;
-      return true;
-    }
-  }
-  if (!u.deviation_failed && dev.lo < m && m < dev.hi) {
-    if (deviated) {
-      dev.hi = m;
-    } else if (complete) {
-      dev.lo = m;
-    } else {
-      u.deviation_failed = true;
-      return true;
-    }
+namespace {
+
+// One bracket and one run at level m: a verdict that happened closes it from above, "did not
+// happen" from below only when the run completed. True when the run left it unknown.
+bool settle_bracket(PgaBracket& b, int m, bool complete, bool happened) {
+  if (!b.contains(m)) return false;
+  if (happened) {
+    b.hi = m;
+  } else if (complete) {
+    b.lo = m;
+  } else {
+    return true;
   }
   return false;
 }
 
-namespace {
-using Bracket = PgaBracket;
 }  // namespace
+
+bool settle_unit(PgaBracket& der, PgaBracket& dev, UnitLimit& u, int m, bool complete, bool derailed,
+                 bool deviated) {
+  if (u.failed) return false;
+  if (settle_bracket(der, m, complete, derailed)) {
+    u.failed = true;
+    return true;
+  }
+  if (!u.deviation_failed && settle_bracket(dev, m, complete, deviated)) {
+    u.deviation_failed = true;
+    return true;
+  }
+  return false;
+}
 
 SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, double t_d, const SubCase& sc,
                                const CoupledRunOptions& run, const PgaSearchOptions& search,
@@ -126,9 +128,9 @@ SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, doubl
     u.unit = sc.first_owned + j;
     u.x_centre = unit_centre(line, u.unit, unit_length);
   }
-  std::vector<Bracket> der(static_cast<std::size_t>(n), Bracket{-1, K}), dev = der;
+  std::vector<PgaBracket> der(static_cast<std::size_t>(n), PgaBracket{-1, K}), dev = der;
   if (!search.deviation)
-    for (auto& b : dev) b = Bracket{K - 1, K};  // closed: not searched
+    for (auto& b : dev) b = PgaBracket{K - 1, K};  // closed: not searched
 
   // One run at level m, watching the units whose brackets contain m. Returns false if it failed.
   auto run_level = [&](int m) {
@@ -144,7 +146,7 @@ SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, doubl
       const auto J = static_cast<std::size_t>(j);
       const UnitLimit& u = out.units[J];
       if (u.failed) continue;
-      const bool need = (der[J].lo < m && m < der[J].hi) || (!u.deviation_failed && dev[J].lo < m && m < dev[J].hi);
+      const bool need = der[J].contains(m) || (!u.deviation_failed && dev[J].contains(m));
       if (need) cc.watch[static_cast<std::size_t>(car_of[J])] = true;
     }
     cc.watch_deviation = search.deviation;
@@ -241,7 +243,7 @@ SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, doubl
         const auto J = static_cast<std::size_t>(j);
         const UnitLimit& u = out.units[J];
         if (u.failed) continue;
-        for (const Bracket* b : {&der[J], &dev[J]}) {
+        for (const PgaBracket* b : {&der[J], &dev[J]}) {
           if (b == &dev[J] && u.deviation_failed) continue;
           const int w = b->hi - b->lo;
           if (b->open() && w > width) {

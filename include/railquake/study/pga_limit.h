@@ -121,6 +121,7 @@ struct PgaBracket {
   int lo = -1;  // highest level index known safe (-1: zero PGA)
   int hi = 0;   // lowest level index known to fail (K: none known up to pga_max)
   bool open() const { return hi - lo > 1; }
+  bool contains(int m) const { return lo < m && m < hi; }
 };
 
 // What one run at level index m says of one unit (the search's step, public for its test):
