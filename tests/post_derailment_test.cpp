@@ -342,7 +342,9 @@ TEST(PostDerailment, InactiveIsExactlyZero) {
 // for the defaults, in the air) the flange would be pushed on through the rail, inwards.
 // Static law (no rates), in the air 10 mm above the surface; depth d of the back face into
 // the rail's field face. At d = 50 mm: flange dl+ = 50 mm, dl- = 41.5 mm; the tread piece's
-// inner edge 23.5 mm into the rail from the field side (outwards either way).
+// inner edge 23.5 mm into the rail from the field side (outwards either way). Forces are k
+// times depths, so exact up to round-off: 1e-9 of k x 50 mm, as in StaticLawInEachCase (the
+// other side's push, k (23.5 - 41.5 mm), is 91.5 mm x k away).
 TEST(PostDerailment, ALateralPushKeepsItsSideUntilThePairSeparates) {
   PostDerailmentParameters p = kDefaults;
   p.max_penetration = 0.2;  // the depths here are beyond the default guard; the law is checked
