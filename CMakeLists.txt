@@ -96,10 +96,10 @@ list(FILTER RAILQUAKE_SOURCES EXCLUDE REGEX ".*/src/cli/.*\\.cpp$")
 # against 5 s in Release), so Debug builds compile these few files with -O2 as well
 # (debug info kept; asserts and the sanitizers still apply).
 set(RAILQUAKE_HOT_SOURCES
-    ${CMAKE_CURRENT_SOURCE_DIR}/src/vehicle/body.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/elements/body.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/vehicle/connector.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/vehicle/connector_law.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/src/vehicle/rigid_body.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/elements/rigid_body.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/contact/wheel_rail_contact.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/contact/post_derailment.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/system/assembler.cpp)

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "railquake/base/cpu_time.h"
 #include "railquake/elements/spring_damper.h"
 #include "railquake/integrators/observer.h"
 #include "railquake/integrators/run_summary.h"

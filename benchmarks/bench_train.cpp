@@ -13,7 +13,7 @@
 #include <memory>
 
 #include "bench_support.h"
-#include "railquake/analysis/derailment_monitor.h"
+#include "railquake/vehicle/derailment_monitor.h"
 #include "railquake/integrators/ida.h"
 #include "railquake/integrators/newmark.h"
 #include "railquake/integrators/static_equilibrium.h"

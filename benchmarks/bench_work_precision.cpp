@@ -68,6 +68,7 @@
 #include <string>
 #include <vector>
 
+#include "railquake/base/cpu_time.h"
 #include "railquake/integrators/sundials_library.h"
 #include "bench_support.h"
 #include "railquake/integrators/ida.h"

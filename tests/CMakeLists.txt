@@ -28,3 +28,16 @@ if(RAILQUAKE_SLOW_TEST_SOURCES)
   add_dependencies(railquake_slow_tests railquake_cli)
   gtest_discover_tests(railquake_slow_tests PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
 endif()
+
+# The folder layering (scripts/check-layers, README "Architecture"): the tree keeps it, and the
+# check catches an include that points up.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME Layers.IncludesPointDown
+           COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-layers)
+  add_test(NAME Layers.AnUpwardIncludeIsCaught
+           COMMAND ${CMAKE_COMMAND} -DPYTHON=$<TARGET_FILE:Python3::Interpreter>
+                   -DSCRIPT=${PROJECT_SOURCE_DIR}/scripts/check-layers
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layers_upward.cmake)
+  set_tests_properties(Layers.IncludesPointDown Layers.AnUpwardIncludeIsCaught PROPERTIES LABELS unit)
+endif()

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "railquake/analysis/derailment_monitor.h"
+#include "railquake/vehicle/derailment_monitor.h"
 #include "railquake/integrators/static_equilibrium.h"
 #include "railquake/system/jacobian_check.h"
 #include "railquake/vehicle/car.h"

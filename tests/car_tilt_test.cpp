@@ -18,14 +18,14 @@
 
 #include <Eigen/Geometry>
 
-#include "railquake/analysis/derailment_monitor.h"
+#include "railquake/vehicle/derailment_monitor.h"
 #include "railquake/elements/external_force.h"
 #include "railquake/integrators/ida.h"
 #include "railquake/integrators/observer.h"
 #include "railquake/integrators/static_equilibrium.h"
 #include "railquake/seismic/time_function.h"
 #include "railquake/vehicle/car.h"
-#include "railquake/vehicle/rigid_body.h"
+#include "railquake/elements/rigid_body.h"
 #include "test_support.h"
 
 namespace railquake {

@@ -11,7 +11,7 @@
 #include <numbers>
 #include <vector>
 
-#include "railquake/analysis/derailment_monitor.h"
+#include "railquake/vehicle/derailment_monitor.h"
 #include "railquake/integrators/ida.h"
 #include "railquake/io/train_results.h"
 #include "vehicle_support.h"

@@ -1,4 +1,4 @@
-// Finite rotations of the vehicle's bodies (vehicle/body.h, rigid_body.h, connector.h),
+// Finite rotations of the vehicle's bodies (elements/body.h, rigid_body.h, connector.h),
 // each against something independent:
 // - the Bryant rotation against Eigen's AngleAxis product Rx Ry Rz;
 // - the point's Jacobian and Hessian against central differences of its displacement;
@@ -17,10 +17,10 @@
 #include <Eigen/Geometry>
 
 #include "railquake/system/jacobian_check.h"
-#include "railquake/vehicle/body.h"
+#include "railquake/elements/body.h"
 #include "railquake/vehicle/connector.h"
 #include "railquake/vehicle/connector_law.h"
-#include "railquake/vehicle/rigid_body.h"
+#include "railquake/elements/rigid_body.h"
 
 #include "test_support.h"
 

@@ -12,6 +12,7 @@
 
 #include "railquake/analysis/fragility.h"
 #include "railquake/io/model_file.h"
+#include "railquake/io/fragility_counts_file.h"
 
 namespace railquake {
 namespace {

@@ -9,7 +9,7 @@
 #include "railquake/contact/wheel_rail_contact.h"
 #include "railquake/integrators/ida.h"
 #include "railquake/integrators/static_equilibrium.h"
-#include "railquake/vehicle/rigid_body.h"
+#include "railquake/elements/rigid_body.h"
 #include "test_support.h"
 
 namespace railquake {

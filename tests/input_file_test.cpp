@@ -17,6 +17,7 @@
 #include "railquake/io/line_file.h"
 #include "railquake/io/model_file.h"
 #include "railquake/io/record_reader.h"
+#include "railquake/io/fragility_counts_file.h"
 
 namespace railquake {
 namespace {

@@ -24,6 +24,7 @@
 
 #include "railquake/analysis/risk.h"
 #include "railquake/io/model_file.h"
+#include "railquake/io/risk_file.h"
 
 namespace railquake {
 namespace {

@@ -1,5 +1,5 @@
 // A rigid rectangular block rocking on two unilateral (Hertz) corner contacts with friction:
-// the finite-rotation body (vehicle/rigid_body.h) with the ground point contact
+// the finite-rotation body (elements/rigid_body.h) with the ground point contact
 // (contact/ground_point_contact.h), against the exact large-angle rocking equation of
 // Housner (1963),
 //   theta'' = -p^2 sin(alpha - theta),   p^2 = m g R / I_O = 3 g / (4 R),
@@ -17,8 +17,8 @@
 #include "railquake/integrators/ida.h"
 #include "railquake/system/assembler.h"
 #include "railquake/system/jacobian_check.h"
-#include "railquake/vehicle/body.h"
-#include "railquake/vehicle/rigid_body.h"
+#include "railquake/elements/body.h"
+#include "railquake/elements/rigid_body.h"
 #include "test_support.h"
 
 namespace railquake {

@@ -36,7 +36,7 @@
 #include "railquake/vehicle/anti_roll_bar.h"
 #include "railquake/vehicle/connector.h"
 #include "railquake/vehicle/connector_law.h"
-#include "railquake/vehicle/rigid_body.h"
+#include "railquake/elements/rigid_body.h"
 #include "test_support.h"
 #include "vehicle_support.h"
 

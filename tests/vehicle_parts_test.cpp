@@ -1,4 +1,4 @@
-// The generic multibody parts of the vehicle (vehicle/body.h, rigid_body.h, connector.h,
+// The generic multibody parts of the vehicle (elements/body.h, rigid_body.h, connector.h,
 // connector_law.h), each against something independent. The bodies here use the
 // small-rotation kinematics (RotationKinematics::small), whose formulas these tests write
 // out by hand; the finite rotations (the default) are tested in finite_rotation_test.cpp,
@@ -29,10 +29,10 @@
 #include "railquake/integrators/ida.h"
 #include "railquake/integrators/static_equilibrium.h"
 #include "railquake/system/jacobian_check.h"
-#include "railquake/vehicle/body.h"
+#include "railquake/elements/body.h"
 #include "railquake/vehicle/connector.h"
 #include "railquake/vehicle/connector_law.h"
-#include "railquake/vehicle/rigid_body.h"
+#include "railquake/elements/rigid_body.h"
 #include "test_support.h"
 
 namespace railquake {

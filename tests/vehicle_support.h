@@ -8,7 +8,7 @@
 
 #include <complex>
 
-#include "railquake/analysis/derailment_monitor.h"
+#include "railquake/vehicle/derailment_monitor.h"
 #include "railquake/analysis/modal.h"
 #include "railquake/integrators/static_equilibrium.h"
 #include "railquake/vehicle/car.h"

@@ -9,11 +9,13 @@
 
 #include "cli_support.h"
 #include "cli_validators.h"
+#include "railquake/base/json.h"
 #include "railquake/io/results_writer.h"  // json_number
 #include "railquake/analysis/fragility.h"
 #include "railquake/integrators/run_summary.h"  // json_escape
 #include "railquake/io/model_file.h"
 #include "railquake/version.h"
+#include "railquake/io/fragility_counts_file.h"
 
 namespace railquake::cli {
 namespace {

@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "railquake/base/json.h"
 #include "railquake/io/model_file.h"
 #include "railquake/seismic/motion_processing.h"
 #include "railquake/study/fragility_study.h"

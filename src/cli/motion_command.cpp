@@ -13,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "railquake/base/json.h"
 #include "railquake/integrators/run_summary.h"  // json_escape
 #include "railquake/io/record_reader.h"
 #include "railquake/io/synthesis_file.h"

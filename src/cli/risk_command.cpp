@@ -14,11 +14,13 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_support.h"
+#include "railquake/base/json.h"
 #include "railquake/io/results_writer.h"  // json_number
 #include "railquake/analysis/risk.h"
 #include "railquake/integrators/run_summary.h"  // json_escape
 #include "railquake/io/model_file.h"
 #include "railquake/version.h"
+#include "railquake/io/risk_file.h"
 
 namespace railquake::cli {
 namespace {

@@ -11,6 +11,8 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
+#include "railquake/base/cpu_time.h"
+
 #include "forced_setup_newton.h"
 #include "sundials_support.h"
 

@@ -6,6 +6,8 @@
 #include <limits>
 #include <vector>
 
+#include "railquake/base/cpu_time.h"
+
 #include "sundials_support.h"
 
 namespace railquake {

@@ -1,10 +1,9 @@
 #include "railquake/integrators/run_summary.h"
 
-#include <time.h>
-
 #include <cstdio>
 #include <sstream>
 
+#include "railquake/base/json.h"
 #include "railquake/integrators/linear_solver.h"
 
 namespace railquake {
@@ -45,25 +44,6 @@ std::string RunSummary::report() const {
     << "\n  step halvings   " << step_halvings
     << "\n  wall time       " << wall_seconds << " s (CPU " << cpu_seconds << " s)\n";
   return s.str();
-}
-
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-std::string json_escape(const std::string& in) {
-  std::string out;
-  for (char c : in) {
-    if (c == '"' || c == '\\') { out += '\\'; out += c; }
-    else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else out += c;
-  }
-  return out;
 }
 
 std::string RunSummary::to_json() const {

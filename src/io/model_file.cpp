@@ -34,13 +34,6 @@ using io_detail::location_of;
 
 namespace {
 
-std::string format_error(const std::string& file, int line, int column,
-                         const std::string& message, const std::string& rule) {
-  std::string where = file;
-  if (line > 0) where += ":" + std::to_string(line) + ":" + std::to_string(column);
-  return where + ": error: " + message + " [" + rule + "]";
-}
-
 const std::vector<std::string> kLinearSolvers = {"klu", "dense"};
 const std::vector<std::string> kMethods = {"ida", "newmark"};
 constexpr long long kMaxCount = 100'000'000;  // a sanity cap for counts (elements, steps)
@@ -945,24 +938,6 @@ void ModelBuilder::read_outputs(const MapReader& top) {
 }
 
 }  // namespace
-
-ModelError::ModelError(std::string file_in, int line_in, int column_in, std::string message_in,
-                       std::string rule_in)
-    : std::runtime_error(format_error(file_in, line_in, column_in, message_in, rule_in)),
-      file(std::move(file_in)),
-      line(line_in),
-      column(column_in),
-      message(std::move(message_in)),
-      rule(std::move(rule_in)) {}
-
-std::uint64_t fnv1a64(const std::string& bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV offset basis
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ULL;  // FNV prime
-  }
-  return h;
-}
 
 Model parse_model(const std::string& text, const std::string& file_name_for_messages) {
   const SchemaContext ctx(file_name_for_messages);

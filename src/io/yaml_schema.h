@@ -16,7 +16,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "railquake/io/model_file.h"
+#include "railquake/base/error.h"
 #include "railquake/io/motion_spec.h"
 #include "railquake/vehicle/car.h"
 

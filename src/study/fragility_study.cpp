@@ -1,4 +1,5 @@
 #include "railquake/io/results_writer.h"  // json_number
+#include "railquake/base/json.h"
 #include "railquake/study/fragility_study.h"
 
 #include <algorithm>

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <thread>
 
+#include "railquake/base/json.h"
+
 #include "../io/yaml_schema.h"
 #include "railquake/integrators/observer.h"
 #include "railquake/integrators/run_summary.h"

@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "railquake/base/json.h"
+
 #include "railquake/integrators/static_equilibrium.h"
 #include "railquake/integrators/sundials_library.h"
 #include "railquake/io/results_writer.h"  // json_number

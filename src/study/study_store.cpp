@@ -146,12 +146,6 @@ std::string case_key(const std::string& variant, const std::string& motion, int 
   return (variant.empty() ? std::string() : variant + "/") + motion + "/" + std::to_string(sub_case);
 }
 
-std::string hash_hex(std::uint64_t h) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
 StudyStore::StudyStore(const std::string& path, Mode mode) : path_(path) {
   if (mode == Mode::run) take_run_lock();
   const bool read_only = mode == Mode::read_only;

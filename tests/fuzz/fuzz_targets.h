@@ -20,6 +20,8 @@
 #include "railquake/io/vehicle_file.h"
 #include "railquake/study/fragility_study.h"
 #include "railquake/study/shake_table_file.h"
+#include "railquake/io/risk_file.h"
+#include "railquake/io/fragility_counts_file.h"
 
 namespace railquake::fuzz {
 

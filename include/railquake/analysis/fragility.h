@@ -73,13 +73,6 @@ struct JointFit {
 // ln beta) with theta_2 = theta_1 (1 + delta): never crossing.
 JointFit fit_non_crossing(const FragilityCounts& lower, const FragilityCounts& upper);
 
-// Reads "im,n,failures" CSV (that header exactly, in that order; '#' comments and blank
-// lines skipped); ModelError on bad input (io conventions: file:line:col [rule]), rules
-// header, format (field count, no rows), number, range (n < 1, failures outside [0, n],
-// im <= 0 or not strictly increasing); file-not-readable from load.
-FragilityCounts parse_fragility_counts(const std::string& text, const std::string& file);
-FragilityCounts load_fragility_counts(const std::string& path);
-
 // The expected number of damaged cars: P(x) (in [0, 1], else std::invalid_argument) times the expected number of running cars on the
 // line (parameters.md "Operation": 3.674 for 144 16-car trains a day at 75 m/s on 6.3 km).
 double expected_damaged_cars(double probability, double expected_running_cars = 3.674);

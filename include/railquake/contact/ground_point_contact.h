@@ -1,6 +1,6 @@
 // A point of a rigid body against a rigid, flat, level ground (the corner of a rocking block;
 // a car body's edge on the ground after it overturns). The point's displacement u(q) follows
-// the body's kinematics (vehicle/body.h, finite rotations where the body has them); the
+// the body's kinematics (elements/body.h, finite rotations where the body has them); the
 // ground is the plane z = ground_height in the point's displacement (its reference position
 // is at u_z = 0).
 //   penetration p = ground_height - u_z;   normal force N = (p / G)^(3/2) for p > 0 (Hertz),
@@ -14,7 +14,7 @@
 #include <string>
 
 #include "railquake/system/component.h"
-#include "railquake/vehicle/body.h"
+#include "railquake/elements/body.h"
 
 namespace railquake {
 

@@ -15,12 +15,6 @@ enum class TerminationReason {
 };
 const char* to_string(TerminationReason r);
 
-// CPU time consumed by the calling thread so far [s] (CLOCK_THREAD_CPUTIME_ID).
-double thread_cpu_seconds();
-
-// A string as a JSON string's contents (quotes, backslashes and control characters escaped).
-std::string json_escape(const std::string& s);
-
 struct RunSummary {
   std::string integrator;  // "ida", "newmark", "kinsol"
   TerminationReason reason = TerminationReason::invalid_options;

@@ -82,7 +82,9 @@
 #include <string>
 #include <vector>
 
-#include "railquake/analysis/derailment_monitor.h"
+#include "railquake/base/error.h"
+#include "railquake/base/hash.h"
+#include "railquake/vehicle/derailment_monitor.h"
 #include "railquake/integrators/ida.h"
 #include "railquake/integrators/newmark.h"
 #include "railquake/integrators/static_equilibrium.h"
@@ -97,12 +99,6 @@ struct ModelOutputs {
   std::vector<std::string> dofs;  // DOF names recorded (q and v)
   double interval = 1e-3;         // recording interval [s], a multiple of the output grid
   bool wheels = false;            // per-wheel lateral displacement and rise (with a train)
-};
-
-// 1-based line and column in the model file; 0 where there is none (e.g. unreadable file).
-struct SourceLocation {
-  int line = 0;
-  int column = 0;
 };
 
 // The `train:` section as built into the model's system.
@@ -137,19 +133,6 @@ struct Model {
   SourceLocation integrator_location;
 };
 
-// One bad input: what() = "file:line:col: error: <message> [rule]" (1-based line and
-// column; "file: error: ..." when there is no position, e.g. an unreadable file).
-class ModelError : public std::runtime_error {
- public:
-  ModelError(std::string file, int line, int column, std::string message, std::string rule);
-
-  std::string file;
-  int line = 0;
-  int column = 0;
-  std::string message;  // without the location prefix and rule suffix
-  std::string rule;     // e.g. "unknown-key", "required", "type", "positive"
-};
-
 // Reads and parses a model file; a missing or unreadable file is a ModelError too.
 Model load_model(const std::string& path);
 // Parses model text; file_name_for_messages names it in errors and in Model::file.
@@ -159,8 +142,5 @@ Model parse_model(const std::string& text, const std::string& file_name_for_mess
 // ModelError (rule "enum" or "integrator-option") located at the integrator section.
 void override_integrator(Model& model, const std::optional<std::string>& method,
                          const std::optional<double>& t_end);
-
-// FNV-1a 64-bit hash (the model's source_hash).
-std::uint64_t fnv1a64(const std::string& bytes);
 
 }  // namespace railquake

@@ -16,7 +16,7 @@
 //   "car_verdicts": [{car, derailed, time, criterion, mode, mechanism, wheel,
 //                     stability_angle, max_body_roll, max_wheelset_roll}, ...]}
 //   (criterion: none | lateral | climb_over | overturning; mode the phase, mechanism the
-//   kind: analysis/derailment_monitor.h).
+//   kind: vehicle/derailment_monitor.h).
 // Lengths in m, forces in N, times in s; max_rise is null when no step was checked.
 #pragma once
 
@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "railquake/analysis/derailment_monitor.h"
+#include "railquake/vehicle/derailment_monitor.h"
 #include "railquake/integrators/observer.h"
 #include "railquake/io/model_file.h"
 #include "railquake/io/results_writer.h"

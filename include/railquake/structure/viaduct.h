@@ -20,9 +20,9 @@
 #include "railquake/seismic/ground_motion.h"
 #include "railquake/seismic/wave_passage.h"
 #include "railquake/structure/block_support.h"
+#include "railquake/structure/deck_point.h"
 #include "railquake/structure/line.h"
 #include "railquake/system/system.h"
-#include "railquake/track/rail_track.h"
 
 namespace railquake {
 

@@ -33,7 +33,7 @@
 #include <string>
 #include <vector>
 
-#include "railquake/analysis/derailment_monitor.h"
+#include "railquake/vehicle/derailment_monitor.h"
 #include "railquake/contact/post_derailment.h"
 #include "railquake/integrators/ida.h"
 #include "railquake/integrators/newmark.h"

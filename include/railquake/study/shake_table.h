@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "railquake/analysis/derailment_monitor.h"
+#include "railquake/vehicle/derailment_monitor.h"
 #include "railquake/integrators/ida.h"
 #include "railquake/vehicle/car.h"
 

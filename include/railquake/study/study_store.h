@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "railquake/base/hash.h"
 #include "railquake/study/pga_limit.h"
 
 struct sqlite3;
@@ -73,7 +74,6 @@ class StoreError : public std::runtime_error {
 // "railquake <version> (<git describe>)": recorded in each case and part of its hash.
 std::string railquake_code_identity();
 std::string case_key(const std::string& variant, const std::string& motion, int sub_case);
-std::string hash_hex(std::uint64_t h);
 
 class StudyStore {
  public:

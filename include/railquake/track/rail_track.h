@@ -27,17 +27,12 @@
 #include <utility>
 #include <vector>
 
+#include "railquake/structure/deck_point.h"
 #include "railquake/system/component.h"
 #include "railquake/system/system.h"
 #include "railquake/track/beam_line.h"
 
 namespace railquake {
-
-// The deck's displacement in one direction at one point: sum_j c_j q_j over structure DOFs
-// (empty: the fixed ground).
-struct DeckPoint {
-  std::vector<std::pair<DofId, double>> terms;
-};
 
 enum class TrackDirection { lateral = 0, vertical = 1 };
 

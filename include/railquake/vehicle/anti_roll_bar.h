@@ -17,7 +17,7 @@
 #pragma once
 
 #include "railquake/system/component.h"
-#include "railquake/vehicle/body.h"
+#include "railquake/elements/body.h"
 
 namespace railquake {
 

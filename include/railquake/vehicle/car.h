@@ -22,9 +22,9 @@
 #include "railquake/system/assembler.h"
 #include "railquake/system/system.h"
 #include "railquake/track/rail_input.h"
-#include "railquake/vehicle/body.h"
+#include "railquake/elements/body.h"
 #include "railquake/vehicle/connector.h"
-#include "railquake/vehicle/rigid_body.h"
+#include "railquake/elements/rigid_body.h"
 
 namespace railquake {
 
@@ -71,7 +71,7 @@ struct VehicleParameters {
   //   0.5 to 2 MN/m over 20 mm (0.5 / 1 / 1.5 / 2 MN/m per 5 mm segment, 2 MN/m beyond).
   //   rebound [E]: 60 mm above it, a restraint cable/stop of 10 MN/m (50 kN at 65 mm).
   bool air_spring_stops = true;
-  // Exact rotations of every body (Bryant angles, vehicle/body.h); false: the
+  // Exact rotations of every body (Bryant angles, elements/body.h); false: the
   // small-rotation car, the finite one's limit at small amplitude (for comparisons).
   bool finite_rotations = true;
   double air_spring_bump_gap = 0.040;                         // [E] m

@@ -3,7 +3,7 @@
 // and point b (on another body, or the ground with optional prescribed motion) along a
 // fixed unit direction e.
 //
-// Kinematics (vehicle/body.h): the elongation along e is
+// Kinematics (elements/body.h): the elongation along e is
 //   d  = (u_a(q) - u_b(q)) . e + e . (u_ground,a(t) - u_ground,b(t)),
 //   d' = sum_k G_k v_k + e . (v_ground,a(t) - v_ground,b(t)),   G_k = dd/dq_k,
 // with u = u_cg + (R - I) r for finite rotations (then G depends on the state, and
@@ -27,7 +27,7 @@
 #include <vector>
 
 #include "railquake/system/component.h"
-#include "railquake/vehicle/body.h"
+#include "railquake/elements/body.h"
 #include "railquake/vehicle/connector_law.h"
 
 namespace railquake {

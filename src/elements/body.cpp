@@ -1,4 +1,4 @@
-#include "railquake/vehicle/body.h"
+#include "railquake/elements/body.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "railquake/analysis/derailment_monitor.h"
+#include "railquake/vehicle/derailment_monitor.h"
 
 #include <cmath>
 #include <sstream>

@@ -1,4 +1,4 @@
-#include "railquake/vehicle/rigid_body.h"
+#include "railquake/elements/rigid_body.h"
 
 #include <cmath>
 #include <sstream>

@@ -3,7 +3,7 @@
 // a wheelset spinning about its axle.
 //
 // Finite rotations (BodyDofs::rotations = finite, the default; Bryant angles q = (roll,
-// pitch, yaw), vehicle/body.h): with the body-frame angular velocity omega = K(q) q' and
+// pitch, yaw), elements/body.h): with the body-frame angular velocity omega = K(q) q' and
 // Euler's moment about the CG
 //   M = I omega' + omega x (I omega + h),   omega' = K q'' + K' q',   I = diag(Ix, Iy, Iz),
 // (h = I_spin Omega e_y, the spin momentum of a wheelset rolling at Omega about its axle,
@@ -36,7 +36,7 @@
 #include "railquake/system/constants.h"
 
 #include "railquake/system/component.h"
-#include "railquake/vehicle/body.h"
+#include "railquake/elements/body.h"
 
 namespace railquake {
 

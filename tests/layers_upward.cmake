@@ -1,0 +1,16 @@
+# Layers.AnUpwardIncludeIsCaught: scripts/check-layers on a made-up tree whose system folder
+# includes a cli header must exit 1 and name that include; the same tree without it exits 0.
+set(tree "${WORK_DIR}/layers_tree")
+file(REMOVE_RECURSE "${tree}")
+file(WRITE "${tree}/src/system/a.cpp" "#include \"railquake/system/a.h\"\n#include \"railquake/base/error.h\"\n")
+file(WRITE "${tree}/include/railquake/system/a.h" "#pragma once\n")
+execute_process(COMMAND "${PYTHON}" "${SCRIPT}" --root "${tree}" RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "a tree that points down was refused (exit ${rc}): ${out}")
+endif()
+file(APPEND "${tree}/src/system/a.cpp" "#include \"railquake/cli/b.h\"\n")
+execute_process(COMMAND "${PYTHON}" "${SCRIPT}" --root "${tree}" RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 1 OR NOT out MATCHES "src/system/a.cpp:3: system -> cli points up")
+  message(FATAL_ERROR "the upward include was not caught (exit ${rc}): ${out}")
+endif()
+file(REMOVE_RECURSE "${tree}")
