@@ -1,6 +1,8 @@
 // Internal to the CLI: writing result files and running the figure scripts.
 #pragma once
 
+#include "command_registry.h"
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -108,7 +110,7 @@ inline int run_guarded(const std::function<int()>& command) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "railquake: error: " << e.what() << "\n";
   }
-  return 2;
+  return kExitBadInput;
 }
 
 }  // namespace railquake::cli

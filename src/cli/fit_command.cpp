@@ -1,5 +1,6 @@
 #include "fit_command.h"
 
+#include <memory>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -8,11 +9,12 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_support.h"
+#include "command_registry.h"
 #include "cli_validators.h"
 #include "railquake/base/json.h"
 #include "railquake/io/results_writer.h"  // json_number
 #include "railquake/analysis/fragility.h"
-#include "railquake/integrators/run_summary.h"  // json_escape
+#include "railquake/integrators/run_summary.h"
 #include "railquake/io/model_file.h"
 #include "railquake/version.h"
 #include "railquake/io/fragility_counts_file.h"
@@ -55,13 +57,15 @@ std::string json(const LognormalFit& f) {
 
 }  // namespace
 
-void add_fit_command(CLI::App& app, FitArguments& a) {
-  CLI::App* fit = app.add_subcommand("fit", "Lognormal fragility fit of counts (im,n,failures CSV)");
+void register_fit_command(CommandRegistry& r) {
+  auto args = std::make_shared<FitArguments>();
+  FitArguments& a = *args;
+  CLI::App* fit = r.add("fit", "Lognormal fragility fit of counts (im,n,failures CSV)",
+                        [args] { return run_fit_command(*args); });
   fit->add_option("COUNTS", a.counts, "CSV with the header im,n,failures")->required();
   fit->add_option("--bootstrap", a.bootstrap, "Parametric bootstrap samples (0 = none)")->check(CLI::Range(0, 100000))->capture_default_str();
   fit->add_option("--seed", a.seed, "Seed of the bootstrap")->check(seed_value())->capture_default_str();
   fit->add_option("--out", a.out_dir, "Directory for fit.json (optional)");
-  fit->callback([&] { a.parsed = true; });
 }
 
 int run_fit_command(const FitArguments& a) {
@@ -80,12 +84,12 @@ int run_fit_command(const FitArguments& a) {
     print("maximum likelihood (binomial)", ml, a.bootstrap > 0);
     print("least squares on the fractions", ls, a.bootstrap > 0);
     if (!a.out_dir.empty()) {
-      if (!make_directory(a.out_dir)) return 2;
+      if (!make_directory(a.out_dir)) return kExitBadInput;
       const auto path = std::filesystem::path(a.out_dir) / "fit.json";
       std::ostringstream j;
       j << "{\n  \"railquake\": \"" << kVersion << "\",\n  \"counts\": \"" << json_escape(a.counts)
         << "\",\n  \"maximum_likelihood\": " << json(ml) << ",\n  \"least_squares\": " << json(ls) << "\n}\n";
-      if (!write_text(path, j.str())) return 1;
+      if (!write_text(path, j.str())) return kExitFailure;
       std::cout << "results: " << path.string() << "\n";
     }
     return ml.converged && ls.converged ? 0 : 1;

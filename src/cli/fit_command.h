@@ -11,14 +11,12 @@ class App;
 namespace railquake::cli {
 
 struct FitArguments {
-  bool parsed = false;
   std::string counts;
   int bootstrap = 0;
   std::uint64_t seed = 1;
   std::string out_dir;  // empty: print only
 };
 
-void add_fit_command(CLI::App& app, FitArguments& args);
 int run_fit_command(const FitArguments& args);  // 0 ok, 1 a fit did not converge, 2 bad input
 
 }  // namespace railquake::cli

@@ -1,8 +1,10 @@
 #include "fragility_command.h"
 
 #include "cli_support.h"
+#include "command_registry.h"
 #include "cli_validators.h"
 
+#include <memory>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -19,7 +21,6 @@
 namespace railquake::cli {
 namespace {
 
-constexpr int kOk = 0, kFailure = 1, kBadInput = 2;
 
 int coupled(const FragilityArguments& a) {
   // A bad study file throws a located ModelError: run_guarded reports it (exit 2).
@@ -47,19 +48,19 @@ int write_coupled_output(const FragilityStudy& st, const SeriesOutput& o, const 
   if (!v || !m) {
     std::cerr << "railquake: error: " << (v ? "motion '" + o.motion : "variant '" + o.variant) << "' is not in "
               << st.file << "\n";
-    return kBadInput;
+    return kExitBadInput;
   }
   const CoupledRunOptions& run = v->run;
   const auto plan = plan_sub_cases(st.line, run.vehicle.car_length, run.cars, run.heading);
   if (o.sub_case < 0 || o.sub_case >= static_cast<int>(plan.size())) {
     std::cerr << "railquake: error: sub case " << o.sub_case << " is not in 0.." << plan.size() - 1 << "\n";
-    return kBadInput;
+    return kExitBadInput;
   }
   if (o.car < 1 || o.car > run.cars) {
     std::cerr << "railquake: error: car " << o.car << " is not in 1.." << run.cars << "\n";
-    return kBadInput;
+    return kExitBadInput;
   }
-  if (!make_directory(dir)) return kBadInput;
+  if (!make_directory(dir)) return kExitBadInput;
   const GroundMotion base = load_motion(m->spec);
   const IntensityMeasures im = intensity_measures(base);
   const double pga = o.pga > 0.0 ? o.pga : im.pga;
@@ -101,7 +102,7 @@ int write_coupled_output(const FragilityStudy& st, const SeriesOutput& o, const 
     s << "\n";
   }
   const auto series = dir / (stem + "_series.csv");
-  if (!write_text(series, s.str())) return kFailure;
+  if (!write_text(series, s.str())) return kExitFailure;
   // The run's verdicts and counters (the figure marks the moments of derailment and of
   // hitting the guide from them).
   std::ostringstream j;
@@ -125,16 +126,19 @@ int write_coupled_output(const FragilityStudy& st, const SeriesOutput& o, const 
   }
   j << "\n  ]\n}\n";
   const auto json = dir / (stem + ".json");
-  if (!write_text(json, j.str())) return kFailure;
+  if (!write_text(json, j.str())) return kExitFailure;
   std::cout << "series (car " << o.car << "): " << series.string() << "; verdicts: " << json.string() << "\n";
   if (plot && run_figure_script("plot_coupled.py", {series.string(), json.string(), (dir / stem).string()}))
     std::cout << "figure: " << (dir / stem).string() << ".png, .svg\n";
-  return r.summary.ok() ? kOk : kFailure;
+  return r.summary.ok() ? kExitOk : kExitFailure;
 }
 
 
-void add_fragility_commands(CLI::App& app, FragilityArguments& a) {
-  CLI::App* c = app.add_subcommand("coupled", "One coupled run of a fragility study's sub case, with time series");
+void register_coupled_command(CommandRegistry& r) {
+  auto args = std::make_shared<FragilityArguments>();
+  FragilityArguments& a = *args;
+  CLI::App* c = r.add("coupled", "One coupled run of a fragility study's sub case, with time series",
+                      [args] { return run_fragility_command(*args); });
   c->add_option("STUDY", a.study, "Study file (YAML)")->required();
   c->add_option("--motion", a.motion, "Motion name in the study")->required();
   c->add_option("--variant", a.variant, "Variant name in the study (default: the base model)");
@@ -144,7 +148,6 @@ void add_fragility_commands(CLI::App& app, FragilityArguments& a) {
   c->add_option("--car", a.car, "Car whose time series is written (1 = front)")->capture_default_str();
   c->add_option("--out", a.out_dir, "Output directory (created)")->capture_default_str();
   c->add_flag("!--no-plot", a.plot, "Do not make the figure");
-  c->callback([&] { a.command = "coupled"; });
 }
 
 int run_fragility_command(const FragilityArguments& a) {

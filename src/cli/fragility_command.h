@@ -14,7 +14,6 @@ class App;
 namespace railquake::cli {
 
 struct FragilityArguments {
-  std::string command;  // "coupled"
   std::string study;
   std::string out_dir = "results";
   int jobs = 0;
@@ -26,7 +25,6 @@ struct FragilityArguments {
   int car = 1;  // whose time series (1-based, front car first)
 };
 
-void add_fragility_commands(CLI::App& app, FragilityArguments& args);
 // One coupled run of a study with its time series and verdicts: DIR/<stem>_series.csv,
 // DIR/<stem>.json and the figure DIR/<stem>.png/.svg. 0 ok, 1 solver or writing failure,
 // 2 a name or index not in the study.

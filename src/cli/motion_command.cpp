@@ -1,8 +1,10 @@
 #include "motion_command.h"
 
 #include "cli_support.h"
+#include "command_registry.h"
 #include "cli_validators.h"
 
+#include <memory>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -14,7 +16,7 @@
 #include <CLI/CLI.hpp>
 
 #include "railquake/base/json.h"
-#include "railquake/integrators/run_summary.h"  // json_escape
+#include "railquake/integrators/run_summary.h"
 #include "railquake/io/record_reader.h"
 #include "railquake/io/synthesis_file.h"
 #include "railquake/seismic/dominance.h"
@@ -26,7 +28,6 @@
 namespace railquake::cli {
 namespace {
 
-constexpr int kOk = 0, kFailure = 1, kBadInput = 2;
 
 std::string number(double x) {
   char buffer[32];
@@ -128,7 +129,7 @@ int info(const MotionArguments& a) {
   std::printf("  dominance time %.2f s (window %.2f-%.2f s, band %.2g-%.2g Hz, %.0f%% of the band's energy)\n", dom.time, dom.window_start, dom.window_end, d.low_hz, d.high_hz, 100.0 * dom.energy_share);
 
   const std::filesystem::path out(a.out_dir);
-  if (!make_directory(out)) return kBadInput;
+  if (!make_directory(out)) return kExitBadInput;
   std::ostringstream j;
   j << "{\n  \"railquake\": \"" << kVersion << "\",\n  " << motion_json(g) << ",\n  \"as_read\": "
     << measures_json(as_read) << ",\n  \"processed\": " << measures_json(m)
@@ -137,9 +138,9 @@ int info(const MotionArguments& a) {
     << ", \"band_hz\": [" << number(d.low_hz) << ", " << number(d.high_hz) << "], \"window_s\": " << number(d.window)
     << ", \"definition\": \"centre of the window with the largest integral of the band-passed acceleration squared\"}\n}\n";
   const std::filesystem::path json = out / (g.name + "_info.json");
-  if (!write_text(json, j.str())) return kFailure;
+  if (!write_text(json, j.str())) return kExitFailure;
   std::cout << "results: " << json.string() << "\n";
-  return kOk;
+  return kExitOk;
 }
 
 int spectrum(const MotionArguments& a) {
@@ -149,16 +150,16 @@ int spectrum(const MotionArguments& a) {
   const std::vector<double> periods = log_spaced_periods(a.t_min, a.t_max, a.points);
   const std::vector<SpectrumPoint> s = response_spectrum(g, periods, o);
   const std::filesystem::path out(a.out_dir);
-  if (!make_directory(out)) return kBadInput;
+  if (!make_directory(out)) return kExitBadInput;
   const std::filesystem::path csv = out / (g.name + "_spectrum.csv");
-  if (!write_text(csv, spectrum_csv(s, nullptr, 0.0, 0.0))) return kFailure;
+  if (!write_text(csv, spectrum_csv(s, nullptr, 0.0, 0.0))) return kExitFailure;
   std::size_t peak = 0;
   for (std::size_t i = 0; i < s.size(); ++i) if (s[i].psa > s[peak].psa) peak = i;
   std::printf("%s: %d-point %.0f%%-damped spectrum %.3g-%.3g s%s; peak PSA %.4g g at %.3g s\n", a.file.c_str(), a.points, 100.0 * a.damping, a.t_min, a.t_max, a.peer_procedure ? " (PEER's procedure)" : "", s[peak].psa / kStandardGravity, s[peak].period);
   std::cout << "results: " << csv.string() << "\n";
   if (a.plot && plot({"spectrum", csv.string(), (out / (g.name + "_spectrum")).string(), "--title", g.name}))
     std::cout << "figure: " << (out / (g.name + "_spectrum")).string() << ".png, .svg\n";
-  return kOk;
+  return kExitOk;
 }
 
 int synth(const MotionArguments& a) {
@@ -167,7 +168,7 @@ int synth(const MotionArguments& a) {
   const SynthesisResult r = synthesise(f.target, f.options);
   const std::filesystem::path wave(a.out_file);
   const std::filesystem::path dir = wave.parent_path().empty() ? std::filesystem::path(".") : wave.parent_path();
-  if (!make_directory(dir)) return kBadInput;
+  if (!make_directory(dir)) return kExitBadInput;
   const std::filesystem::path stem = dir / wave.stem();
 
   std::ostringstream w;
@@ -176,7 +177,7 @@ int synth(const MotionArguments& a) {
   const std::string spectrum_path = stem.string() + "_spectrum.csv", json_path = stem.string() + ".json";
   if (!write_text(wave, w.str()) ||
       !write_text(spectrum_path, spectrum_csv(r.spectrum, &r.target, f.options.band_min, f.options.band_max)))
-    return kFailure;
+    return kExitFailure;
   const IntensityMeasures m = intensity_measures(r.motion);
   std::ostringstream j;
   j << "{\n  \"railquake\": \"" << kVersion << "\",\n  \"target_file\": \"" << json_escape(f.file)
@@ -188,7 +189,7 @@ int synth(const MotionArguments& a) {
     << f.options.control_points << ",\n  ";
   if (f.standard_pga) j << "\"standard_pga_gal\": " << number(100.0 * *f.standard_pga) << ",\n  ";
   j << motion_json(r.motion) << ",\n  \"measures\": " << measures_json(m) << "\n}\n";
-  if (!write_text(json_path, j.str())) return kFailure;
+  if (!write_text(json_path, j.str())) return kExitFailure;
 
   std::printf("%s, seed %llu: %d iteration(s), max |Sa/target - 1| = %.3f over %.3g-%.3g s (at %.3g s) %s\n", f.name.c_str(), static_cast<unsigned long long>(f.options.seed), r.iterations, r.max_deviation, f.options.band_min, f.options.band_max, r.worst_period, r.converged ? "within the tolerance" : "OUTSIDE the tolerance");
   print_measures(m);
@@ -199,9 +200,9 @@ int synth(const MotionArguments& a) {
   if (!r.converged) {
     std::cerr << "railquake: error: the synthesised wave is outside the tolerance " << f.options.tolerance
               << " (max deviation " << r.max_deviation << " at " << r.worst_period << " s); written anyway\n";
-    return kFailure;
+    return kExitFailure;
   }
-  return kOk;
+  return kExitOk;
 }
 
 const CLI::Validator kPositive(
@@ -218,8 +219,11 @@ const CLI::Validator kPositive(
 
 }  // namespace
 
-CLI::App* add_motion_command(CLI::App& app, MotionArguments& a) {
-  CLI::App* motion = app.add_subcommand("motion", "Ground motions: records, spectra, synthesis");
+void register_motion_command(CommandRegistry& r) {
+  auto args = std::make_shared<MotionArguments>();
+  MotionArguments& a = *args;
+  CLI::App* motion = r.add("motion", "Ground motions: records, spectra, synthesis",
+                           [args] { return run_motion_command(*args); });
   motion->require_subcommand(1);
   auto record_options = [&](CLI::App* c) {
     c->add_option("FILE", a.file, "Record: PEER AT2, K-NET/KiK-net ASCII, two-column text")->required();
@@ -253,14 +257,13 @@ CLI::App* add_motion_command(CLI::App& app, MotionArguments& a) {
   synth_cmd->add_option("--out", a.out_file, "Wave file to write (CSV; beside it _spectrum.csv, .json, .png)")->required();
   synth_cmd->add_flag("!--no-plot", a.plot, "Do not make the figure");
   synth_cmd->callback([&] { a.command = "synth"; });
-  return motion;
 }
 
 int run_motion_command(const MotionArguments& a) {
   return run_guarded([&] {
     if (a.command == "spectrum" && !(a.t_max > a.t_min)) {
       std::cerr << "railquake: error: --t-max (" << a.t_max << ") must exceed --t-min (" << a.t_min << ")\n";
-      return kBadInput;
+      return kExitBadInput;
     }
     if (a.command == "info") return info(a);
     if (a.command == "spectrum") return spectrum(a);

@@ -36,7 +36,6 @@ struct MotionArguments {
 };
 
 // Adds `motion` with its three subcommands to app; `args` receives the values.
-CLI::App* add_motion_command(CLI::App& app, MotionArguments& args);
 // Runs the parsed command: 0 ok, 1 failure (synthesis outside its tolerance, writing), 2 bad input.
 int run_motion_command(const MotionArguments& args);
 

@@ -1,5 +1,6 @@
 #include "risk_command.h"
 
+#include <memory>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,10 +15,11 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_support.h"
+#include "command_registry.h"
 #include "railquake/base/json.h"
 #include "railquake/io/results_writer.h"  // json_number
 #include "railquake/analysis/risk.h"
-#include "railquake/integrators/run_summary.h"  // json_escape
+#include "railquake/integrators/run_summary.h"
 #include "railquake/io/model_file.h"
 #include "railquake/version.h"
 #include "railquake/io/risk_file.h"
@@ -200,11 +202,13 @@ std::vector<UnitGroup> unit_groups(const RiskStudy& st) {
 
 }  // namespace
 
-void add_risk_command(CLI::App& app, RiskArguments& a) {
-  CLI::App* risk = app.add_subcommand("risk", "Seismic risk: a hazard curve x the fragility curves (event tree)");
+void register_risk_command(CommandRegistry& r) {
+  auto args = std::make_shared<RiskArguments>();
+  RiskArguments& a = *args;
+  CLI::App* risk = r.add("risk", "Seismic risk: a hazard curve x the fragility curves (event tree)",
+                         [args] { return run_risk_command(*args); });
   risk->add_option("RISK", a.file, "Risk file (YAML, see studies/risk.yaml)")->required();
   risk->add_option("--out", a.out_dir, "Directory for risk.json and risk_units.csv (optional)");
-  risk->callback([&] { a.parsed = true; });
 }
 
 int run_risk_command(const RiskArguments& a) {
@@ -252,12 +256,12 @@ int run_risk_command(const RiskArguments& a) {
     }
 
     if (!a.out_dir.empty()) {
-      if (!make_directory(a.out_dir)) return 2;
+      if (!make_directory(a.out_dir)) return kExitBadInput;
       const auto json = std::filesystem::path(a.out_dir) / "risk.json";
       const auto csv = std::filesystem::path(a.out_dir) / "risk_units.csv";
       std::vector<std::pair<std::filesystem::path, std::string>> files{{json, risk_json(st, motions, groups)}};
       if (!groups.empty()) files.emplace_back(csv, risk_units_csv(groups));
-      if (!write_texts(files)) return 1;
+      if (!write_texts(files)) return kExitFailure;
       std::cout << "results: " << json.string() << (groups.empty() ? "" : ", " + csv.string()) << "\n";
     }
     return missing == 0 ? 0 : 1;

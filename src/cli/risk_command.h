@@ -13,12 +13,10 @@ class App;
 namespace railquake::cli {
 
 struct RiskArguments {
-  bool parsed = false;
   std::string file;
   std::string out_dir;  // empty: print only
 };
 
-void add_risk_command(CLI::App& app, RiskArguments& args);
 // 0 ok; 1 a motion whose derailment curve is not fitted (left out, named on stderr) or a
 // file could not be written; 2 bad input.
 int run_risk_command(const RiskArguments& args);

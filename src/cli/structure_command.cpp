@@ -1,8 +1,10 @@
 #include "structure_command.h"
 
 #include "cli_support.h"
+#include "command_registry.h"
 #include "cli_validators.h"
 
+#include <memory>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -21,7 +23,6 @@
 namespace railquake::cli {
 namespace {
 
-constexpr int kOk = 0, kFailure = 1, kBadInput = 2;
 
 int generate(const StructureArguments& a) {
   LineGeneratorOptions o;
@@ -31,17 +32,17 @@ int generate(const StructureArguments& a) {
   o.over_bridges = a.over_bridges;
   if (std::string e; !o.IsValid(&e)) {
     std::cerr << "railquake: error: " << e << "\n";
-    return kBadInput;
+    return kExitBadInput;
   }
   const Line line = generate_line(o);
   const std::filesystem::path out(a.out_file);
   if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
   // Exactly what models/line_6300.csv holds for seed 1 (its comments say how it was made).
   const std::string text = generated_line_csv(o);
-  if (!write_text(out, text)) return kFailure;
+  if (!write_text(out, text)) return kExitFailure;
   std::cout << "line '" << line.name << "': " << line.blocks.size() << " blocks, " << line.x_start() << "-"
             << line.x_end() << " m -> " << out.string() << "\n";
-  return kOk;
+  return kExitOk;
 }
 
 int line_response(const StructureArguments& a) {
@@ -50,13 +51,13 @@ int line_response(const StructureArguments& a) {
     study = load_line_response_study(a.study);
   } catch (const ModelError& e) {
     std::cerr << e.what() << "\n";
-    return kBadInput;
+    return kExitBadInput;
   }
   std::error_code ec;
   std::filesystem::create_directories(a.out_dir, ec);
   if (ec) {
     std::cerr << "railquake: error: cannot create output directory '" << a.out_dir << "': " << ec.message() << "\n";
-    return kBadInput;
+    return kExitBadInput;
   }
   const int jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::cout << "railquake " << kVersion << ": line-response study '" << study.name << "' (" << study.file << "), line "
@@ -73,7 +74,7 @@ int line_response(const StructureArguments& a) {
   if (!write_texts({{blocks, line_response_blocks_csv(results)},
                     {joints, line_response_joints_csv(results)},
                     {json, line_response_json(study, results)}}))
-    return kFailure;
+    return kExitFailure;
   int failures = 0;
   std::cout << "motion  PGA_gal  PGV_m_s  max_disp_mm  max_ductility  max_joint_angle_mrad  steps  wall_s  status\n";
   for (const auto& r : results) {
@@ -88,7 +89,7 @@ int line_response(const StructureArguments& a) {
   std::cout << "results: " << blocks.string() << ", " << joints.string() << ", " << json.string() << "\n";
   if (a.plot && run_figure_script("plot_line_response.py", {blocks.string(), joints.string(), (out / "line_response").string()}))
     std::cout << "figure: " << (out / "line_response").string() << ".png, .svg\n";
-  return failures == 0 ? kOk : kFailure;
+  return failures == 0 ? kExitOk : kExitFailure;
 }
 
 int section(const StructureArguments& a) {
@@ -108,13 +109,16 @@ int section(const StructureArguments& a) {
   for (const auto& b : r.blocks)
     std::printf("%-6s %-13s %9.1f %5.2f %6.3f %9.3f %11.2f %11.2f %11.1f\n", b.id.c_str(), to_string(b.type), b.x_centre,
                 b.kh, b.teq, b.period, 1e3 * b.static_displacement, 1e3 * b.skeleton_displacement, 1e-3 * b.mass);
-  return r.statics.ok() && r.modal_message.empty() ? kOk : kFailure;
+  return r.statics.ok() && r.modal_message.empty() ? kExitOk : kExitFailure;
 }
 
 }  // namespace
 
-void add_structure_commands(CLI::App& app, StructureArguments& a) {
-  CLI::App* line = app.add_subcommand("line", "Line databases");
+void register_structure_commands(CommandRegistry& r) {
+  auto args = std::make_shared<StructureArguments>();
+  StructureArguments& a = *args;
+  auto run = [args] { return run_structure_command(*args); };
+  CLI::App* line = r.add("line", "Line databases", run);
   line->require_subcommand(1);
   CLI::App* gen = line->add_subcommand("generate", "Generate a model line (models/line_6300.csv is seed 1)");
   gen->add_option("--seed", a.seed, "Seed")->check(seed_value())->capture_default_str();
@@ -124,7 +128,7 @@ void add_structure_commands(CLI::App& app, StructureArguments& a) {
   gen->add_option("--out", a.out_file, "CSV file to write")->required();
   gen->callback([&] { a.command = "generate"; });
 
-  CLI::App* sec = app.add_subcommand("section", "Extract a section; statics under a seismic coefficient; block periods");
+  CLI::App* sec = r.add("section", "Extract a section; statics under a seismic coefficient; block periods", run);
   sec->add_option("--line", a.line_file, "Line CSV (e.g. models/line_6300.csv)")->required();
   sec->add_option("--from", a.x_from, "Section start x, m")->required();
   sec->add_option("--to", a.x_to, "Section end x, m")->required();
@@ -135,7 +139,7 @@ void add_structure_commands(CLI::App& app, StructureArguments& a) {
   sec->add_flag("--track", a.track, "Include the two rails on fasteners");
   sec->callback([&] { a.command = "section"; });
 
-  CLI::App* lr = app.add_subcommand("line-response", "Run a line-response study (structure alone)");
+  CLI::App* lr = r.add("line-response", "Run a line-response study (structure alone)", run);
   lr->add_option("STUDY", a.study, "Study file (YAML, e.g. studies/line_response.yaml)")->required();
   lr->add_option("--out", a.out_dir, "Output directory (created)")->capture_default_str();
   lr->add_option("--jobs", a.jobs, "Threads (default: all cores)")->check(CLI::Range(1, 1024));

@@ -28,7 +28,6 @@ struct StructureArguments {
   bool plot = true;
 };
 
-void add_structure_commands(CLI::App& app, StructureArguments& args);
 // 0 ok, 1 failure (a solver failure, writing), 2 bad input.
 int run_structure_command(const StructureArguments& args);
 

@@ -1,8 +1,10 @@
 #include "study_command.h"
 
 #include "cli_support.h"
+#include "command_registry.h"
 #include "study_report.h"
 
+#include <memory>
 #include <unistd.h>
 
 #include <chrono>
@@ -35,7 +37,6 @@ FragilityStudy load_study_for(const StudyArguments& a) {
 
 namespace {
 
-constexpr int kOk = 0, kFailure = 1, kBadInput = 2;
 
 int threads_of(int jobs) { return jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
@@ -75,7 +76,7 @@ int plan(const StudyArguments& a) {
               e.cases, e.pending, e.runs_per_case, e.seconds_per_run,
               e.measured ? "measured in this store" : "estimated: 1.2 s per simulated second of 8 cars, Release",
               e.core_seconds / 3600.0, hms(e.core_seconds / std::min(jobs, std::max(1, e.pending))).c_str(), jobs);
-  return kOk;
+  return kExitOk;
 }
 
 int status(const StudyArguments& a) {
@@ -84,7 +85,7 @@ int status(const StudyArguments& a) {
   if (!std::filesystem::exists(store_path)) {
     std::cout << "no store at " << store_path.string() << ": nothing has run (" << plan_study(st).size()
               << " case(s) planned)\n";
-    return kOk;
+    return kExitOk;
   }
   StudyStore store(store_path.string(), StudyStore::Mode::read_only);  // status changes nothing
   std::map<CaseState, int> count;
@@ -104,7 +105,7 @@ int status(const StudyArguments& a) {
   if (e.pending > 0)
     std::printf("remaining: %d case(s), about %s on %d thread(s)\n", e.pending,
                 hms(e.core_seconds / std::min(threads_of(a.jobs), e.pending)).c_str(), threads_of(a.jobs));
-  return kOk;
+  return kExitOk;
 }
 
 // The progress line: live on a terminal, silent otherwise (--verbose: a line per run).
@@ -150,7 +151,7 @@ class Progress {
 int run(const StudyArguments& a) {
   const FragilityStudy st = load_study_for(a);
   const auto out = study_out_dir(a);
-  if (!make_directory(out)) return kBadInput;
+  if (!make_directory(out)) return kExitBadInput;
   StudyStore store((out / "study.sqlite").string(), StudyStore::Mode::run);
   StudyRunOptions o;
   o.jobs = threads_of(a.jobs);
@@ -171,7 +172,7 @@ int run(const StudyArguments& a) {
               o.jobs, sum.reused, sum.failed);
   const int series = write_series_outputs(st, store, out, a.plot);
   const int rc = write_study_report(st, store, out, a.plot);
-  return rc != kOk ? rc : (sum.failed > 0 || series != kOk ? kFailure : kOk);
+  return rc != kExitOk ? rc : (sum.failed > 0 || series != kExitOk ? kExitFailure : kExitOk);
 }
 
 int report(const StudyArguments& a) {
@@ -181,7 +182,7 @@ int report(const StudyArguments& a) {
   if (!std::filesystem::exists(path)) {
     std::cerr << "railquake: error: no store at " << path.string() << " (run `railquake study run " << a.study
               << "` first)\n";
-    return kBadInput;
+    return kExitBadInput;
   }
   StudyStore store(path.string());
   return write_study_report(st, store, out, a.plot);
@@ -189,8 +190,11 @@ int report(const StudyArguments& a) {
 
 }  // namespace
 
-void add_study_commands(CLI::App& app, StudyArguments& a) {
-  CLI::App* s = app.add_subcommand("study", "A study: plan its cases, run them into its store, status, report");
+void register_study_commands(CommandRegistry& registry) {
+  auto args = std::make_shared<StudyArguments>();
+  StudyArguments& a = *args;
+  auto run_it = [args] { return run_study_command(*args); };
+  CLI::App* s = registry.add("study", "A study: plan its cases, run them into its store, status, report", run_it);
   s->require_subcommand(1);
   auto common = [&](CLI::App* c) {
     c->add_option("STUDY", a.study, "Study file (YAML, e.g. studies/fragility.yaml)")->required();
@@ -217,7 +221,7 @@ void add_study_commands(CLI::App& app, StudyArguments& a) {
   q->add_flag("!--no-plot", a.plot, "Do not make the figures");
   q->callback([&] { a.command = "report"; });
 
-  CLI::App* f = app.add_subcommand("fragility", "Run a fragility study (the same as `railquake study run`)");
+  CLI::App* f = registry.add("fragility", "Run a fragility study (the same as `railquake study run`)", run_it);
   f->add_option("STUDY", a.study, "Study file (YAML, e.g. studies/fragility.yaml)")->required();
   f->add_option("--out", a.out_dir, "Output directory with the store (default: out/<study name>)");
   f->add_option("--sub-cases", a.sub_cases, "Only these sub cases, instead of the file's");
@@ -241,7 +245,7 @@ int run_study_command(const StudyArguments& a) {
       return report(a);
     } catch (const StoreError& e) {
       std::cerr << "railquake: error: " << e.what() << "\n";
-      return kFailure;
+      return kExitFailure;
     }
   });
 }

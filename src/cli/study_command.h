@@ -30,7 +30,6 @@ struct StudyArguments {
 
 
 
-void add_study_commands(CLI::App& app, StudyArguments& args);
 // The study file with --sub-cases applied (std::invalid_argument when one is out of range).
 FragilityStudy load_study_for(const StudyArguments& args);
 // 0 ok, 1 failure (failed or missing cases, writing), 2 bad input.

@@ -10,6 +10,7 @@
 #include "study_command.h"
 #include "study_report.h"
 
+#include <memory>
 #include <cstdlib>
 #include <iostream>
 #include <map>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "cli_support.h"
+#include "command_registry.h"
 
 #ifdef RAILQUAKE_HAVE_MPI
 // The C API only (Open MPI's and MPICH's mpi.h pull in their deprecated C++ bindings).
@@ -71,7 +73,7 @@ std::string receive_text(MPI_Status* st) {
 
 int writer(const FragilityStudy& st, const StudyArguments& a, int size) {
   const auto out = study_out_dir(a);
-  if (!make_directory(out)) return 2;
+  if (!make_directory(out)) return kExitBadInput;
   StudyStore store((out / "study.sqlite").string(), StudyStore::Mode::run);
   store.set_meta("study", st.name);
   store.set_meta("study_file", st.file);

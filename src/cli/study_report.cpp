@@ -1,8 +1,10 @@
 #include "study_report.h"
 
 #include "cli_support.h"
+#include "command_registry.h"
 #include "fragility_command.h"
 
+#include <memory>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -10,7 +12,7 @@
 namespace railquake::cli {
 
 int write_study_report(const FragilityStudy& st, const StudyStore& store, const std::filesystem::path& out, bool plot) {
-  if (!make_directory(out)) return 2;
+  if (!make_directory(out)) return kExitBadInput;
   const ComposedStudy c = compose_study(st, store);
   double wall = 0.0;
   int jobs = 0;
@@ -22,7 +24,7 @@ int write_study_report(const FragilityStudy& st, const StudyStore& store, const 
                     {counts, fragility_counts_csv(c.results)},
                     {runs, fragility_runs_csv(c.results)},
                     {json, fragility_json(st, c.results, wall, jobs)}}))
-    return 1;
+    return kExitFailure;
   int failed = 0, deviation_failed = 0;
   std::cout << "variant  motion  state  median_gal (95% curvature; bootstrap)  zeta  R2(lsq)  median_lsq_gal  zeta_lsq  "
                "median_pgv_m_s\n";

@@ -20,6 +20,7 @@
 #include "railquake/seismic/time_function.h"
 #include "railquake/io/vehicle_file.h"
 #include "railquake/track/moving_load.h"
+#include "integrator_section.h"
 #include "yaml_schema.h"
 
 namespace railquake {
@@ -35,7 +36,6 @@ using io_detail::location_of;
 namespace {
 
 const std::vector<std::string> kLinearSolvers = {"klu", "dense"};
-const std::vector<std::string> kMethods = {"ida", "newmark"};
 constexpr long long kMaxCount = 100'000'000;  // a sanity cap for counts (elements, steps)
 
 LinearSolverKind linear_solver_of(const std::string& s) {
@@ -767,7 +767,7 @@ void ModelBuilder::read_integrator(const MapReader& top) {
                                {"method", "t_end", "output_interval", "ida", "newmark"});
   integrator_section_ = top.key_location("integrator");
   model_.integrator_location = integrator_section_;
-  model_.integrator = s.choice_or("method", "ida", kMethods);
+  parse_integrator_method(s.choice_or("method", to_string(model_.integrator), integrator_names()), &model_.integrator);
   const double t_end = s.number("t_end", Bound::positive);
   output_interval_ = s.number_or("output_interval", model_.ida.output_interval, Bound::positive);
   model_.ida.t_end = model_.newmark.t_end = t_end;
@@ -776,68 +776,20 @@ void ModelBuilder::read_integrator(const MapReader& top) {
   KeyLocations shared;
   add_written_keys(s, {"t_end", "output_interval"}, shared);
 
-  KeyLocations ida_keys = shared;
-  SourceLocation ida_at = integrator_section_;
-  if (s.has("ida")) {
-    const std::vector<std::string> keys = {"rtol", "atol", "max_order", "max_step",
-                                           "initial_step", "min_step", "max_steps",
-                                           "event_location", "restart_at_events", "error_test",
-                                           "linear_solver"};
-    const MapReader o = s.open("ida", "the ida section", keys);
-    IdaOptions& ida = model_.ida;
-    o.number_into("rtol", ida.rtol, Bound::positive);
-    o.number_into("atol", ida.atol, Bound::positive);
-    o.integer_into("max_order", ida.max_order, 1, 5);
-    o.number_into("max_step", ida.max_step, Bound::non_negative);
-    o.number_into("initial_step", ida.initial_step, Bound::non_negative);
-    o.number_into("min_step", ida.min_step, Bound::non_negative);
-    o.integer_into("max_steps", ida.max_steps, 1, kMaxCount * 100);
-    o.boolean_into("event_location", ida.event_location);
-    o.boolean_into("restart_at_events", ida.restart_at_events);
-    if (o.has("error_test")) {
-      ida.error_test = o.choice("error_test", {"all", "displacements_only"}) == "all"
-                           ? ErrorTestScope::all
-                           : ErrorTestScope::displacements_only;
-    }
-    if (o.has("linear_solver")) {
-      ida.linear_solver = linear_solver_of(o.choice("linear_solver", kLinearSolvers));
-    }
-    add_written_keys(o, keys, ida_keys);
-    ida_at = s.key_location("ida");
-  }
-
-  KeyLocations newmark_keys = shared;
-  SourceLocation newmark_at = integrator_section_;
-  if (s.has("newmark")) {
-    const std::vector<std::string> keys = {
-        "step", "beta", "gamma", "hht_alpha", "force_tolerance", "displacement_tolerance",
-        "max_iterations", "modified_newton", "max_halvings", "linear_solver"};
-    const MapReader o = s.open("newmark", "the newmark section", keys);
-    NewmarkOptions& nm = model_.newmark;
-    o.number_into("step", nm.step, Bound::positive);
-    o.optional_number_into("beta", nm.beta);
-    o.optional_number_into("gamma", nm.gamma);
-    o.number_into("hht_alpha", nm.hht_alpha);
-    o.number_into("force_tolerance", nm.force_tolerance, Bound::positive);
-    o.number_into("displacement_tolerance", nm.displacement_tolerance, Bound::non_negative);
-    o.integer_into("max_iterations", nm.max_iterations, 1, kMaxCount);
-    o.boolean_into("modified_newton", nm.modified_newton);
-    o.integer_into("max_halvings", nm.max_halvings, 0, kMaxCount);
-    if (o.has("linear_solver")) {
-      nm.linear_solver = linear_solver_of(o.choice("linear_solver", kLinearSolvers));
-    }
-    add_written_keys(o, keys, newmark_keys);
-    newmark_at = s.key_location("newmark");
-  }
+  KeyLocations ida_keys = shared, newmark_keys = shared;
+  const SourceLocation ida_at = s.has("ida") ? s.key_location("ida") : integrator_section_;
+  const SourceLocation newmark_at = s.has("newmark") ? s.key_location("newmark") : integrator_section_;
+  io_detail::read_ida_section(s, model_.ida, &ida_keys);
+  io_detail::read_newmark_section(s, model_.newmark, &newmark_keys);
 
   // The core's validators hold the cross-field rules (HHT range, step vs interval...).
   // The chosen method is always checked; the other when the file configures it.
   std::string error;
-  if ((model_.integrator == "ida" || s.has("ida")) && !model_.ida.IsValid(&error)) {
+  if ((model_.integrator == IntegratorMethod::ida || s.has("ida")) && !model_.ida.IsValid(&error)) {
     ctx_.fail(locate_option(error, ida_keys, ida_at), "invalid ida options: " + error,
               "integrator-option");
   }
-  if ((model_.integrator == "newmark" || s.has("newmark")) && !model_.newmark.IsValid(&error)) {
+  if ((model_.integrator == IntegratorMethod::newmark || s.has("newmark")) && !model_.newmark.IsValid(&error)) {
     ctx_.fail(locate_option(error, newmark_keys, newmark_at), "invalid newmark options: " + error,
               "integrator-option");
   }
@@ -962,11 +914,10 @@ void override_integrator(Model& model, const std::optional<std::string>& method,
                          const std::optional<double>& t_end) {
   const SourceLocation at = model.integrator_location;
   if (method) {
-    if (*method != "ida" && *method != "newmark") {
+    if (!parse_integrator_method(*method, &model.integrator)) {
       throw ModelError(model.file, at.line, at.column,
                        "--integrator must be one of ida, newmark, got '" + *method + "'", "enum");
     }
-    model.integrator = *method;
   }
   if (t_end) {
     if (!std::isfinite(*t_end) || !(*t_end > 0.0)) {
@@ -976,11 +927,11 @@ void override_integrator(Model& model, const std::optional<std::string>& method,
     model.ida.t_end = model.newmark.t_end = *t_end;
   }
   std::string error;
-  const bool valid = model.integrator == "ida" ? model.ida.IsValid(&error)
-                                               : model.newmark.IsValid(&error);
+  const bool valid = model.integrator == IntegratorMethod::ida ? model.ida.IsValid(&error)
+                                                               : model.newmark.IsValid(&error);
   if (!valid) {
     throw ModelError(model.file, at.line, at.column,
-                     "invalid " + model.integrator + " options (with the command-line overrides): " +
+                     "invalid " + std::string(to_string(model.integrator)) + " options (with the command-line overrides): " +
                          error,
                      "integrator-option");
   }

@@ -60,7 +60,7 @@ ResultsWriter::ResultsWriter(const Model& model, std::filesystem::path directory
     : directory_(std::move(directory)),
       model_name_(model.name),
       model_file_(model.file),
-      integrator_(model.integrator),
+      integrator_(to_string(model.integrator)),
       source_hash_(model.source_hash),
       names_(model.outputs.dofs),
       interval_(model.outputs.interval),

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <stdexcept>
+#include <variant>
 
 #include "railquake/system/assembler.h"
 #include "railquake/system/system.h"
@@ -12,7 +13,6 @@
 namespace railquake {
 
 const char* to_string(RailModel m) { return m == RailModel::beam ? "beam" : "deck"; }
-const char* to_string(CoupledIntegrator m) { return m == CoupledIntegrator::newmark ? "newmark" : "ida"; }
 
 CoupledRunOptions::CoupledRunOptions() {
   // Chosen by benchmarks/bench_train.cpp (8-car train, prescribed rails): rtol 1e-4 without
@@ -355,17 +355,9 @@ CoupledRunResult run_coupled(const CoupledCase& c, const CoupledRunOptions& o) {
   DerailmentMonitorOptions mo = o.monitor;
   mo.stop_at_derailment = false;
   CoupledObserver obs(a, train, o.vehicle, c, mo, deck.get(), v);
-  if (o.integrator == CoupledIntegrator::ida) {
-    IdaOptions io = o.ida;
-    io.t_start = t_s;
-    io.t_end = t_e;
-    out.summary = IdaIntegrator(io).run(a, y, yp, &obs);
-  } else {
-    NewmarkOptions no = o.newmark;
-    no.t_start = t_s;
-    no.t_end = t_e;
-    out.summary = NewmarkIntegrator(no).run(a, y, yp, &obs);
-  }
+  IntegratorOptions chosen = choose_integrator(o.integrator, o.ida, o.newmark);
+  std::visit([&](auto& options) { options.t_start = t_s, options.t_end = t_e; }, chosen);
+  out.summary = run_integrator(chosen, a, y, yp, &obs);
   out.stopped_early = obs.settled();
   const auto& events = obs.monitor().car_derailments();
   const auto& maxima = obs.monitor().wheel_maxima();

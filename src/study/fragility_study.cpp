@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "../io/integrator_section.h"
 #include "../io/yaml_schema.h"
 #include "railquake/integrators/run_summary.h"
 #include "railquake/io/line_file.h"
@@ -407,20 +408,33 @@ FragilityStudy parse_fragility_study(const std::string& text, const std::string&
     if (m.has("run")) {
       const MapReader r = m.open("run", "the run section",
                                  {"lead_s", "tail_s", "integrator", "rtol", "atol", "newmark_step_s", "section_margin_m",
-                                  "max_steps", "fallback"});
+                                  "max_steps", "fallback", "ida", "newmark"});
       r.number_into("lead_s", run.lead_time, Bound::non_negative);
       r.number_into("tail_s", run.tail_time, Bound::non_negative);
       // A coupled window longer than an hour is no earthquake (1e300 passed and 'study
       // plan' printed a negative wall time).
       if (run.lead_time > 3600.0) r.fail("lead_s", "lead_s must be at most 3600 s", "range");
       if (run.tail_time > 3600.0) r.fail("tail_s", "tail_s must be at most 3600 s", "range");
-      run.integrator = r.choice_or("integrator", run.integrator == CoupledIntegrator::newmark ? "newmark" : "ida", {"ida", "newmark"}) == "newmark"
-                           ? CoupledIntegrator::newmark : CoupledIntegrator::ida;
+      parse_integrator_method(r.choice_or("integrator", to_string(run.integrator), integrator_names()), &run.integrator);
+      // rtol, atol, max_steps and newmark_step_s are the short forms of ida.rtol, ida.atol,
+      // ida.max_steps and newmark.step: one of the two, not both.
+      for (const auto& [flat, section, key] : {std::tuple{"rtol", "ida", "rtol"}, std::tuple{"atol", "ida", "atol"},
+                                               std::tuple{"max_steps", "ida", "max_steps"},
+                                               std::tuple{"newmark_step_s", "newmark", "step"}}) {
+        if (r.has(flat) && r.has(section) && r.open(section, std::string("the ") + section + " section",
+                                                    section == std::string("ida") ? io_detail::ida_section_keys()
+                                                                                  : io_detail::newmark_section_keys())
+                                                 .has(key)) {
+          r.fail(flat, std::string(flat) + " and " + section + "." + key + " say the same: give one", "duplicate");
+        }
+      }
       r.number_into("rtol", run.ida.rtol, Bound::positive);
       r.number_into("atol", run.ida.atol, Bound::positive);
       r.number_into("newmark_step_s", run.newmark.step, Bound::positive);
       r.number_into("section_margin_m", run.section_margin, Bound::non_negative);
       r.integer_into("max_steps", run.ida.max_steps, 1, 1'000'000'000);
+      io_detail::read_ida_section(r, run.ida);
+      io_detail::read_newmark_section(r, run.newmark);
       run.newmark_after_ida_failure =
           r.choice_or("fallback", run.newmark_after_ida_failure ? "newmark" : "none", {"newmark", "none"}) == "newmark";
     }

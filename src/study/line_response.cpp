@@ -10,6 +10,7 @@
 
 #include "railquake/base/json.h"
 
+#include "../io/integrator_section.h"
 #include "../io/yaml_schema.h"
 #include "railquake/integrators/observer.h"
 #include "railquake/integrators/run_summary.h"
@@ -147,14 +148,7 @@ LineResponseStudy parse_line_response_study(const std::string& text, const std::
   st.ida.rtol = 1e-4;  // maxima to ~0.1 % (the block tests)
   st.ida.atol = 1e-7;
   st.ida.max_steps = 10000000;
-  if (top.has("ida")) {
-    const MapReader o = top.open("ida", "the ida section", {"rtol", "atol", "max_order", "max_step", "max_steps"});
-    o.number_into("rtol", st.ida.rtol, Bound::positive);
-    o.number_into("atol", st.ida.atol, Bound::positive);
-    o.integer_into("max_order", st.ida.max_order, 1, 5);
-    o.number_into("max_step", st.ida.max_step, Bound::non_negative);
-    o.integer_into("max_steps", st.ida.max_steps, 1, 1000000000);
-  }
+  io_detail::read_ida_section(top, st.ida);
   st.ida.output_interval = 0.01;  // joints watched every 10 ms (a tenth of the shortest period)
   st.t_end = top.number_or("t_end", 0.0, Bound::positive);
   return st;

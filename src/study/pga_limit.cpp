@@ -164,7 +164,7 @@ SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, doubl
       return r;
     };
     CoupledRunResult r = attempt(run);
-    rec.integrator = run.integrator == CoupledIntegrator::ida ? "ida" : "newmark";
+    rec.integrator = to_string(run.integrator);
     // Any IDA failure is run again with Newmark, as the README says: also one before the
     // first step (the consistent initial condition, an exception in setting up), which the
     // retry skipped while it asked for steps > 0. Invalid options are not a failure of IDA.

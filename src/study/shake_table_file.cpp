@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "../io/integrator_section.h"
 #include "../io/yaml_schema.h"
 #include "railquake/io/vehicle_file.h"
 
@@ -93,23 +94,7 @@ ShakeTableStudy parse_shake_table_study(const std::string& text, const std::stri
   st.ida.atol = 1e-7;
   st.ida.max_steps = 400000;
   st.ida.min_step = 1e-10;
-  if (top.has("ida")) {
-    const MapReader o = top.open("ida", "the ida section",
-                                 {"rtol", "atol", "max_order", "max_step", "min_step", "max_steps",
-                                  "event_location", "restart_at_events", "error_test"});
-    o.number_into("rtol", st.ida.rtol, Bound::positive);
-    o.number_into("atol", st.ida.atol, Bound::positive);
-    o.integer_into("max_order", st.ida.max_order, 1, 5);
-    o.number_into("max_step", st.ida.max_step, Bound::non_negative);
-    o.number_into("min_step", st.ida.min_step, Bound::non_negative);
-    o.integer_into("max_steps", st.ida.max_steps, 1, 100000000);
-    o.boolean_into("event_location", st.ida.event_location);
-    o.boolean_into("restart_at_events", st.ida.restart_at_events);
-    if (o.has("error_test"))
-      st.ida.error_test = o.choice("error_test", {"all", "displacements_only"}) == "all"
-                              ? ErrorTestScope::all
-                              : ErrorTestScope::displacements_only;
-  }
+  io_detail::read_ida_section(top, st.ida);
   if (top.has("monitor")) {
     const MapReader m = top.open("monitor", "the monitor section",
                                  {"lateral_limit", "rise_limit", "mode_window", "quotient_min_load",

@@ -86,6 +86,7 @@
 #include "railquake/base/hash.h"
 #include "railquake/vehicle/derailment_monitor.h"
 #include "railquake/integrators/ida.h"
+#include "railquake/integrators/integrator_choice.h"
 #include "railquake/integrators/newmark.h"
 #include "railquake/integrators/static_equilibrium.h"
 #include "railquake/system/system.h"
@@ -122,7 +123,7 @@ struct Model {
   std::vector<BeamLine> beam_lines;
   std::optional<ModelTrain> train;  // set when the file has a `train:` section
 
-  std::string integrator = "ida";  // "ida" or "newmark"
+  IntegratorMethod integrator = IntegratorMethod::ida;
   IdaOptions ida;
   NewmarkOptions newmark;
   bool static_start = false;       // default true when there is a train

@@ -36,6 +36,7 @@
 #include "railquake/vehicle/derailment_monitor.h"
 #include "railquake/contact/post_derailment.h"
 #include "railquake/integrators/ida.h"
+#include "railquake/integrators/integrator_choice.h"
 #include "railquake/integrators/newmark.h"
 #include "railquake/integrators/run_summary.h"
 #include "railquake/seismic/ground_motion.h"
@@ -48,9 +49,8 @@
 namespace railquake {
 
 enum class RailModel { deck = 0, beam = 1 };
-enum class CoupledIntegrator { ida = 0, newmark = 1 };
+using CoupledIntegrator = IntegratorMethod;  // the one choice (integrators/integrator_choice.h)
 const char* to_string(RailModel m);
-const char* to_string(CoupledIntegrator m);
 
 struct CoupledRunOptions {
   VehicleParameters vehicle;
