@@ -12,7 +12,7 @@
 #include <filesystem>
 #include <string>
 
-#include "railquake/study/study_store.h"
+#include "railquake/study/fragility_store.h"
 
 namespace railquake {
 namespace {

@@ -16,7 +16,7 @@
 #include <sqlite3.h>
 
 #include "railquake/io/model_file.h"
-#include "railquake/study/study_engine.h"
+#include "railquake/study/fragility_engine.h"
 
 namespace railquake {
 namespace {

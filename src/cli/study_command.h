@@ -1,17 +1,17 @@
-// railquake study plan|run|status|report STUDY, and railquake fragility STUDY (= study run):
-// the study engine's commands (study/study_engine.h). The store is OUT/study.sqlite.
+// railquake study plan|run|status|report STUDY, railquake fragility STUDY (= study run) and
+// railquake shake-table STUDY (= study run of a shake-table study): the engine's commands
+// (study/study_engine.h) for every study kind, chosen by the file's `study:` (study_kinds.cpp).
+// The store is OUT/study.sqlite.
 #pragma once
 
+#include <filesystem>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
-namespace CLI {
-class App;
-}
-
-namespace railquake {
-struct FragilityStudy;
-}
+#include "railquake/study/case_store.h"
+#include "railquake/study/study_kind.h"
 
 namespace railquake::cli {
 
@@ -22,22 +22,37 @@ struct StudyArguments {
   int jobs = 0;         // 0: all cores
   bool plot = true;
   bool retry_failed = false;
-  bool verbose = false;  // a line per coupled run on stderr
-  // --sub-cases: run (or plan, report) these sub cases instead of the file's. Not part of
-  // the cases' hashes: a reduced run fills the same store that the full study then reuses.
+  bool verbose = false;  // a line per run of a case on stderr
+  // --sub-cases (fragility): run (or plan, report) these sub cases instead of the file's. Not
+  // part of the cases' hashes: a reduced run fills the same store that the full study then reuses.
   std::vector<int> sub_cases;
 };
 
+// The CLI's side of a study kind: the library kind, and how the commands show and report it.
+struct CliStudy {
+  std::unique_ptr<StudyKind> kind;
+  // `study plan`: the cases and a cost estimate (store: null when there is none yet).
+  // Empty: one line per case (key, input hash, state).
+  std::function<void(const CaseStore* store, int jobs)> print_plan;
+  // `study status`, after the counts: what is left to run (may be empty).
+  std::function<void(const CaseStore& store, int jobs)> print_remaining;
+  // `study report`: the result files and figures from the store; 0, or 1 when cases are
+  // missing, a case failed, or writing failed.
+  std::function<int(CaseStore& store, const std::filesystem::path& out, bool plot)> report;
+  // After `study run`: what the run adds to the report (fragility: the series runs); empty: report.
+  std::function<int(CaseStore& store, const std::filesystem::path& out, bool plot)> after_run;
+};
 
+// The study of a file, by its `study:` kind; ModelError for a bad file, std::invalid_argument
+// for an option that does not apply to the kind.
+CliStudy load_cli_study(const StudyArguments& args);
+// The kinds' loaders (each in its kind's file).
+CliStudy load_fragility_cli_study(const StudyArguments& args);
+CliStudy load_shake_table_cli_study(const StudyArguments& args);
 
-// The study file with --sub-cases applied (std::invalid_argument when one is out of range).
-FragilityStudy load_study_for(const StudyArguments& args);
-// 0 ok, 1 failure (failed or missing cases, writing), 2 bad input.
+std::filesystem::path study_out_dir(const StudyArguments& a);
 int run_study_command(const StudyArguments& args);
-
-// The MPI runner (study_mpi.cpp): true when this process was started by mpirun with more
-// than one rank and the build has MPI; it then runs the whole `study run` (rank 0 the one
-// writer of the store, the others workers) and sets *exit_code.
+// Under mpirun: true with *exit_code set when this process is one of several ranks.
 bool run_study_under_mpi(const StudyArguments& args, int* exit_code);
 
 }  // namespace railquake::cli

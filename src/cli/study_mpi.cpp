@@ -1,14 +1,13 @@
 // `railquake study run` under mpirun: rank 0 plans, holds the store (its one writer) and
 // hands out cases one at a time to whichever rank asks (dynamic distribution); ranks 1..n-1
-// run them (study/study_engine.h run_case, one case at a time each) and send the finished
-// case back as text (encode_case: exact doubles). A case's result does not depend on the rank
-// that ran it, so the store is the same as with threads. Rank 0 does not run cases itself:
-// with -np 2 one rank works.
+// run them (the kind's run_case, study/study_kind.h, one case at a time each) and send the
+// finished case back as text (encode_outcome: exact doubles). Every kind the same way. A
+// case's result does not depend on the rank that ran it, so the store is the same as with
+// threads. Rank 0 does not run cases itself: with -np 2 one rank works.
 //
-// Messages (MPI_COMM_WORLD): worker -> 0: kReady (empty) once, then kResult (the case's text);
-// 0 -> worker: kWork (the case's index in plan_study) or kStop.
+// Messages (MPI_COMM_WORLD): worker -> 0: kReady (empty) once, then kResult (the outcome's
+// text); 0 -> worker: kWork (the case's index in the kind's plan) or kStop.
 #include "study_command.h"
-#include "study_report.h"
 
 #include <memory>
 #include <cstdlib>
@@ -20,6 +19,7 @@
 
 #include "cli_support.h"
 #include "command_registry.h"
+#include "railquake/study/study_engine.h"
 
 #ifdef RAILQUAKE_HAVE_MPI
 // The C API only (Open MPI's and MPICH's mpi.h pull in their deprecated C++ bindings).
@@ -71,42 +71,37 @@ std::string receive_text(MPI_Status* st) {
   return s;
 }
 
-int writer(const FragilityStudy& st, const StudyArguments& a, int size) {
+int writer(CliStudy& study, const StudyArguments& a, int size) {
+  StudyKind& kind = *study.kind;
   const auto out = study_out_dir(a);
   if (!make_directory(out)) return kExitBadInput;
-  StudyStore store((out / "study.sqlite").string(), StudyStore::Mode::run);
-  store.set_meta("study", st.name);
-  store.set_meta("study_file", st.file);
-  const std::vector<StudyCase> plan = plan_study(st);
+  CaseStore store((out / "study.sqlite").string(), CaseStore::Mode::run);
+  open_study(kind, store);
+  const std::vector<PlannedCase> plan = kind.plan();
   std::map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < plan.size(); ++i) index[plan[i].key] = i;
-  const std::vector<StudyCase> work = pending_cases(st, store, a.retry_failed);
-  std::cout << "railquake: study '" << st.name << "': " << plan.size() << " case(s), " << work.size()
+  const std::vector<PlannedCase> work = pending_cases(kind, store, a.retry_failed);
+  std::cout << "railquake: study '" << kind.name() << "': " << plan.size() << " case(s), " << work.size()
             << " to run on " << size - 1 << " MPI worker rank(s); store " << store.path() << "\n"
             << std::flush;
   const double t0 = MPI_Wtime();
-  // The motions' measures for the composition (the workers load their own copies).
-  for (std::size_t m = 0; m < st.motions.size(); ++m) {
-    const auto stored = store.motion(st.motions[m].name);
-    if (!stored || stored->input_hash != motion_hash(st, m)) store.put_motion(load_study_motion(st, m).info);
-  }
+  kind.prepare(store, work);  // what the cases share, in the store (the workers load their own copies)
   std::size_t next = 0;
-  int active = size - 1, computed = 0, failed = 0;
+  int active = size - 1, computed = 0;
   while (active > 0) {
     MPI_Status s;
     const std::string text = receive_text(&s);
     if (s.MPI_TAG == kResult) {
-      const StoredCase c = decode_case(text);
-      store.commit(c);
+      const SentOutcome o = decode_outcome(text);
+      commit_case(kind, store, plan.at(index.at(o.key)), o.outcome, o.worker);
       ++computed;
-      failed += c.status == CaseStatus::failed ? 1 : 0;
       if (a.verbose)
-        std::cerr << "  " << c.key << " " << to_string(c.status) << " on " << c.worker << " (" << computed << "/"
+        std::cerr << "  " << o.key << " " << to_string(o.outcome.status) << " on " << o.worker << " (" << computed << "/"
                   << work.size() << ")\n";
     }
     if (next < work.size()) {
-      const StudyCase& c = work[next];
-      store.mark_running(started_case(st, c, "rank " + std::to_string(s.MPI_SOURCE)));
+      const PlannedCase& c = work[next];
+      mark_case_running(kind, store, c, "rank " + std::to_string(s.MPI_SOURCE));
       send_text(std::to_string(index.at(c.key)), s.MPI_SOURCE, kWork);
       ++next;
     } else {
@@ -118,29 +113,29 @@ int writer(const FragilityStudy& st, const StudyArguments& a, int size) {
   store.set_meta("last_run_wall_s", std::to_string(wall));
   store.set_meta("last_run_jobs", std::to_string(size - 1));
   int all_failed = 0;
-  for (const CaseStatusRow& r : study_status(st, store)) all_failed += r.state == CaseState::failed ? 1 : 0;
+  for (const CaseRow& r : case_rows(kind, store)) all_failed += r.state == CaseState::failed ? 1 : 0;
   std::printf("ran %d case(s) in %.1f s on %d MPI worker rank(s), %zu from the store, %d failed\n", computed, wall,
               size - 1, plan.size() - work.size(), all_failed);
-  const int series = write_series_outputs(st, store, out, a.plot);
-  const int rc = write_study_report(st, store, out, a.plot);
-  return rc != 0 ? rc : (all_failed > 0 || series != 0 ? 1 : 0);
+  const int extra = study.after_run ? study.after_run(store, out, a.plot) : 0;
+  const int rc = study.report(store, out, a.plot);
+  return rc != 0 ? rc : (all_failed > 0 || extra != 0 ? 1 : 0);
 }
 
-int worker(const FragilityStudy& st, int rank) {
+int worker(const StudyKind& kind, int rank) {
   char host[MPI_MAX_PROCESSOR_NAME];
   int len = 0;
   MPI_Get_processor_name(host, &len);
   const std::string name = "rank " + std::to_string(rank) + " " + std::string(host, static_cast<std::size_t>(len));
-  const std::vector<StudyCase> plan = plan_study(st);
-  std::map<std::size_t, LoadedMotion> motions;
+  const std::vector<PlannedCase> plan = kind.plan();
   send_text("", 0, kReady);
   for (;;) {
     MPI_Status s;
     const std::string text = receive_text(&s);
     if (s.MPI_TAG == kStop) return 0;
-    const StudyCase& c = plan.at(std::stoul(text));
-    if (!motions.count(c.motion)) motions.emplace(c.motion, load_study_motion(st, c.motion));
-    send_text(encode_case(run_case(st, c, motions.at(c.motion), name)), 0, kResult);
+    const PlannedCase& c = plan.at(std::stoul(text));
+    CaseContext context;
+    context.worker = name;
+    send_text(encode_outcome(c.key, name, run_guarded_case(kind, c, context)), 0, kResult);
   }
 }
 
@@ -156,14 +151,14 @@ bool run_study_under_mpi(const StudyArguments& a, int* exit_code) {
   int rc = 0;
   try {
     // Every rank reads the study (the same file, the same plan); a bad file is reported once.
-    std::optional<FragilityStudy> st;
+    std::optional<CliStudy> st;
     try {
-      st = load_study_for(a);
+      st = load_cli_study(a);
     } catch (const std::exception& e) {
       if (rank == 0) std::cerr << e.what() << "\n";
       rc = 2;
     }
-    if (rc == 0) rc = rank == 0 ? writer(*st, a, size) : worker(*st, rank);
+    if (rc == 0) rc = rank == 0 ? writer(*st, a, size) : worker(*st->kind, rank);
   } catch (const std::exception& e) {
     std::cerr << "railquake: error (rank " << rank << "): " << e.what() << "\n";
     MPI_Abort(MPI_COMM_WORLD, 1);

@@ -4,14 +4,19 @@
 #include "command_registry.h"
 #include "fragility_command.h"
 
+#include <algorithm>
+#include <map>
 #include <memory>
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <thread>
+
+#include "railquake/study/fragility_engine.h"
 
 namespace railquake::cli {
 
-int write_study_report(const FragilityStudy& st, const StudyStore& store, const std::filesystem::path& out, bool plot) {
+int write_study_report(const FragilityStudy& st, const CaseStore& store, const std::filesystem::path& out, bool plot) {
   if (!make_directory(out)) return kExitBadInput;
   const ComposedStudy c = compose_study(st, store);
   double wall = 0.0;
@@ -56,7 +61,7 @@ int write_study_report(const FragilityStudy& st, const StudyStore& store, const 
   return failed == 0 && deviation_failed == 0 && c.missing.empty() ? 0 : 1;
 }
 
-int write_series_outputs(const FragilityStudy& st, StudyStore& store, const std::filesystem::path& out, bool plot) {
+int write_series_outputs(const FragilityStudy& st, CaseStore& store, const std::filesystem::path& out, bool plot) {
   int rc = 0;
   const auto variants = st.effective_variants();
   for (const SeriesOutput& o : st.series) {
@@ -81,6 +86,75 @@ int write_series_outputs(const FragilityStudy& st, StudyStore& store, const std:
       rc = 1;
   }
   return rc;
+}
+
+namespace {
+
+FragilityStudy load_study_for(const StudyArguments& a) {
+  FragilityStudy st = load_fragility_study(a.study);
+  if (!a.sub_cases.empty()) {
+    st.sub_cases = a.sub_cases;
+    if (std::string why; !st.IsValid(&why)) throw std::invalid_argument("--sub-cases: " + why);
+  }
+  return st;
+}
+
+std::string hms(double s) {
+  char buf[32];
+  const long t = static_cast<long>(s + 0.5);
+  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+  return buf;
+}
+
+void print_fragility_plan(const FragilityStudy& st, const CaseStore* store, int jobs) {
+  const auto variants = st.effective_variants();
+  std::cout << "study '" << st.name << "' (" << st.file << "): " << variants.size() << " variant(s) x "
+            << st.motions.size() << " motion(s) x sub cases; search " << to_string(st.search.method) << " "
+            << 100 * st.search.pga_min << "-" << 100 * st.search.pga_max << " gal step " << 100 * st.search.step << " ("
+            << st.search.num_levels() << " levels)\n";
+  std::map<std::string, CaseState> state;
+  if (store)
+    for (const CaseStatusRow& r : study_status(st, *store)) state[r.planned.key] = r.state;
+  std::cout << "case  variant  motion  sub_case  units  cars  window_s  input_hash  store\n";
+  for (const StudyCase& c : plan_study(st)) {
+    const CoupledRunOptions& run = variants[c.variant].run;
+    const auto sc = plan_sub_cases(st.line, run.vehicle.car_length, run.cars, run.heading)[static_cast<std::size_t>(c.sub_case)];
+    std::printf("%s  %s  %s  %d  %d-%d  %d  %.1f  %s  %s\n", c.key.c_str(), variants[c.variant].name.empty() ? "-" : variants[c.variant].name.c_str(),
+                st.motions[c.motion].name.c_str(), c.sub_case, sc.first_owned, sc.first_owned + sc.owned_units - 1,
+                run.cars, run.lead_time + run.tail_time, c.input_hash.c_str(),
+                state.count(c.key) ? to_string(state[c.key]) : "missing");
+  }
+  const StudyEstimate e = estimate_study(st, store);
+  std::printf("%d case(s), %d to run; about %.1f coupled runs per case at %.1f s each (%s): %.2f core-hours, "
+              "about %s wall on %d thread(s)\n",
+              e.cases, e.pending, e.runs_per_case, e.seconds_per_run,
+              e.measured ? "measured in this store" : "estimated: 1.2 s per simulated second of 8 cars, Release",
+              e.core_seconds / 3600.0, hms(e.core_seconds / std::min(jobs, std::max(1, e.pending))).c_str(), jobs);
+}
+
+void print_fragility_remaining(const FragilityStudy& st, const CaseStore& store, int jobs) {
+  const StudyEstimate e = estimate_study(st, &store);
+  if (e.pending > 0)
+    std::printf("remaining: %d case(s), about %s on %d thread(s)\n", e.pending,
+                hms(e.core_seconds / std::min(jobs, e.pending)).c_str(), jobs);
+}
+
+}  // namespace
+
+CliStudy load_fragility_cli_study(const StudyArguments& a) {
+  auto kind = std::make_unique<FragilityKind>(load_study_for(a));
+  const FragilityStudy* st = &kind->study();  // lives as long as the CliStudy holds the kind
+  CliStudy s;
+  s.kind = std::move(kind);
+  s.print_plan = [st](const CaseStore* store, int jobs) { print_fragility_plan(*st, store, jobs); };
+  s.print_remaining = [st](const CaseStore& store, int jobs) { print_fragility_remaining(*st, store, jobs); };
+  s.report = [st](CaseStore& store, const std::filesystem::path& out, bool plot) {
+    return write_study_report(*st, store, out, plot);
+  };
+  s.after_run = [st](CaseStore& store, const std::filesystem::path& out, bool plot) {
+    return write_series_outputs(*st, store, out, plot);
+  };
+  return s;
 }
 
 }  // namespace railquake::cli

@@ -55,6 +55,7 @@ ShakeTableStudy parse_shake_table_study(const std::string& text, const std::stri
   const std::string vtext = io_detail::read_file_bytes(st.vehicle_file, "vehicle file '" + st.vehicle_file + "'",
                                                         &ctx, top.value_location("vehicle"));
   st.vehicle = parse_vehicle(vtext, st.vehicle_file);
+  st.vehicle_hash = fnv1a64(vtext);
 
   st.speeds_kmh = top.number_list("speeds_kmh", Bound::non_negative);
   if (st.speeds_kmh.empty()) top.fail("speeds_kmh", "speeds_kmh must not be empty", "empty-list");

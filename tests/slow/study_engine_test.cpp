@@ -19,10 +19,11 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
 #include <thread>
 
 #include "../cli_support.h"
-#include "railquake/study/study_store.h"
+#include "railquake/study/fragility_store.h"
 
 extern char** environ;
 
@@ -133,9 +134,11 @@ TEST_F(StudyRuns, KilledStudyResumesToTheUninterruptedResultAndThreadsAndRanksAg
 // each limit the run must exit 1 with the store's message (no crash), write no result
 // table, and a run with room must then end with the store and the counts of an
 // uninterrupted run. On one sub case the limits put the failure at the store's creation
-// (24 KiB), inside the case (120 KiB) and after the case was committed (140 KiB; measured
-// on this machine: the test holds wherever the failure falls, and asks only that one of
-// them resumed from a finished case).
+// (24 KiB), inside the case (120 KiB) and after the case was committed (184 KiB; measured
+// on this machine with the store of issue 17, whose commits write the shared cases row and
+// the fragility rows: the window after the commit and before the run's end is 180-192 KiB;
+// it was 140 KiB with the store before. The test holds wherever the failure falls, and asks
+// only that one of them resumed from a finished case).
 TEST_F(StudyRuns, AFullDiskStopsTheRunWithAMessageAndItResumesToTheSameResult) {
   const std::string file = study("run: {lead_s: 0.5, tail_s: 0.5}\nsub_cases: [40]\n");
   const auto ref = run("study run '" + file + "' --out '" + (dir_ / "ref").string() + "' --jobs 1 --no-plot");
@@ -143,7 +146,7 @@ TEST_F(StudyRuns, AFullDiskStopsTheRunWithAMessageAndItResumesToTheSameResult) {
   const std::string reference = dump("ref");
   const std::string counts = read_file(dir_ / "ref" / "fragility_counts.csv");
   int resumed_from_store = 0;
-  for (int kib : {24, 120, 140}) {
+  for (int kib : {24, 120, 184}) {
     SCOPED_TRACE("limit " + std::to_string(kib) + " KiB");
     const std::string name = "full" + std::to_string(kib);
     const fs::path out = dir_ / name;
@@ -188,6 +191,109 @@ TEST_F(StudyRuns, AFailedCaseIsStoredWithItsReasonAndTheStudyCompletes) {
   // Failed cases are finished: a second run does not redo them (unless --retry-failed).
   const auto again = run("study run '" + file + "' --out '" + out + "' --jobs 2 --no-plot");
   EXPECT_NE(again.out.find("ran 0 case(s)"), std::string::npos) << again.out;
+}
+
+
+// The shake-table study through the same engine (issue 17): `railquake study run` of a
+// `study: shake_table` file on one and two threads, killed with SIGKILL once its first case
+// is committed and resumed, and under mpirun, gives the same store (apart from timings) and
+// the same result files (apart from the wall times) as one uninterrupted run; and
+// `railquake shake-table`, its alias, gives them too.
+TEST_F(StudyRuns, AKilledShakeTableStudyResumesToTheUninterruptedResult) {
+  const auto file = dir_ / "st.yaml";
+  std::ofstream(file) << "study: shake_table\nname: st\nvehicle: " << kModels
+                      << "/vehicle_shinkansen.yaml\nspeeds_kmh: [0]\nfrequencies_hz: [1.5, 2.0, 2.5, 3.0]\n"
+                         "input: {cycles: 3, ramp_cycles: 1, settle_time: 0.2}\n"
+                         "search: {amplitude_min: 0.02, amplitude_max: 0.2, sweep_points: 3, resolution: 0.02}\n";
+  auto store_dump = [&](const std::string& out) {
+    CaseStore s((dir_ / out / "study.sqlite").string(), CaseStore::Mode::read_only);
+    return s.dump_cases(false);
+  };
+  // The result files without their timing fields (wall_s in the limits CSV, wall and CPU
+  // seconds in the JSON).
+  auto results = [&](const std::string& out) {
+    static const std::regex json_timing("\"(wall_seconds|cpu_seconds)\": ?[-+.0-9e]+");
+    std::string csv;
+    std::istringstream lines(read_file(dir_ / out / "shake_table.csv"));
+    for (std::string line; std::getline(lines, line);) {
+      // wall_s is the 9th column
+      std::size_t at = 0;
+      for (int k = 0; k < 8 && at != std::string::npos; ++k) at = line.find(',', at + 1);
+      const std::size_t end = line.find(',', at + 1);
+      csv += at == std::string::npos ? line : line.substr(0, at) + line.substr(end);
+      csv += "\n";
+    }
+    return csv + read_file(dir_ / out / "shake_table_runs.csv") +
+           std::regex_replace(read_file(dir_ / out / "shake_table.json"), json_timing, "");
+  };
+  const auto ref = run("study run '" + file.string() + "' --out '" + (dir_ / "ref").string() + "' --jobs 1 --no-plot");
+  ASSERT_EQ(ref.exit_code, 0) << ref.out << ref.err;
+  const std::string reference = store_dump("ref"), reference_results = results("ref");
+  EXPECT_NE(reference.find("v0_f3 | shake_table"), std::string::npos) << reference;
+  EXPECT_EQ(reference.find("running"), std::string::npos) << reference;
+
+  const auto two = run("study run '" + file.string() + "' --out '" + (dir_ / "j2").string() + "' --jobs 2 --no-plot");
+  ASSERT_EQ(two.exit_code, 0) << two.out << two.err;
+  EXPECT_EQ(store_dump("j2"), reference);
+  EXPECT_EQ(results("j2"), reference_results);
+
+  const auto alias = run("shake-table '" + file.string() + "' --out '" + (dir_ / "alias").string() + "' --no-plot");
+  ASSERT_EQ(alias.exit_code, 0) << alias.out << alias.err;
+  EXPECT_EQ(results("alias"), reference_results);
+
+  // Kill -9 once the first case is committed.
+  const std::string out = (dir_ / "killed").string();
+  fs::create_directories(out);
+  std::vector<std::string> args = {RAILQUAKE_CLI, "study", "run", file.string(), "--out", out, "--jobs", "1", "--no-plot"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, (dir_ / "killed.out").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, (dir_ / "killed.err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, RAILQUAKE_CLI, &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  int done = 0;
+  for (int k = 0; k < 6000 && done == 0; ++k) {  // at most 10 min
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (!fs::exists(out + "/study.sqlite")) continue;
+    try {
+      CaseStore s(out + "/study.sqlite", CaseStore::Mode::read_only);
+      for (const CaseRecord& c : s.records()) done += c.status == CaseStatus::done ? 1 : 0;
+    } catch (const StoreError&) {
+      // created but not yet a store (its first transaction is under way)
+    }
+  }
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the study ended before it was killed";
+  ASSERT_GE(done, 1);
+  int finished = 0;
+  {
+    CaseStore s(out + "/study.sqlite", CaseStore::Mode::read_only);
+    for (const CaseRecord& c : s.records()) finished += c.status != CaseStatus::running ? 1 : 0;
+    EXPECT_LT(finished, 4) << s.dump_cases(true);
+  }
+  const auto resumed = run("study run '" + file.string() + "' --out '" + out + "' --jobs 1 --no-plot");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
+  EXPECT_NE(resumed.out.find(std::to_string(finished) + " from the store"), std::string::npos) << resumed.out;
+  EXPECT_EQ(store_dump("killed"), reference);  // none lost, none duplicated, the same numbers
+  EXPECT_EQ(results("killed"), reference_results);
+  const auto status_out = run("study status '" + file.string() + "' --out '" + out + "'");
+  EXPECT_NE(status_out.out.find("4 case(s): 4 done, 0 failed, 0 interrupted, 0 stale, 0 missing"), std::string::npos)
+      << status_out.out;
+
+  if (std::string(RAILQUAKE_MPIEXEC).empty()) GTEST_SKIP() << "built without MPI: the mpirun comparison is not run";
+  const auto mpi = shell("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '" + std::string(RAILQUAKE_MPIEXEC) +
+                         "' --oversubscribe -np 2 '" + RAILQUAKE_CLI + "' study run '" + file.string() + "' --out '" +
+                         (dir_ / "mpi").string() + "' --no-plot");
+  ASSERT_EQ(mpi.exit_code, 0) << mpi.out << mpi.err;
+  EXPECT_NE(mpi.out.find("on 1 MPI worker rank(s)"), std::string::npos) << mpi.out;
+  EXPECT_EQ(store_dump("mpi"), reference);
+  EXPECT_EQ(results("mpi"), reference_results);
 }
 
 }  // namespace

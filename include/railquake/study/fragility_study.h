@@ -29,7 +29,7 @@ struct FragilityMotion {
   std::string name;
   MotionSpec spec;
   // What the motion's results depend on, as text (its YAML and a hash of the record or
-  // target file's bytes): part of each case's input hash (study/study_store.h).
+  // target file's bytes): part of each case's input hash (study/fragility_store.h).
   std::string input_text;
 };
 
@@ -102,23 +102,6 @@ struct FragilityMotionResult {
   double wall_seconds = 0.0;      // sum over its sub cases (CPU-ish when run in parallel)
 };
 
-// Reported after each sub case (run == nullptr) and after each coupled run of a search
-// (run set, with the motion and sub case it belongs to).
-struct FragilityProgress {
-  int done = 0, total = 0, failures = 0;
-  double elapsed = 0.0;
-  const SearchRun* run = nullptr;
-  std::string variant, motion;
-  int sub_case = -1;
-  int reused = 0;  // cases taken from the store (done at the start)
-};
-
-// Runs every (variant, motion, sub case) on `jobs` threads in a store in memory
-// (study/study_engine.h: run_study for a store on disk that resumes); results do not
-// depend on `jobs`.
-std::vector<FragilityMotionResult> run_fragility_study(
-    const FragilityStudy& study, int jobs,
-    const std::function<void(const FragilityProgress&)>& progress = {});
 
 // Composes units, counts and fits of one motion from its sub-case results (exposed for
 // tests: a fit from known limits).

@@ -36,6 +36,7 @@ struct ShakeTableStudy {
   std::uint64_t source_hash = 0;
   VehicleParameters vehicle;
   std::string vehicle_file;
+  std::uint64_t vehicle_hash = 0;      // FNV-1a 64 of the vehicle file's bytes (0 if built in code)
   std::vector<double> speeds_kmh{0.0, 270.0};
   std::vector<double> frequencies_hz;  // e.g. 0.5, 0.75, ..., 3.0
   double cycles = 10.0;                // total cycles of the input, ramps included
