@@ -32,6 +32,7 @@ class Hopper final : public Component {
   mutable std::vector<std::pair<char, DofId>> log;
   // Hops to `b_at` at t >= t_hop (once), from accept_step, as a moving contact does.
   void hop_at(double t_hop, DofId b_at) { t_hop_ = t_hop; b_at_ = b_at; }
+  bool keeps_step_history() const override { return true; }
   void accept_step(const LocalState& s) override {
     if (b_at_ >= 0 && s.t >= t_hop_) {
       hop(b_at_);
@@ -245,6 +246,57 @@ TEST(AssemblerPattern, IdaRefreshesItsJacobianAtTheStepAfterACouplingChange) {
   EXPECT_TRUE(stale.residuals_before_fresh_jacobian < 0 || stale.residuals_before_fresh_jacobian >= 2)
       << stale.residuals_before_fresh_jacobian << "\n" << stale.summary.report();
   EXPECT_EQ(stale.summary.forced_setups, 0);
+}
+
+}  // namespace
+}  // namespace railquake
+
+namespace railquake {
+namespace {
+
+// Component::keeps_step_history is the contract (issue 17, no hidden flag): a component
+// that overrides accept_step but does not say it keeps step history would lose its history
+// silently; the assembler's once-per-component check at the first accepted step names it.
+class ForgetfulHopper final : public Component {
+ public:
+  ForgetfulHopper(DofId a, DofId b) : Component({a, b}, 0) {}
+  std::string_view type_name() const override { return "forgetful"; }
+  void accept_step(const LocalState&) override { ++accepted; }  // keeps_step_history() left false
+  int accepted = 0;
+
+ private:
+  EvalStatus DoResidual(const LocalState& s, LocalVector r) const override {
+    r[0] = s.q[0] - s.q[1];
+    r[1] = s.q[1] - s.q[0];
+    return EvalStatus::ok;
+  }
+  EvalStatus DoJacobian(const LocalState&, double, LocalMatrix J) const override {
+    J(0, 0) = 1; J(0, 1) = -1; J(1, 0) = -1; J(1, 1) = 1;
+    return EvalStatus::ok;
+  }
+};
+
+TEST(AssemblerPattern, AnAcceptStepWithoutKeepsStepHistoryIsCaughtAtTheFirstStep) {
+  System s;
+  const DofId a = s.add_dof("a"), b = s.add_dof("b");
+  s.add<PointMass>(a, 1.0);
+  s.add<PointMass>(b, 1.0);
+  s.add<ForgetfulHopper>(a, b);
+  Assembler asm_(s);
+  std::vector<double> y(static_cast<std::size_t>(asm_.size())), yp(y.size());
+  try {
+    asm_.accept_step(0.0, y, yp);
+    FAIL() << "the forgotten override was not caught";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("forgetful"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("keeps_step_history"), std::string::npos) << e.what();
+  }
+  // A component that keeps none is checked once and then no longer gathered: the Chain's
+  // springs and masses pass the check at every step.
+  Chain c;
+  Assembler ok(c.s);
+  std::vector<double> y2(static_cast<std::size_t>(ok.size())), yp2(y2.size());
+  for (int k = 0; k < 3; ++k) EXPECT_NO_THROW(ok.accept_step(0.01 * k, y2, yp2));
 }
 
 }  // namespace

@@ -17,6 +17,8 @@
 
 #include "railquake/io/line_file.h"
 #include "railquake/study/line_response.h"
+#include "railquake/study/line_response_kind.h"
+#include "study_command.h"
 #include "railquake/study/section_analysis.h"
 #include "railquake/version.h"
 
@@ -45,35 +47,17 @@ int generate(const StructureArguments& a) {
   return kExitOk;
 }
 
-int line_response(const StructureArguments& a) {
-  LineResponseStudy study;
-  try {
-    study = load_line_response_study(a.study);
-  } catch (const ModelError& e) {
-    std::cerr << e.what() << "\n";
-    return kExitBadInput;
-  }
-  std::error_code ec;
-  std::filesystem::create_directories(a.out_dir, ec);
-  if (ec) {
-    std::cerr << "railquake: error: cannot create output directory '" << a.out_dir << "': " << ec.message() << "\n";
-    return kExitBadInput;
-  }
-  const int jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::cout << "railquake " << kVersion << ": line-response study '" << study.name << "' (" << study.file << "), line "
-            << study.line_file << " (" << study.line.blocks.size() << " blocks), " << study.motions.size()
-            << " motion(s) on " << jobs << " thread(s)\n";
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto results = run_line_response(study, jobs, [&](int done, int total) {
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::fprintf(stderr, "  %d/%d motions done, %.0f s elapsed\n", done, total, s);
-  });
-  const std::filesystem::path out(a.out_dir);
+// The three files written whole and as a set, the table on stdout, the figure. 1 when a
+// motion is missing from the store or its run failed.
+int report_line_response(const LineResponseKind& kind, const CaseStore& store, const std::filesystem::path& out, bool plot) {
+  if (!make_directory(out)) return kExitBadInput;
+  const ComposedLineResponse c = compose_line_response(kind, store);
+  const auto& results = c.results;
   const auto blocks = out / "line_response_blocks.csv", joints = out / "line_response_joints.csv",
              json = out / "line_response.json";
   if (!write_texts({{blocks, line_response_blocks_csv(results)},
                     {joints, line_response_joints_csv(results)},
-                    {json, line_response_json(study, results)}}))
+                    {json, line_response_json(kind.study(), results)}}))
     return kExitFailure;
   int failures = 0;
   std::cout << "motion  PGA_gal  PGV_m_s  max_disp_mm  max_ductility  max_joint_angle_mrad  steps  wall_s  status\n";
@@ -86,10 +70,14 @@ int line_response(const StructureArguments& a) {
                 1e3 * th, static_cast<long>(r.summary.steps), r.summary.wall_seconds, to_string(r.summary.reason),
                 r.summary.ok() ? "" : (" (" + r.summary.message + ")").c_str());
   }
+  if (!c.missing.empty()) {
+    std::printf("%zu motion(s) missing from the store\n", c.missing.size());
+    for (std::size_t k = 0; k < c.missing.size() && k < 10; ++k) std::printf("  missing: %s\n", c.missing[k].c_str());
+  }
   std::cout << "results: " << blocks.string() << ", " << joints.string() << ", " << json.string() << "\n";
-  if (a.plot && run_figure_script("plot_line_response.py", {blocks.string(), joints.string(), (out / "line_response").string()}))
+  if (plot && run_figure_script("plot_line_response.py", {blocks.string(), joints.string(), (out / "line_response").string()}))
     std::cout << "figure: " << (out / "line_response").string() << ".png, .svg\n";
-  return failures == 0 ? kExitOk : kExitFailure;
+  return failures == 0 && c.missing.empty() ? kExitOk : kExitFailure;
 }
 
 int section(const StructureArguments& a) {
@@ -139,20 +127,35 @@ void register_structure_commands(CommandRegistry& r) {
   sec->add_flag("--track", a.track, "Include the two rails on fasteners");
   sec->callback([&] { a.command = "section"; });
 
-  CLI::App* lr = r.add("line-response", "Run a line-response study (structure alone)", run);
-  lr->add_option("STUDY", a.study, "Study file (YAML, e.g. studies/line_response.yaml)")->required();
-  lr->add_option("--out", a.out_dir, "Output directory (created)")->capture_default_str();
-  lr->add_option("--jobs", a.jobs, "Threads (default: all cores)")->check(CLI::Range(1, 1024));
-  lr->add_flag("!--no-plot", a.plot, "Do not make the figure");
-  lr->callback([&] { a.command = "line-response"; });
+  auto study = std::make_shared<StudyArguments>();
+  study->command = "run";
+  study->out_dir = "results";
+  CLI::App* lr = r.add("line-response", "Run a line-response study (structure alone; the same as `railquake study run`)",
+                       [study] { return run_study_command(*study); });
+  lr->add_option("STUDY", study->study, "Study file (YAML, e.g. studies/line_response.yaml)")->required();
+  lr->add_option("--out", study->out_dir, "Output directory with the store study.sqlite (created)")->capture_default_str();
+  lr->add_option("--jobs", study->jobs, "Threads (default: all cores)")->check(CLI::Range(1, 1024));
+  lr->add_flag("--retry-failed", study->retry_failed, "Run failed motions again");
+  lr->add_flag("!--no-plot", study->plot, "Do not make the figure");
 }
 
 int run_structure_command(const StructureArguments& a) {
   return run_guarded([&] {
     if (a.command == "generate") return generate(a);
-    if (a.command == "section") return section(a);
-    return line_response(a);
+    return section(a);
   });
+}
+
+CliStudy load_line_response_cli_study(const StudyArguments& a) {
+  if (!a.sub_cases.empty()) throw std::invalid_argument("--sub-cases: a line-response study has no sub cases");
+  auto kind = std::make_unique<LineResponseKind>(load_line_response_study(a.study));
+  const LineResponseKind* k = kind.get();  // lives as long as the CliStudy holds it
+  CliStudy s;
+  s.kind = std::move(kind);
+  s.report = [k](CaseStore& store, const std::filesystem::path& out, bool plot) {
+    return report_line_response(*k, store, out, plot);
+  };
+  return s;
 }
 
 }  // namespace railquake::cli

@@ -1,4 +1,5 @@
-// railquake line generate | railquake line-response: the structure commands of the CLI.
+// railquake line generate | section | line-response: the structure commands of the CLI
+// (line-response is `railquake study run` of a line_response study: study_command.h).
 #pragma once
 
 #include <cstdint>
@@ -11,7 +12,7 @@ class App;
 namespace railquake::cli {
 
 struct StructureArguments {
-  std::string command;  // "generate", "line-response"
+  std::string command;  // "generate", "section"
   // line generate
   std::uint64_t seed = 1;
   double length = 6300.0;
@@ -21,11 +22,6 @@ struct StructureArguments {
   std::string line_file;
   double x_from = 0.0, x_to = 0.0, seismic_coefficient = 0.3;
   bool track = false;
-  // line-response
-  std::string study;
-  std::string out_dir = "results";
-  int jobs = 0;
-  bool plot = true;
 };
 
 // 0 ok, 1 failure (a solver failure, writing), 2 bad input.

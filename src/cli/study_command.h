@@ -49,6 +49,7 @@ CliStudy load_cli_study(const StudyArguments& args);
 // The kinds' loaders (each in its kind's file).
 CliStudy load_fragility_cli_study(const StudyArguments& args);
 CliStudy load_shake_table_cli_study(const StudyArguments& args);
+CliStudy load_line_response_cli_study(const StudyArguments& args);
 
 std::filesystem::path study_out_dir(const StudyArguments& a);
 int run_study_command(const StudyArguments& args);

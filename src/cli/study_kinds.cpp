@@ -17,6 +17,7 @@ const std::vector<std::pair<std::string, std::function<CliStudy(const StudyArgum
   static const std::vector<std::pair<std::string, std::function<CliStudy(const StudyArguments&)>>> table = {
       {"fragility", load_fragility_cli_study},
       {"shake_table", load_shake_table_cli_study},
+      {"line_response", load_line_response_cli_study},
   };
   return table;
 }

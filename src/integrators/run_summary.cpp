@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "railquake/base/field_text.h"
 #include "railquake/base/json.h"
 #include "railquake/integrators/linear_solver.h"
 
@@ -64,6 +65,42 @@ std::string RunSummary::to_json() const {
     << ",\"step_halvings\":" << step_halvings << ",\"last_step\":" << last_step
     << ",\"wall_seconds\":" << wall_seconds << ",\"cpu_seconds\":" << cpu_seconds << "}";
   return s.str();
+}
+
+void put_run_summary(std::string& o, const RunSummary& s) {
+  put_field(o, s.integrator);
+  put_field(o, static_cast<long long>(s.reason));
+  put_field(o, static_cast<long long>(s.solver_flag));
+  put_field(o, s.message);
+  put_field(o, s.t_start);
+  put_field(o, s.t_final);
+  for (std::int64_t v : {s.steps, s.residual_evaluations, s.rejected_residuals, s.jacobian_evaluations, s.linear_setups,
+                         s.forced_setups, s.nonlinear_iterations, s.nonlinear_failures, s.step_solve_failures,
+                         s.error_test_failures, s.root_stops, s.restarts, s.pattern_rebuilds, s.coupling_changes,
+                         s.step_halvings})
+    put_field(o, static_cast<long long>(v));
+  put_field(o, s.last_step);
+  put_field(o, s.wall_seconds);
+  put_field(o, s.cpu_seconds);
+}
+
+RunSummary read_run_summary(FieldReader& r) {
+  RunSummary s;
+  s.integrator = r.str();
+  s.reason = static_cast<TerminationReason>(r.integer_in(0, static_cast<long long>(TerminationReason::invalid_options)));
+  s.solver_flag = static_cast<int>(r.integer_in(-1000000, 1000000));
+  s.message = r.str();
+  s.t_start = r.real();
+  s.t_final = r.real();
+  for (std::int64_t* v : {&s.steps, &s.residual_evaluations, &s.rejected_residuals, &s.jacobian_evaluations,
+                          &s.linear_setups, &s.forced_setups, &s.nonlinear_iterations, &s.nonlinear_failures,
+                          &s.step_solve_failures, &s.error_test_failures, &s.root_stops, &s.restarts,
+                          &s.pattern_rebuilds, &s.coupling_changes, &s.step_halvings})
+    *v = r.integer();
+  s.last_step = r.real();
+  s.wall_seconds = r.real();
+  s.cpu_seconds = r.real();
+  return s;
 }
 
 }  // namespace railquake

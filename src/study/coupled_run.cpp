@@ -149,8 +149,9 @@ class CoupledObserver final : public Observer {
 
 }  // namespace
 
-CoupledRunResult run_coupled(const CoupledCase& c, const CoupledRunOptions& o) {
-  const auto wall0 = std::chrono::steady_clock::now();
+namespace {
+
+void check_case(const CoupledCase& c, const CoupledRunOptions& o) {
   std::string why;
   if (!o.IsValid(&why)) throw std::invalid_argument("coupled run: " + why);
   if (!c.line || !c.ground) throw std::invalid_argument("coupled run: the line and the ground motion are required");
@@ -159,23 +160,38 @@ CoupledRunResult run_coupled(const CoupledCase& c, const CoupledRunOptions& o) {
                                 std::to_string(o.cars) + " cars");
   if (!std::isfinite(c.dominance_time) || !std::isfinite(c.x_front_at_dominance))
     throw std::invalid_argument("coupled run: dominance time and train position must be finite");
-  CoupledRunResult out;
-  const double t_d = c.dominance_time;
-  const double t_s = std::max(0.0, t_d - o.lead_time), t_e = t_d + o.tail_time;
-  out.t_start = t_s;
-  out.t_end = t_e;
+}
+
+// The coupled window around the dominance time, and where the train's front is at time t.
+struct Window {
+  double t_d = 0.0, t_s = 0.0, t_e = 0.0;
+  double x_front_at_dominance = 0.0, heading = 1.0, speed = 0.0;
+  double front(double t) const { return x_front_at_dominance + heading * speed * (t - t_d); }
+};
+
+Window window_of(const CoupledCase& c, const CoupledRunOptions& o) {
+  Window w;
+  w.t_d = c.dominance_time;
+  w.t_s = std::max(0.0, w.t_d - o.lead_time);
+  w.t_e = w.t_d + o.tail_time;
+  w.x_front_at_dominance = c.x_front_at_dominance;
+  w.heading = o.heading;
+  w.speed = o.speed;
+  return w;
+}
+
+// The section of the line the train covers over the window, with the margin.
+Line coupled_section(const Line& line, const CoupledRunOptions& o, const Window& w) {
   const double Lc = o.vehicle.car_length;
   const double h = o.heading;
-  auto front = [&](double t) { return c.x_front_at_dominance + h * o.speed * (t - t_d); };
   // Extent of the train over the run.
   double lo = 1e300, hi = -1e300;
-  for (double t : {t_s, t_e}) {
-    const double xf = front(t);
+  for (double t : {w.t_s, w.t_e}) {
+    const double xf = w.front(t);
     const double a = xf + h * 0.5 * Lc, b = xf - h * ((o.cars - 1) * Lc + 0.5 * Lc);
     lo = std::min({lo, a, b});
     hi = std::max({hi, a, b});
   }
-  const Line& line = *c.line;
   const double xa = std::max(line.x_start(), lo - o.section_margin);
   const double xb = std::min(line.x_end(), hi + o.section_margin);
   Line section = extract_section(line, xa, xb, o.run_length);
@@ -185,130 +201,144 @@ CoupledRunResult run_coupled(const CoupledCase& c, const CoupledRunOptions& o) {
   const double short_by = std::max(lo - o.section_margin < section.x_start() ? section.x_start() - (lo - o.section_margin) : 0.0,
                                    hi + o.section_margin > section.x_end() ? hi + o.section_margin - section.x_end() : 0.0);
   if (short_by > 0.0 && short_by <= o.run_length) section = extract_section(line, xa, xb, o.run_length + short_by);
-  out.x_section_start = section.x_start();
-  out.x_section_end = section.x_end();
   if (lo < section.x_start() + 1.0 || hi > section.x_end() - 1.0)
     throw std::invalid_argument("coupled run: the train (" + std::to_string(lo) + " .. " + std::to_string(hi) +
                                 " m) leaves the modelled section (" + std::to_string(section.x_start()) + " .. " +
                                 std::to_string(section.x_end()) + " m)");
+  return section;
+}
 
-  // 1. The structure alone up to t_s.
-  System s0;
-  Viaduct v0(s0, section, o.viaduct, c.ground);
-  Assembler a0(s0);
-  std::vector<double> y0(static_cast<std::size_t>(a0.size())), yp0(y0.size());
-  a0.initial_state(y0, yp0);
+// The structure alone, from rest at t = 0 to the window's start.
+struct Precursor {
+  System system;
+  std::unique_ptr<Viaduct> viaduct;
+  std::unique_ptr<Assembler> assembler;
+  std::vector<double> y, yp;
+};
+
+// false with out.summary set when the precursor failed.
+bool run_precursor(Precursor& p, const Line& section, const CoupledCase& c, const CoupledRunOptions& o, double t_s,
+                   CoupledRunResult& out) {
+  p.viaduct = std::make_unique<Viaduct>(p.system, section, o.viaduct, c.ground);
+  p.assembler = std::make_unique<Assembler>(p.system);
+  p.y.assign(static_cast<std::size_t>(p.assembler->size()), 0.0);
+  p.yp.assign(p.y.size(), 0.0);
+  p.assembler->initial_state(p.y, p.yp);
   if (t_s > 0.0) {
     IdaOptions po = o.precursor;
     po.t_start = 0.0;
     po.t_end = t_s;
-    out.precursor = IdaIntegrator(po).run(a0, y0, yp0);
+    out.precursor = IdaIntegrator(po).run(*p.assembler, p.y, p.yp);
     if (!out.precursor.ok()) {
       out.summary = out.precursor;
       out.summary.message = "structure before the coupled run: " + out.precursor.message;
-      return out;
+      return false;
     }
   }
+  return true;
+}
 
-  // 2. The coupled system: structure, rails, train.
-  System s;
-  Viaduct v(s, section, o.viaduct, c.ground);
+// Structure, rails and train in one system: the shaken one (ground set) and the still copy
+// the train's statics are solved on (ground null) are built by this one function, so their
+// DOFs match by name.
+struct CoupledModel {
+  System system;
+  std::unique_ptr<Viaduct> viaduct;
   std::unique_ptr<DeckRails> deck;
   std::unique_ptr<RailTrack> track;
   TrainRails rails;
-  rails.prescribed = std::make_shared<PrescribedRails>(PrescribedRailsSpec{});
+  TrainHandles train;
+};
+
+void build_coupled_model(CoupledModel& m, const Line& section, const CoupledRunOptions& o, const GroundMotion* ground,
+                         const TrainSpec& spec) {
+  m.viaduct = std::make_unique<Viaduct>(m.system, section, o.viaduct, ground);
+  const Viaduct& v = *m.viaduct;
+  m.rails.prescribed = std::make_shared<PrescribedRails>(PrescribedRailsSpec{});
   if (o.rails == RailModel::deck) {
-    deck = std::make_unique<DeckRails>(v, o.deck);
-    rails.deck = deck.get();
+    m.deck = std::make_unique<DeckRails>(v, o.deck);
+    m.rails.deck = m.deck.get();
   } else {
     RailTrackOptions to = o.track;
     const double sp = to.fastener_spacing;
     to.x_start = section.x_start();
     const double n = std::floor((section.x_end() - section.x_start()) / sp);
     to.x_end = to.x_start + n * sp;
-    track = std::make_unique<RailTrack>(s, "rail", to, [&](double x, int, TrackDirection d) {
+    m.track = std::make_unique<RailTrack>(m.system, "rail", to, [&v](double x, int, TrackDirection d) {
       return d == TrackDirection::lateral ? v.deck_lateral(x) : DeckPoint{};
     });
-    rails.track = track.get();
+    m.rails.track = m.track.get();
   }
-  if (o.post_derailment) rails.post_derailment = &o.post;
-  TrainSpec spec;
-  spec.cars = o.cars;
-  spec.speed = o.speed;
-  spec.heading = o.heading;
-  spec.x_front = front(t_s);
-  spec.t0 = t_s;
-  const TrainHandles train = build_train(s, o.vehicle, spec, rails);
-  Assembler a(s);
-  out.dofs = a.num_dofs();
-  std::vector<double> y(static_cast<std::size_t>(a.size())), yp(y.size());
-  a.initial_state(y, yp);
+  if (o.post_derailment) m.rails.post_derailment = &o.post;
+  m.train = build_train(m.system, o.vehicle, spec, m.rails);
+}
 
-  // 3. The train's static equilibrium on the track of a still structure (the same section,
-  //    rails and train without the earthquake; DOFs matched by name): the wheels at their
-  //    static compression and, on rail beams, the rails at their static deflection.
-  {
-    System s1;
-    Viaduct v1(s1, section, o.viaduct, nullptr);
-    std::unique_ptr<DeckRails> deck1;
-    std::unique_ptr<RailTrack> track1;
-    TrainRails rails1 = rails;
-    if (deck) {
-      deck1 = std::make_unique<DeckRails>(v1, o.deck);
-      rails1.deck = deck1.get();
-    } else {
-      track1 = std::make_unique<RailTrack>(s1, "rail", track->options(), [&](double x, int, TrackDirection d) {
-        return d == TrackDirection::lateral ? v1.deck_lateral(x) : DeckPoint{};
-      });
-      rails1.track = track1.get();
-    }
-    const TrainHandles h1 = build_train(s1, o.vehicle, spec, rails1);
-    Assembler a1(s1);
-    std::vector<double> y1(static_cast<std::size_t>(a1.size())), yp1(y1.size());
-    a1.initial_state(y1, yp1);
-    StaticOptions so = train_static_options();
-    so.time = t_s;
-    const RunSummary st = solve_train_static(a1, o.vehicle, h1, y1, yp1, so);
-    if (!st.ok()) {
-      out.summary = st;
-      out.summary.message = "static equilibrium of the train: " + st.message;
-      return out;
-    }
-    for (DofId d = 0; d < a1.num_dofs(); ++d) {
-      const auto d2 = s.find_dof(s1.dof_name(d));
-      if (!d2) throw std::logic_error("coupled run: DOF '" + s1.dof_name(d) + "' not in the coupled system");
-      y[a.q_index(*d2)] = y1[a1.q_index(d)];
-    }
+// The train's static equilibrium on the track of a still structure (the same section, rails
+// and train without the earthquake; DOFs matched by name) into y of the shaken model: the
+// wheels at their static compression and, on rail beams, the rails at their static
+// deflection. false with out.summary set when it failed.
+bool static_start(const CoupledModel& shaken, const Assembler& a, std::vector<double>& y, const Line& section,
+                  const CoupledRunOptions& o, const TrainSpec& spec, double t_s, CoupledRunResult& out) {
+  CoupledModel still;
+  build_coupled_model(still, section, o, nullptr, spec);
+  Assembler a1(still.system);
+  std::vector<double> y1(static_cast<std::size_t>(a1.size())), yp1(y1.size());
+  a1.initial_state(y1, yp1);
+  StaticOptions so = train_static_options();
+  so.time = t_s;
+  const RunSummary st = solve_train_static(a1, o.vehicle, still.train, y1, yp1, so);
+  if (!st.ok()) {
+    out.summary = st;
+    out.summary.message = "static equilibrium of the train: " + st.message;
+    return false;
   }
-  // 4. The structure's state at t_s.
+  for (DofId d = 0; d < a1.num_dofs(); ++d) {
+    const auto d2 = shaken.system.find_dof(still.system.dof_name(d));
+    if (!d2) throw std::logic_error("coupled run: DOF '" + still.system.dof_name(d) + "' not in the coupled system");
+    y[a.q_index(*d2)] = y1[a1.q_index(d)];
+  }
+  return true;
+}
+
+// The structure's state at t_s (displacements, velocities, hysteresis) from the precursor.
+void copy_structure_state(const Precursor& p, CoupledModel& m, const Assembler& a, std::vector<double>& y) {
+  const Viaduct& v0 = *p.viaduct;
+  Viaduct& v = *m.viaduct;
   for (int i = 0; i < v.num_blocks(); ++i) {
     if (!v.has_dofs(i)) continue;
     for (DofId d0 : {v0.lateral_dof(i), v0.yaw_dof(i)}) {
       if (d0 < 0) continue;
-      const DofId d = *s.find_dof(s0.dof_name(d0));
-      y[a.q_index(d)] = y0[a0.q_index(d0)];
-      y[a.v_index(d)] = y0[a0.v_index(d0)];
+      const DofId d = *m.system.find_dof(p.system.dof_name(d0));
+      y[a.q_index(d)] = p.y[p.assembler->q_index(d0)];
+      y[a.v_index(d)] = p.y[p.assembler->v_index(d0)];
     }
     v.support(i)->copy_history(*v0.support(i));
   }
+}
+
+// The rails (beams: on the deck, their fasteners unloaded laterally) and the train moved
+// rigidly with the deck under each body (vehicle y = heading * line y), then y' = v.
+void place_on_deck(const CoupledModel& m, const Assembler& a, const Line& section, const CoupledRunOptions& o,
+                   const TrainSpec& spec, std::vector<double>& y, std::vector<double>& yp) {
   std::vector<double> q(static_cast<std::size_t>(a.num_dofs())), qv(q.size());
   for (DofId d = 0; d < a.num_dofs(); ++d) {
     q[static_cast<std::size_t>(d)] = y[a.q_index(d)];
     qv[static_cast<std::size_t>(d)] = y[a.v_index(d)];
   }
+  const Viaduct& v = *m.viaduct;
+  const DeckRails* deck = m.deck.get();
   auto rail_at = [&](const std::vector<double>& u, double x) {
     return deck ? deck->displacement(u, x) : v.deck_lateral(u, x);
   };
   auto rail_slope = [&](const std::vector<double>& u, double x) {
     if (deck) return deck->slope(u, x);
     // The deck line is linear within a row: a one-sided difference inside the row.
-    const double a = std::max(section.x_start(), x - 0.05), b = std::min(section.x_end(), x + 0.05);
-    return (v.deck_lateral(u, b) - v.deck_lateral(u, a)) / (b - a);
+    const double xa = std::max(section.x_start(), x - 0.05), xb = std::min(section.x_end(), x + 0.05);
+    return (v.deck_lateral(u, xb) - v.deck_lateral(u, xa)) / (xb - xa);
   };
-  // Rail beams start on the deck (their fasteners unloaded laterally).
-  if (track) {
+  if (m.track) {
     for (int r = 0; r < 2; ++r) {
-      const BeamLine& bl = track->line(r, TrackDirection::lateral);
+      const BeamLine& bl = m.track->line(r, TrackDirection::lateral);
       for (int k = 0; k < bl.num_nodes(); ++k) {
         const double x = bl.x_start() + k * bl.element_length();
         const DofId w = bl.deflection_dof(k), th = bl.rotation_dof(k);
@@ -323,7 +353,7 @@ CoupledRunResult run_coupled(const CoupledCase& c, const CoupledRunOptions& o) {
       }
     }
   }
-  // The train moved rigidly with the deck under each body (vehicle y = heading * line y).
+  const double h = o.heading;
   auto place = [&](const BodyDofs& b, double x) {
     const DofId dy = b.dof[body_y], dpsi = b.dof[body_yaw];
     if (dy >= 0) {
@@ -336,8 +366,9 @@ CoupledRunResult run_coupled(const CoupledCase& c, const CoupledRunOptions& o) {
     }
   };
   const VehicleParameters& p = o.vehicle;
-  for (std::size_t k = 0; k < train.cars.size(); ++k) {
-    const CarHandles& car = train.cars[k];
+  const double Lc = p.car_length;
+  for (std::size_t k = 0; k < m.train.cars.size(); ++k) {
+    const CarHandles& car = m.train.cars[k];
     const double xc = spec.x_front - h * static_cast<double>(k) * Lc;
     place(car.body, xc);
     for (int j = 0; j < 2; ++j) {
@@ -350,35 +381,79 @@ CoupledRunResult run_coupled(const CoupledCase& c, const CoupledRunOptions& o) {
     }
   }
   for (DofId d = 0; d < a.num_dofs(); ++d) yp[a.q_index(d)] = y[a.v_index(d)];
+}
 
-  // 5. The coupled run.
+// The coupled run over the window, watched, and the verdict of every car.
+void run_window(CoupledModel& m, Assembler& a, const CoupledCase& c, const CoupledRunOptions& o, const Window& w,
+                std::vector<double>& y, std::vector<double>& yp, CoupledRunResult& out) {
   DerailmentMonitorOptions mo = o.monitor;
   mo.stop_at_derailment = false;
-  CoupledObserver obs(a, train, o.vehicle, c, mo, deck.get(), v);
+  CoupledObserver obs(a, m.train, o.vehicle, c, mo, m.deck.get(), *m.viaduct);
   IntegratorOptions chosen = choose_integrator(o.integrator, o.ida, o.newmark);
-  std::visit([&](auto& options) { options.t_start = t_s, options.t_end = t_e; }, chosen);
+  std::visit([&](auto& options) { options.t_start = w.t_s, options.t_end = w.t_e; }, chosen);
   out.summary = run_integrator(chosen, a, y, yp, &obs);
   out.stopped_early = obs.settled();
   const auto& events = obs.monitor().car_derailments();
   const auto& maxima = obs.monitor().wheel_maxima();
   const auto& wheels = obs.monitor().wheels();
   out.cars = obs.verdicts();
-  for (std::size_t k = 0; k < train.cars.size(); ++k) {
+  for (std::size_t k = 0; k < m.train.cars.size(); ++k) {
     CarVerdict& cv = out.cars[k];
-    cv.x_at_dominance = c.x_front_at_dominance - h * static_cast<double>(k) * Lc;
+    cv.x_at_dominance = c.x_front_at_dominance - o.heading * static_cast<double>(k) * o.vehicle.car_length;
     cv.derailed = events[k].derailed;
     cv.derailed_at = events[k].derailed ? events[k].time : -1.0;
     cv.mode = events[k].mode;
     cv.criterion = events[k].criterion;
     cv.mechanism = events[k].mechanism;
     cv.max_rise = -1.0;
-    for (std::size_t w = 0; w < wheels.size(); ++w) {
-      if (wheels[w].car != static_cast<int>(k)) continue;
-      cv.max_lateral_displacement = std::max(cv.max_lateral_displacement, maxima[w].lateral_displacement);
-      cv.max_rise = std::max(cv.max_rise, maxima[w].rise);
+    for (std::size_t wh = 0; wh < wheels.size(); ++wh) {
+      if (wheels[wh].car != static_cast<int>(k)) continue;
+      cv.max_lateral_displacement = std::max(cv.max_lateral_displacement, maxima[wh].lateral_displacement);
+      cv.max_rise = std::max(cv.max_rise, maxima[wh].rise);
     }
   }
   out.series = std::move(obs.series());
+}
+
+}  // namespace
+
+CoupledRunResult run_coupled(const CoupledCase& c, const CoupledRunOptions& o) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  check_case(c, o);
+  CoupledRunResult out;
+  const Window w = window_of(c, o);
+  out.t_start = w.t_s;
+  out.t_end = w.t_e;
+  const Line section = coupled_section(*c.line, o, w);
+  out.x_section_start = section.x_start();
+  out.x_section_end = section.x_end();
+
+  // 1. The structure alone up to t_s.
+  Precursor precursor;
+  if (!run_precursor(precursor, section, c, o, w.t_s, out)) return out;
+
+  // 2. The coupled system: structure, rails, train.
+  TrainSpec spec;
+  spec.cars = o.cars;
+  spec.speed = o.speed;
+  spec.heading = o.heading;
+  spec.x_front = w.front(w.t_s);
+  spec.t0 = w.t_s;
+  CoupledModel model;
+  build_coupled_model(model, section, o, c.ground, spec);
+  Assembler a(model.system);
+  out.dofs = a.num_dofs();
+  std::vector<double> y(static_cast<std::size_t>(a.size())), yp(y.size());
+  a.initial_state(y, yp);
+
+  // 3. The train's statics on the still copy; 4. the structure's state at t_s; the rails
+  //    and the train on the moved deck.
+  if (!static_start(model, a, y, section, o, spec, w.t_s, out)) return out;
+  copy_structure_state(precursor, model, a, y);
+  place_on_deck(model, a, section, o, spec, y, yp);
+
+  // 5. The coupled run.
+  run_window(model, a, c, o, w, y, yp, out);
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return out;
 }

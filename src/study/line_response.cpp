@@ -139,10 +139,20 @@ LineResponseStudy parse_line_response_study(const std::string& text, const std::
   std::filesystem::path lp(top.string("line"));
   if (lp.is_relative()) lp = std::filesystem::path(file).parent_path() / lp;
   st.line_file = lp.lexically_normal().string();
-  io_detail::read_file_bytes(st.line_file, "line file '" + st.line_file + "'", &ctx, top.value_location("line"));
+  st.line_hash = fnv1a64(
+      io_detail::read_file_bytes(st.line_file, "line file '" + st.line_file + "'", &ctx, top.value_location("line")));
   st.line = load_line(st.line_file);
 
-  for (auto& [name, spec] : io_detail::read_named_motions(top, "motions")) st.motions.push_back({name, std::move(spec)});
+  {
+    const std::vector<YAML::Node> nodes = top.sequence("motions");
+    auto named = io_detail::read_named_motions(top, "motions");
+    for (std::size_t i = 0; i < named.size(); ++i) {
+      LineResponseMotion m{named[i].first, std::move(named[i].second), YAML::Dump(nodes[i])};
+      for (const std::string& f : {m.spec.record, m.spec.synthesis})
+        if (!f.empty()) m.input_text += "\nfile fnv1a64:" + std::to_string(fnv1a64(io_detail::read_file_bytes(f, "motion file '" + f + "'")));
+      st.motions.push_back(std::move(m));
+    }
+  }
   io_detail::read_structure_sections(top, st.structure);
   if (std::string e; !st.structure.IsValid(&e)) ctx.fail(top.location(), "invalid structure options: " + e, "structure-option");
   st.ida.rtol = 1e-4;  // maxima to ~0.1 % (the block tests)

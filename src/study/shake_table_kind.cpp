@@ -19,42 +19,6 @@ std::string shortest(double x) {
 
 void put_int(std::string& o, long long x) { put_field(o, x); }
 
-void put_summary(std::string& o, const RunSummary& s) {
-  put_field(o, s.integrator);
-  put_int(o, static_cast<long long>(s.reason));
-  put_int(o, s.solver_flag);
-  put_field(o, s.message);
-  put_field(o, s.t_start);
-  put_field(o, s.t_final);
-  for (std::int64_t v : {s.steps, s.residual_evaluations, s.rejected_residuals, s.jacobian_evaluations, s.linear_setups,
-                         s.forced_setups, s.nonlinear_iterations, s.nonlinear_failures, s.step_solve_failures,
-                         s.error_test_failures, s.root_stops, s.restarts, s.pattern_rebuilds, s.coupling_changes,
-                         s.step_halvings})
-    put_int(o, v);
-  put_field(o, s.last_step);
-  put_field(o, s.wall_seconds);
-  put_field(o, s.cpu_seconds);
-}
-
-RunSummary read_summary(FieldReader& r) {
-  RunSummary s;
-  s.integrator = r.str();
-  s.reason = static_cast<TerminationReason>(r.integer_in(0, static_cast<long long>(TerminationReason::invalid_options)));
-  s.solver_flag = static_cast<int>(r.integer_in(-1000000, 1000000));
-  s.message = r.str();
-  s.t_start = r.real();
-  s.t_final = r.real();
-  for (std::int64_t* v : {&s.steps, &s.residual_evaluations, &s.rejected_residuals, &s.jacobian_evaluations,
-                          &s.linear_setups, &s.forced_setups, &s.nonlinear_iterations, &s.nonlinear_failures,
-                          &s.step_solve_failures, &s.error_test_failures, &s.root_stops, &s.restarts,
-                          &s.pattern_rebuilds, &s.coupling_changes, &s.step_halvings})
-    *v = r.integer();
-  s.last_step = r.real();
-  s.wall_seconds = r.real();
-  s.cpu_seconds = r.real();
-  return s;
-}
-
 constexpr long long kLastMode = static_cast<long long>(DerailmentMode::overturning);
 constexpr long long kLastCriterion = static_cast<long long>(DerailmentCriterion::overturning);
 constexpr long long kLastStatus = static_cast<long long>(ShakeTableLimit::Status::solver_failure);
@@ -97,7 +61,7 @@ std::string encode_shake_table_limit(const ShakeTableLimit& l) {
     for (double x : {r.max_lateral_displacement, r.max_rise, r.time_above_flange, r.rise_exceeded_at, r.min_wheel_load,
                      r.max_body_roll, r.max_wheelset_roll})
       put_field(o, x);
-    put_summary(o, r.summary);
+    put_run_summary(o, r.summary);
   }
   return o;
 }
@@ -137,7 +101,7 @@ ShakeTableLimit decode_shake_table_limit(const std::string& text) {
     for (double* x : {&run.max_lateral_displacement, &run.max_rise, &run.time_above_flange, &run.rise_exceeded_at,
                       &run.min_wheel_load, &run.max_body_roll, &run.max_wheelset_roll})
       *x = r.real();
-    run.summary = read_summary(r);
+    run.summary = read_run_summary(r);
     l.runs.push_back(std::move(run));
   }
   if (!r.end()) r.bad();

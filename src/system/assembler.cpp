@@ -242,9 +242,20 @@ void Assembler::roots(double t, std::span<const double> y, std::span<const doubl
 
 bool Assembler::accept_step(double t, std::span<const double> y, std::span<const double> yp) {
   for (Slot& s : slots_) {
-    if (!s.component->has_step_hook()) continue;
-    s.component->accept_step(gather(s, t, y, yp));
-    if (s.component->take_restart_request()) restart_requested_ = true;
+    Component& c = *s.component;
+    if (!c.keeps_step_history()) {
+      if (s.step_contract_checked) continue;
+      // Once: the default accept_step must be the one that runs (component.h).
+      c.accept_step(gather(s, t, y, yp));
+      if (!c.default_accept_step_ran())
+        throw std::logic_error(std::string(c.type_name()) + " '" + c.name() +
+                               "' overrides accept_step but keeps_step_history() is false: its history would "
+                               "not be kept (override keeps_step_history to return true)");
+      s.step_contract_checked = true;
+      continue;
+    }
+    c.accept_step(gather(s, t, y, yp));
+    if (c.take_restart_request()) restart_requested_ = true;
   }
   return update_coupling();
 }

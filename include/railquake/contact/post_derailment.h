@@ -265,6 +265,7 @@ class PostDerailmentContact final : public Component {
 
   PostDerailmentState state(const LocalState& s) const;
 
+  bool keeps_step_history() const override { return true; }
   void accept_step(const LocalState& s) override;
   void reset_to_time(double t) override;
 

@@ -206,6 +206,7 @@ class WheelRailContact final : public Component {
   bool derailed() const { return derailed_; }
   double derailed_at() const { return derailed_at_; }
 
+  bool keeps_step_history() const override { return true; }
   void accept_step(const LocalState& s) override;
   void reset_to_time(double t) override;
 

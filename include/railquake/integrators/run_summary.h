@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <string>
 
+#include "railquake/base/field_text.h"
+
 namespace railquake {
 
 enum class TerminationReason {
@@ -53,5 +55,10 @@ struct RunSummary {
   std::string report() const;  // multi-line, human readable
   std::string to_json() const; // one JSON object
 };
+
+// A summary as field text (base/field_text.h, exact doubles), and read back (what a study
+// kind keeps of its runs); std::invalid_argument on malformed text.
+void put_run_summary(std::string& out, const RunSummary& s);
+RunSummary read_run_summary(FieldReader& in);
 
 }  // namespace railquake

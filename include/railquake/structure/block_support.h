@@ -49,6 +49,7 @@ class BlockSupport final : public Component {
                std::shared_ptr<const TimeFunction> ground);
   std::string_view type_name() const override { return "block_support"; }
   std::vector<std::pair<int, int>> jacobian_structure() const override;
+  bool keeps_step_history() const override { return true; }
   void accept_step(const LocalState& s) override;
   void reset_history();
   // Takes over another support's committed history (tri-linear states, extremes): a run that

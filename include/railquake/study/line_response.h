@@ -22,6 +22,7 @@ namespace railquake {
 struct LineResponseMotion {
   std::string name;
   MotionSpec spec;  // its pga_gal scales it
+  std::string input_text;  // its entry in the file and its files' FNV-1a 64 (the case's hash)
 };
 
 struct LineResponseStudy {
@@ -29,6 +30,7 @@ struct LineResponseStudy {
   std::string file;
   std::uint64_t source_hash = 0;
   std::string line_file;
+  std::uint64_t line_hash = 0;  // FNV-1a 64 of the line file's bytes
   Line line;
   std::vector<LineResponseMotion> motions;
   ViaductOptions structure;

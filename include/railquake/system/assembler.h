@@ -105,6 +105,7 @@ class Assembler {
     Eigen::VectorXd y_loc, yp_loc, r_loc;
     Eigen::MatrixXd j_loc;
     int root_offset = 0;
+    bool step_contract_checked = false;  // the default accept_step ran once (component.h)
   };
 
   void build_slot(int c);

@@ -80,15 +80,20 @@ class Component {
   virtual int num_roots() const { return 0; }
   virtual void roots(const LocalState& /*s*/, std::span<double> /*g*/) const {}
 
-  // Called once after every accepted step (never inside the residual): the only place
-  // where history may change. A component whose coupling changes here (a moving contact
-  // entering another element) calls set_dofs(), which bumps coupling_version().
-  // (An override must not call this default: it marks the component as one without step
-  // history, see has_step_hook.)
-  virtual void accept_step(const LocalState& /*s*/) { step_hook_ = false; }
-  // False once the default accept_step has run: the component keeps no step history, and
-  // the assembler stops gathering its state after accepted steps.
-  bool has_step_hook() const { return step_hook_; }
+  // True for a component with step history (a hysteresis, a contact that moves between
+  // elements, a switch of law): the assembler calls its accept_step after every accepted
+  // step. False (the default): the assembler gathers nothing for it after accepted steps.
+  // A component that overrides accept_step says true here; one that forgets is caught at
+  // the first accepted step (std::logic_error naming it: its override ran instead of the
+  // default, which the assembler calls once on every component to check).
+  virtual bool keeps_step_history() const { return false; }
+  // Called after every accepted step (never inside the residual) on a component that keeps
+  // step history: the only place where history may change. A component whose coupling
+  // changes here (a moving contact entering another element) calls set_dofs(), which bumps
+  // coupling_version().
+  virtual void accept_step(const LocalState& /*s*/) { default_accept_step_ran_ = true; }
+  // True once this default accept_step has run (the assembler's check of the contract).
+  bool default_accept_step_ran() const { return default_accept_step_ran_; }
   // Called by assembly before a run and whenever time jumps (e.g. on restart) so that a
   // moving component can re-anchor to time t. Default: nothing.
   virtual void reset_to_time(double /*t*/) {}
@@ -121,7 +126,7 @@ class Component {
 
  private:
   bool restart_requested_ = false;
-  bool step_hook_ = true;
+  bool default_accept_step_ran_ = false;
   std::vector<DofId> dofs_;
   int num_internal_ = 0;
   std::uint64_t coupling_version_ = 0;

@@ -29,6 +29,7 @@ struct MovingLoadPath {
 // Base of the moving loads: window bookkeeping shared by both.
 class MovingBeamLoad : public Component {
  public:
+  bool keeps_step_history() const override { return true; }
   void accept_step(const LocalState& s) override;
   void reset_to_time(double t) override;
   int anchor_element() const { return anchor_; }
