@@ -3,6 +3,7 @@
 
 #include "command_registry.h"
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +17,21 @@
 #include "railquake/io/model_file.h"  // ModelError
 
 namespace railquake::cli {
+
+// Seconds as h:mm:ss (progress lines, estimates).
+inline std::string hms(double s) {
+  char buf[32];
+  const long t = static_cast<long>(s + 0.5);
+  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+  return buf;
+}
+
+// The first keys of a study's cases missing from its store, after their count.
+inline void print_missing(const std::vector<std::string>& missing, const char* what) {
+  if (missing.empty()) return;
+  std::printf("%zu %s missing from the store\n", missing.size(), what);
+  for (std::size_t k = 0; k < missing.size() && k < 10; ++k) std::printf("  missing: %s\n", missing[k].c_str());
+}
 
 // One shell word: in single quotes, each ' written as '\''.
 inline std::string shell_word(const std::string& s) {

@@ -55,10 +55,7 @@ int report_shake_table(const ShakeTableKind& kind, const CaseStore& store, const
   print_limits(c.limits);
   int failures = 0;
   for (const auto& l : c.limits) failures += l.status == ShakeTableLimit::Status::solver_failure ? 1 : 0;
-  if (!c.missing.empty()) {
-    std::printf("%zu case(s) missing from the store\n", c.missing.size());
-    for (std::size_t k = 0; k < c.missing.size() && k < 10; ++k) std::printf("  missing: %s\n", c.missing[k].c_str());
-  }
+  print_missing(c.missing, "case(s)");
   std::cout << "results: " << csv << ", " << runs_csv << ", " << json << "\n";
   if (plot && run_figure_script("plot_shake_table.py", {csv, (out / "shake_table").string()}))
     std::cout << "figure: " << (out / "shake_table").string() << ".png, .svg\n";

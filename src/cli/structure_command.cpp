@@ -70,10 +70,7 @@ int report_line_response(const LineResponseKind& kind, const CaseStore& store, c
                 1e3 * th, static_cast<long>(r.summary.steps), r.summary.wall_seconds, to_string(r.summary.reason),
                 r.summary.ok() ? "" : (" (" + r.summary.message + ")").c_str());
   }
-  if (!c.missing.empty()) {
-    std::printf("%zu motion(s) missing from the store\n", c.missing.size());
-    for (std::size_t k = 0; k < c.missing.size() && k < 10; ++k) std::printf("  missing: %s\n", c.missing[k].c_str());
-  }
+  print_missing(c.missing, "motion(s)");
   std::cout << "results: " << blocks.string() << ", " << joints.string() << ", " << json.string() << "\n";
   if (plot && run_figure_script("plot_line_response.py", {blocks.string(), joints.string(), (out / "line_response").string()}))
     std::cout << "figure: " << (out / "line_response").string() << ".png, .svg\n";

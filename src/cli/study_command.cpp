@@ -76,13 +76,6 @@ int status(const StudyArguments& a) {
   return kExitOk;
 }
 
-std::string hms(double s) {
-  char buf[32];
-  const long t = static_cast<long>(s + 0.5);
-  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
-  return buf;
-}
-
 // The progress line: live on a terminal, silent otherwise (--verbose: a line per run).
 class Progress {
  public:

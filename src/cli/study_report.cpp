@@ -99,13 +99,6 @@ FragilityStudy load_study_for(const StudyArguments& a) {
   return st;
 }
 
-std::string hms(double s) {
-  char buf[32];
-  const long t = static_cast<long>(s + 0.5);
-  std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
-  return buf;
-}
-
 void print_fragility_plan(const FragilityStudy& st, const CaseStore* store, int jobs) {
   const auto variants = st.effective_variants();
   std::cout << "study '" << st.name << "' (" << st.file << "): " << variants.size() << " variant(s) x "

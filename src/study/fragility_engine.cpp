@@ -52,15 +52,9 @@ std::vector<CaseStatusRow> study_status(const FragilityStudy& st, const CaseStor
   for (const StudyCase& c : plan_study(st)) {
     CaseStatusRow r;
     r.planned = c;
-    if (auto it = rows.find(c.key); it != rows.end()) {
-      r.stored = it->second;
-      if (it->second.input_hash != c.input_hash)
-        r.state = CaseState::stale;
-      else
-        r.state = it->second.status == CaseStatus::done     ? CaseState::done
-                  : it->second.status == CaseStatus::failed ? CaseState::failed
-                                                            : CaseState::running;
-    }
+    if (auto it = rows.find(c.key); it != rows.end()) r.stored = it->second;
+    const CaseRecord record = r.stored ? record_of(*r.stored) : CaseRecord{};
+    r.state = case_state({c.key, c.input_hash}, r.stored ? &record : nullptr, "fragility");
     out.push_back(std::move(r));
   }
   return out;
@@ -69,7 +63,7 @@ std::vector<CaseStatusRow> study_status(const FragilityStudy& st, const CaseStor
 std::vector<StudyCase> pending_cases(const FragilityStudy& st, const CaseStore& store, bool retry_failed) {
   std::vector<StudyCase> out;
   for (const CaseStatusRow& r : study_status(st, store))
-    if (r.state != CaseState::done && (r.state != CaseState::failed || retry_failed)) out.push_back(r.planned);
+    if (needs_run(r.state, retry_failed)) out.push_back(r.planned);
   return out;
 }
 

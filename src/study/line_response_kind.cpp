@@ -134,19 +134,8 @@ CaseOutcome LineResponseKind::run_case(const PlannedCase& c, const CaseContext&)
 
 ComposedLineResponse compose_line_response(const LineResponseKind& kind, const CaseStore& store) {
   ComposedLineResponse out;
-  for (const CaseRow& r : case_rows(kind, store)) {
-    if (r.state != CaseState::done && r.state != CaseState::failed) {
-      out.missing.push_back(r.planned.key);
-      continue;
-    }
-    StoreStatement q(store, "SELECT result FROM line_response_motions WHERE key = ?");
-    q.bind(1, r.planned.key);
-    if (!q.step()) {
-      out.missing.push_back(r.planned.key);
-      continue;
-    }
-    out.results.push_back(decode_line_response_result(q.text(0)));
-  }
+  for (const std::string& text : stored_results(kind, store, "line_response_motions", out.missing))
+    out.results.push_back(decode_line_response_result(text));
   return out;
 }
 

@@ -165,19 +165,8 @@ CaseOutcome ShakeTableKind::run_case(const PlannedCase& c, const CaseContext&) c
 
 ComposedShakeTable compose_shake_table(const ShakeTableKind& kind, const CaseStore& store) {
   ComposedShakeTable out;
-  for (const CaseRow& r : case_rows(kind, store)) {
-    if (r.state != CaseState::done && r.state != CaseState::failed) {
-      out.missing.push_back(r.planned.key);
-      continue;
-    }
-    StoreStatement q(store, "SELECT result FROM shake_table_limits WHERE key = ?");
-    q.bind(1, r.planned.key);
-    if (!q.step()) {
-      out.missing.push_back(r.planned.key);
-      continue;
-    }
-    out.limits.push_back(decode_shake_table_limit(q.text(0)));
-  }
+  for (const std::string& text : stored_results(kind, store, "shake_table_limits", out.missing))
+    out.limits.push_back(decode_shake_table_limit(text));
   return out;
 }
 

@@ -32,6 +32,18 @@ bool StudyRunOptions::IsValid(std::string* error) const {
   return true;
 }
 
+CaseState case_state(const PlannedCase& planned, const CaseRecord* stored, const std::string& kind) {
+  if (!stored) return CaseState::missing;
+  if (stored->input_hash != planned.input_hash || stored->kind != kind) return CaseState::stale;
+  return stored->status == CaseStatus::done     ? CaseState::done
+         : stored->status == CaseStatus::failed ? CaseState::failed
+                                                : CaseState::running;
+}
+
+bool needs_run(CaseState s, bool retry_failed) {
+  return s != CaseState::done && (s != CaseState::failed || retry_failed);
+}
+
 std::vector<CaseRow> case_rows(const StudyKind& kind, const CaseStore& store) {
   std::map<std::string, CaseRecord> rows;
   for (CaseRecord& c : store.records()) rows.emplace(c.key, std::move(c));
@@ -39,15 +51,8 @@ std::vector<CaseRow> case_rows(const StudyKind& kind, const CaseStore& store) {
   for (const PlannedCase& c : kind.plan()) {
     CaseRow r;
     r.planned = c;
-    if (auto it = rows.find(c.key); it != rows.end()) {
-      r.stored = it->second;
-      if (it->second.input_hash != c.input_hash || it->second.kind != kind.kind())
-        r.state = CaseState::stale;
-      else
-        r.state = it->second.status == CaseStatus::done     ? CaseState::done
-                  : it->second.status == CaseStatus::failed ? CaseState::failed
-                                                            : CaseState::running;
-    }
+    if (auto it = rows.find(c.key); it != rows.end()) r.stored = it->second;
+    r.state = case_state(c, r.stored ? &*r.stored : nullptr, kind.kind());
     out.push_back(std::move(r));
   }
   return out;
@@ -56,7 +61,24 @@ std::vector<CaseRow> case_rows(const StudyKind& kind, const CaseStore& store) {
 std::vector<PlannedCase> pending_cases(const StudyKind& kind, const CaseStore& store, bool retry_failed) {
   std::vector<PlannedCase> out;
   for (const CaseRow& r : case_rows(kind, store))
-    if (r.state != CaseState::done && (r.state != CaseState::failed || retry_failed)) out.push_back(r.planned);
+    if (needs_run(r.state, retry_failed)) out.push_back(r.planned);
+  return out;
+}
+
+std::vector<std::string> stored_results(const StudyKind& kind, const CaseStore& store, const std::string& table,
+                                        std::vector<std::string>& missing) {
+  std::vector<std::string> out;
+  for (const CaseRow& r : case_rows(kind, store)) {
+    if (r.state == CaseState::done || r.state == CaseState::failed) {
+      StoreStatement q(store, "SELECT result FROM " + table + " WHERE key = ?");
+      q.bind(1, r.planned.key);
+      if (q.step()) {
+        out.push_back(q.text(0));
+        continue;
+      }
+    }
+    missing.push_back(r.planned.key);
+  }
   return out;
 }
 

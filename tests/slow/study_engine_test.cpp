@@ -47,6 +47,39 @@ class StudyRuns : public testing::CliFixture {
                         << extra;
     return path.string();
   }
+  // Starts `railquake args...` and kills it with SIGKILL once its store (out/study.sqlite)
+  // holds a finished case (polled every 100 ms, at most 10 min). Returns the number of done
+  // cases seen then, or -1 when the run ended before it was killed (a failure of the test).
+  int kill_after_first_done(std::vector<std::string> args, const std::string& out, const std::string& name) const {
+    fs::create_directories(out);
+    args.insert(args.begin(), RAILQUAKE_CLI);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, (dir_ / (name + ".out")).c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&fa, 2, (dir_ / (name + ".err")).c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    pid_t pid = 0;
+    const int spawned = posix_spawn(&pid, RAILQUAKE_CLI, &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (spawned != 0) return -1;
+    int done = 0;
+    for (int k = 0; k < 6000 && done == 0; ++k) {  // at most 10 min
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      if (!fs::exists(out + "/study.sqlite")) continue;
+      try {
+        CaseStore s(out + "/study.sqlite", CaseStore::Mode::read_only);
+        for (const CaseRecord& c : s.records()) done += c.status == CaseStatus::done ? 1 : 0;
+      } catch (const StoreError&) {
+        // created but not yet a store (its first transaction is under way)
+      }
+    }
+    if (::kill(pid, SIGKILL) != 0) return -1;
+    int status = 0;
+    if (::waitpid(pid, &status, 0) != pid || !WIFSIGNALED(status)) return -1;  // it ended before it was killed
+    return done;
+  }
   std::string dump(const std::string& out) const {
     StudyStore s((dir_ / out / "study.sqlite").string());
     return s.dump(false);
@@ -74,30 +107,8 @@ TEST_F(StudyRuns, KilledStudyResumesToTheUninterruptedResultAndThreadsAndRanksAg
 
   // Kill -9 once the first case is committed (the second is then running).
   const std::string out = (dir_ / "killed").string();
-  fs::create_directories(out);
-  std::vector<std::string> args = {RAILQUAKE_CLI, "study", "run", file, "--out", out, "--jobs", "1", "--no-plot"};
-  std::vector<char*> argv;
-  for (auto& s : args) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, (dir_ / "killed.out").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, (dir_ / "killed.err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, RAILQUAKE_CLI, &fa, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&fa);
-  int done = 0;
-  for (int k = 0; k < 1200 && done == 0; ++k) {  // at most 10 min
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    if (!fs::exists(out + "/study.sqlite")) continue;
-    StudyStore s(out + "/study.sqlite");
-    for (const StoredCase& c : s.list()) done += c.status == CaseStatus::done ? 1 : 0;
-  }
-  ASSERT_EQ(::kill(pid, SIGKILL), 0);
-  int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the study ended before it was killed";
-  ASSERT_GE(done, 1);
+  const int done = kill_after_first_done({"study", "run", file, "--out", out, "--jobs", "1", "--no-plot"}, out, "killed");
+  ASSERT_GE(done, 1) << "the study ended before it was killed, or did not start";
   {
     StudyStore s(out + "/study.sqlite");
     int finished = 0;
@@ -243,34 +254,9 @@ TEST_F(StudyRuns, AKilledShakeTableStudyResumesToTheUninterruptedResult) {
 
   // Kill -9 once the first case is committed.
   const std::string out = (dir_ / "killed").string();
-  fs::create_directories(out);
-  std::vector<std::string> args = {RAILQUAKE_CLI, "study", "run", file.string(), "--out", out, "--jobs", "1", "--no-plot"};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, (dir_ / "killed.out").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, (dir_ / "killed.err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, RAILQUAKE_CLI, &fa, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&fa);
-  int done = 0;
-  for (int k = 0; k < 6000 && done == 0; ++k) {  // at most 10 min
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    if (!fs::exists(out + "/study.sqlite")) continue;
-    try {
-      CaseStore s(out + "/study.sqlite", CaseStore::Mode::read_only);
-      for (const CaseRecord& c : s.records()) done += c.status == CaseStatus::done ? 1 : 0;
-    } catch (const StoreError&) {
-      // created but not yet a store (its first transaction is under way)
-    }
-  }
-  ASSERT_EQ(::kill(pid, SIGKILL), 0);
-  int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the study ended before it was killed";
-  ASSERT_GE(done, 1);
+  const int done =
+      kill_after_first_done({"study", "run", file.string(), "--out", out, "--jobs", "1", "--no-plot"}, out, "killed");
+  ASSERT_GE(done, 1) << "the study ended before it was killed, or did not start";
   int finished = 0;
   {
     CaseStore s(out + "/study.sqlite", CaseStore::Mode::read_only);

@@ -25,6 +25,11 @@ namespace railquake {
 enum class CaseState { missing = 0, running = 1, stale = 2, done = 3, failed = 4 };
 const char* to_string(CaseState s);
 
+// The state of a planned case of `kind` whose stored record is `stored` (null: none).
+CaseState case_state(const PlannedCase& planned, const CaseRecord* stored, const std::string& kind);
+// Whether a case in that state is run (missing, running, stale; failed with retry_failed).
+bool needs_run(CaseState s, bool retry_failed);
+
 struct CaseRow {
   PlannedCase planned;
   CaseState state = CaseState::missing;
@@ -33,6 +38,11 @@ struct CaseRow {
 std::vector<CaseRow> case_rows(const StudyKind& kind, const CaseStore& store);
 // The planned cases to run (missing, running, stale; failed with retry_failed).
 std::vector<PlannedCase> pending_cases(const StudyKind& kind, const CaseStore& store, bool retry_failed);
+// For a kind that keeps each case's result as text in column `result` of `table` (keyed by
+// `key`): the texts of the planned cases stored done or failed with the planned hash, in
+// plan order; `missing` gets the keys of the others.
+std::vector<std::string> stored_results(const StudyKind& kind, const CaseStore& store, const std::string& table,
+                                        std::vector<std::string>& missing);
 
 struct StudyRunOptions {
   int jobs = 1;               // threads, >= 1
