@@ -101,84 +101,134 @@ bool settle_unit(PgaBracket& der, PgaBracket& dev, UnitLimit& u, int m, bool com
   return false;
 }
 
-SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, double t_d, const SubCase& sc,
-                               const CoupledRunOptions& run, const PgaSearchOptions& search,
-                               const std::function<void(const SearchRun&)>& on_run) {
-  const auto wall0 = std::chrono::steady_clock::now();
-  std::string why;
-  if (!search.IsValid(&why)) throw std::invalid_argument("PGA search: " + why);
-  if (static_cast<int>(sc.car_unit.size()) != run.cars)
-    throw std::invalid_argument("PGA search: the sub case was planned for another number of cars");
-  const double pga0 = intensity_measures(base).pga;
-  if (!(pga0 > 0.0)) throw std::invalid_argument("PGA search: the motion has zero PGA");
-  const int K = search.num_levels();
-  const double unit_length = run.vehicle.car_length;
+namespace {
 
-  SubCaseResult out;
-  out.sub_case = sc;
-  const int n = sc.owned_units;
-  std::vector<int> car_of(static_cast<std::size_t>(n), -1);
-  for (int c = 0; c < run.cars; ++c) {
-    const int j = sc.car_unit[static_cast<std::size_t>(c)] - sc.first_owned;
-    if (j >= 0 && j < n) car_of[static_cast<std::size_t>(j)] = c;
-  }
-  out.units.resize(static_cast<std::size_t>(n));
-  for (int j = 0; j < n; ++j) {
-    UnitLimit& u = out.units[static_cast<std::size_t>(j)];
-    u.unit = sc.first_owned + j;
-    u.x_centre = unit_centre(line, u.unit, unit_length);
-  }
-  std::vector<PgaBracket> der(static_cast<std::size_t>(n), PgaBracket{-1, K}), dev = der;
-  if (!search.deviation)
-    for (auto& b : dev) b = PgaBracket{K - 1, K};  // closed: not searched
-
-  // One run at level m, watching the units whose brackets contain m. Returns false if it failed.
-  auto run_level = [&](int m) {
-    const double pga = search.level(m);
-    const GroundMotion g = scale(base, pga / pga0);
-    CoupledCase cc;
-    cc.line = &line;
-    cc.ground = &g;
-    cc.dominance_time = t_d;
-    cc.x_front_at_dominance = sc.x_front_at_dominance;
-    cc.watch.assign(static_cast<std::size_t>(run.cars), false);
-    for (int j = 0; j < n; ++j) {
-      const auto J = static_cast<std::size_t>(j);
-      const UnitLimit& u = out.units[J];
-      if (u.failed) continue;
-      const bool need = der[J].contains(m) || (!u.deviation_failed && dev[J].contains(m));
-      if (need) cc.watch[static_cast<std::size_t>(car_of[J])] = true;
+// One sub case's search (search_pga_limit) in named steps: the coupled case of a level, a
+// run with its Newmark retry, what the run settles per unit, and the two search orders.
+class SubCaseSearch {
+ public:
+  SubCaseSearch(const Line& line, const GroundMotion& base, double t_d, const SubCase& sc, const CoupledRunOptions& run,
+                const PgaSearchOptions& search, const std::function<void(const SearchRun&)>& on_run)
+      : line_(line), base_(base), t_d_(t_d), sc_(sc), run_(run), search_(search), on_run_(on_run) {
+    std::string why;
+    if (!search.IsValid(&why)) throw std::invalid_argument("PGA search: " + why);
+    if (static_cast<int>(sc.car_unit.size()) != run.cars)
+      throw std::invalid_argument("PGA search: the sub case was planned for another number of cars");
+    pga0_ = intensity_measures(base).pga;
+    if (!(pga0_ > 0.0)) throw std::invalid_argument("PGA search: the motion has zero PGA");
+    K_ = search.num_levels();
+    n_ = sc.owned_units;
+    out_.sub_case = sc;
+    car_of_.assign(static_cast<std::size_t>(n_), -1);
+    for (int c = 0; c < run.cars; ++c) {
+      const int j = sc.car_unit[static_cast<std::size_t>(c)] - sc.first_owned;
+      if (j >= 0 && j < n_) car_of_[static_cast<std::size_t>(j)] = c;
     }
-    cc.watch_deviation = search.deviation;
+    out_.units.resize(static_cast<std::size_t>(n_));
+    for (int j = 0; j < n_; ++j) {
+      UnitLimit& u = out_.units[static_cast<std::size_t>(j)];
+      u.unit = sc.first_owned + j;
+      u.x_centre = unit_centre(line, u.unit, run.vehicle.car_length);
+    }
+    der_.assign(static_cast<std::size_t>(n_), PgaBracket{-1, K_});
+    dev_ = der_;
+    if (!search.deviation)
+      for (auto& b : dev_) b = PgaBracket{K_ - 1, K_};  // closed: not searched
+  }
+
+  SubCaseResult run() {
+    const auto wall0 = std::chrono::steady_clock::now();
+    if (search_.method == PgaSearch::stepwise)
+      search_stepwise();
+    else
+      search_bracketing();
+    finish_limits();
+    out_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    return std::move(out_);
+  }
+
+ private:
+  // The coupled case of level m, watching the units whose brackets contain m.
+  CoupledCase case_at(int m, const GroundMotion& g) const {
+    CoupledCase cc;
+    cc.line = &line_;
+    cc.ground = &g;
+    cc.dominance_time = t_d_;
+    cc.x_front_at_dominance = sc_.x_front_at_dominance;
+    cc.watch.assign(static_cast<std::size_t>(run_.cars), false);
+    for (int j = 0; j < n_; ++j) {
+      const auto J = static_cast<std::size_t>(j);
+      const UnitLimit& u = out_.units[J];
+      if (u.failed) continue;
+      const bool need = der_[J].contains(m) || (!u.deviation_failed && dev_[J].contains(m));
+      if (need) cc.watch[static_cast<std::size_t>(car_of_[J])] = true;
+    }
+    cc.watch_deviation = search_.deviation;
     cc.stop_when_settled = true;
-    SearchRun rec;
-    rec.pga = pga;
-    auto attempt = [&](const CoupledRunOptions& o) {
-      CoupledRunResult r;
-      try {
-        r = run_coupled(cc, o);
-      } catch (const std::exception& e) {
-        r.summary.reason = TerminationReason::solver_failure;
-        r.summary.message = e.what();
-      }
-      return r;
-    };
-    CoupledRunResult r = attempt(run);
-    rec.integrator = to_string(run.integrator);
-    // Any IDA failure is run again with Newmark, as the README says: also one before the
-    // first step (the consistent initial condition, an exception in setting up), which the
-    // retry skipped while it asked for steps > 0. Invalid options are not a failure of IDA.
+    return cc;
+  }
+
+  static CoupledRunResult attempt(const CoupledCase& cc, const CoupledRunOptions& o) {
+    CoupledRunResult r;
+    try {
+      r = run_coupled(cc, o);
+    } catch (const std::exception& e) {
+      r.summary.reason = TerminationReason::solver_failure;
+      r.summary.message = e.what();
+    }
+    return r;
+  }
+
+  // The run, and once again with Newmark when IDA failed: any IDA failure, as the README
+  // says, also one before the first step (the consistent initial condition, an exception in
+  // setting up), which the retry skipped while it asked for steps > 0. Invalid options are
+  // not a failure of IDA.
+  CoupledRunResult run_with_fallback(const CoupledCase& cc, SearchRun& rec) const {
+    CoupledRunResult r = attempt(cc, run_);
+    rec.integrator = to_string(run_.integrator);
     if (!r.summary.ok() && r.summary.reason == TerminationReason::solver_failure &&
-        run.integrator == CoupledIntegrator::ida && run.newmark_after_ida_failure) {
+        run_.integrator == CoupledIntegrator::ida && run_.newmark_after_ida_failure) {
       rec.ida_failure = r.summary.message;
       const double ida_wall = r.wall_seconds;
-      CoupledRunOptions nm = run;
+      CoupledRunOptions nm = run_;
       nm.integrator = CoupledIntegrator::newmark;
-      r = attempt(nm);
+      r = attempt(cc, nm);
       r.wall_seconds += ida_wall;
       rec.integrator = "newmark";
     }
-    out.dofs = std::max(out.dofs, r.dofs);
+    return r;
+  }
+
+  // A failed run still settles what happened before it stopped: a car that had derailed
+  // (deviated) has derailed (deviated) at this level. "Not derailed" is known only from a
+  // run that completed (or stopped once everything watched was settled).
+  void settle(int m, const CoupledRunResult& r, bool complete, double pga) {
+    bool unsettled = false;
+    for (int j = 0; j < n_; ++j) {
+      const auto J = static_cast<std::size_t>(j);
+      UnitLimit& u = out_.units[J];
+      if (u.failed) continue;
+      const auto car = static_cast<std::size_t>(car_of_[J]);
+      const bool have = car < r.cars.size();
+      const bool derailed = have && r.cars[car].derailed, deviated = have && r.cars[car].deviated;
+      const int der_hi = der_[J].hi, dev_hi = dev_[J].hi;
+      if (settle_unit(der_[J], dev_[J], u, m, complete, derailed, deviated)) unsettled = true;
+      if (der_[J].hi != der_hi) u.mode = r.cars[car].mode;
+      if (dev_[J].hi != dev_hi) u.max_surface_force = r.cars[car].max_surface_force;
+    }
+    if (unsettled && out_.failure.empty())
+      out_.failure = "PGA " + std::to_string(pga) + " m/s2: " + to_string(r.summary.reason) + ": " + r.summary.message;
+  }
+
+  // One run at level m. Returns false if it failed.
+  bool run_level(int m) {
+    const double pga = search_.level(m);
+    const GroundMotion g = scale(base_, pga / pga0_);
+    const CoupledCase cc = case_at(m, g);
+    SearchRun rec;
+    rec.pga = pga;
+    const CoupledRunResult r = run_with_fallback(cc, rec);
+    out_.dofs = std::max(out_.dofs, r.dofs);
     rec.ok = r.summary.ok();
     rec.message = r.summary.message;
     rec.stopped_early = r.stopped_early;
@@ -188,84 +238,95 @@ SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, doubl
       rec.derailed += v.derailed ? 1 : 0;
       rec.deviated += v.deviated ? 1 : 0;
     }
-    out.runs.push_back(rec);
-    if (on_run) on_run(rec);
-    // A failed run still settles what happened before it stopped: a car that had derailed
-    // (deviated) has derailed (deviated) at this level. "Not derailed" is known only from a
-    // run that completed (or stopped once everything watched was settled).
-    const bool complete = rec.ok;
-    bool unsettled = false;
-    for (int j = 0; j < n; ++j) {
-      const auto J = static_cast<std::size_t>(j);
-      UnitLimit& u = out.units[J];
-      if (u.failed) continue;
-      const auto car = static_cast<std::size_t>(car_of[J]);
-      const bool have = car < r.cars.size();
-      const bool derailed = have && r.cars[car].derailed, deviated = have && r.cars[car].deviated;
-      const int der_hi = der[J].hi, dev_hi = dev[J].hi;
-      if (settle_unit(der[J], dev[J], u, m, complete, derailed, deviated)) unsettled = true;
-      if (der[J].hi != der_hi) u.mode = r.cars[car].mode;
-      if (dev[J].hi != dev_hi) u.max_surface_force = r.cars[car].max_surface_force;
-    }
-    if (unsettled && out.failure.empty())
-      out.failure = "PGA " + std::to_string(pga) + " m/s2: " + to_string(r.summary.reason) + ": " + r.summary.message;
-    return complete;
-  };
+    out_.runs.push_back(rec);
+    if (on_run_) on_run_(rec);
+    settle(m, r, rec.ok, pga);
+    return rec.ok;
+  }
 
-  auto any_open = [&] {
-    for (int j = 0; j < n; ++j) {
+  bool any_open() const {
+    for (int j = 0; j < n_; ++j) {
       const auto J = static_cast<std::size_t>(j);
-      const UnitLimit& u = out.units[J];
-      if (!u.failed && (der[J].open() || (!u.deviation_failed && dev[J].open()))) return true;
+      const UnitLimit& u = out_.units[J];
+      if (!u.failed && (der_[J].open() || (!u.deviation_failed && dev_[J].open()))) return true;
     }
     return false;
-  };
+  }
 
-  if (search.method == PgaSearch::stepwise) {
-    // Levels upwards; a unit is decided at its first failing level (its bracket closes from
-    // above as lo climbs to m - 1).
-    for (int m = 0; m < K && any_open(); ++m) {
-      run_level(m);
-      // Everything below m + 1 is now known for the watched units: a unit still open whose
-      // hi is K at the top level stays "none up to pga_max".
-    }
-    for (int j = 0; j < n; ++j) {
+  // Levels upwards; a unit is decided at its first failing level (its bracket closes from
+  // above as lo climbs to m - 1). Everything below m + 1 is then known for the watched units:
+  // a unit still open whose hi is K at the top level stays "none up to pga_max".
+  void search_stepwise() {
+    for (int m = 0; m < K_ && any_open(); ++m) run_level(m);
+    for (int j = 0; j < n_; ++j) {
       const auto J = static_cast<std::size_t>(j);
-      if (der[J].hi == K) der[J].lo = K - 1;
-      if (dev[J].hi == K) dev[J].lo = K - 1;
+      if (der_[J].hi == K_) der_[J].lo = K_ - 1;
+      if (dev_[J].hi == K_) dev_[J].lo = K_ - 1;
     }
-  } else {
-    run_level(K - 1);
-    while (any_open()) {
-      // The widest open bracket (lowest unit first on ties; derailment before deviation).
-      int best = -1, width = 0;
-      for (int j = 0; j < n; ++j) {
-        const auto J = static_cast<std::size_t>(j);
-        const UnitLimit& u = out.units[J];
-        if (u.failed) continue;
-        for (const PgaBracket* b : {&der[J], &dev[J]}) {
-          if (b == &dev[J] && u.deviation_failed) continue;
-          const int w = b->hi - b->lo;
-          if (b->open() && w > width) {
-            width = w;
-            best = (b->lo + b->hi) / 2;
-          }
+  }
+
+  // The middle of the widest open bracket (lowest unit first on ties; derailment before
+  // deviation); -1 when none is open.
+  int widest_bracket_middle() const {
+    int best = -1, width = 0;
+    for (int j = 0; j < n_; ++j) {
+      const auto J = static_cast<std::size_t>(j);
+      const UnitLimit& u = out_.units[J];
+      if (u.failed) continue;
+      for (const PgaBracket* b : {&der_[J], &dev_[J]}) {
+        if (b == &dev_[J] && u.deviation_failed) continue;
+        const int w = b->hi - b->lo;
+        if (b->open() && w > width) {
+          width = w;
+          best = (b->lo + b->hi) / 2;
         }
       }
+    }
+    return best;
+  }
+
+  // The top level first, then bisection of the widest open bracket.
+  void search_bracketing() {
+    run_level(K_ - 1);
+    while (any_open()) {
+      const int best = widest_bracket_middle();
       if (best < 0) break;
       run_level(best);
     }
   }
-  for (int j = 0; j < n; ++j) {
-    const auto J = static_cast<std::size_t>(j);
-    UnitLimit& u = out.units[J];
-    if (u.failed) continue;
-    u.pga_derailment = der[J].hi < K ? search.level(der[J].hi) : kNoLimit;
-    u.safe_derailment = der[J].lo >= 0 ? search.level(der[J].lo) : 0.0;
-    u.pga_deviation = search.deviation && !u.deviation_failed && dev[J].hi < K ? search.level(dev[J].hi) : kNoLimit;
+
+  void finish_limits() {
+    for (int j = 0; j < n_; ++j) {
+      const auto J = static_cast<std::size_t>(j);
+      UnitLimit& u = out_.units[J];
+      if (u.failed) continue;
+      u.pga_derailment = der_[J].hi < K_ ? search_.level(der_[J].hi) : kNoLimit;
+      u.safe_derailment = der_[J].lo >= 0 ? search_.level(der_[J].lo) : 0.0;
+      u.pga_deviation =
+          search_.deviation && !u.deviation_failed && dev_[J].hi < K_ ? search_.level(dev_[J].hi) : kNoLimit;
+    }
   }
-  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  return out;
+
+  const Line& line_;
+  const GroundMotion& base_;
+  double t_d_;
+  const SubCase& sc_;
+  const CoupledRunOptions& run_;
+  const PgaSearchOptions& search_;
+  const std::function<void(const SearchRun&)>& on_run_;
+  double pga0_ = 0.0;
+  int K_ = 0, n_ = 0;
+  SubCaseResult out_;
+  std::vector<int> car_of_;
+  std::vector<PgaBracket> der_, dev_;
+};
+
+}  // namespace
+
+SubCaseResult search_pga_limit(const Line& line, const GroundMotion& base, double t_d, const SubCase& sc,
+                               const CoupledRunOptions& run, const PgaSearchOptions& search,
+                               const std::function<void(const SearchRun&)>& on_run) {
+  return SubCaseSearch(line, base, t_d, sc, run, search, on_run).run();
 }
 
 }  // namespace railquake
