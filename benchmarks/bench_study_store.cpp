@@ -1,4 +1,4 @@
-// The overhead of the study store per case (study/study_store.h): committing one finished
+// The overhead of the study store per case (study/fragility_store.h; the shared part in study/case_store.h): committing one finished
 // case (8 units, 11 coupled runs: the model line's average sub case at 15 PGA levels) to a
 // store on disk in WAL mode with synchronous=FULL (an fsync per commit), marking it running
 // first as the engine does, and reading it back (the composition's find). Compare with a

@@ -65,15 +65,7 @@ int report_shake_table(const ShakeTableKind& kind, const CaseStore& store, const
 }  // namespace
 
 CliStudy load_shake_table_cli_study(const StudyArguments& a) {
-  if (!a.sub_cases.empty()) throw std::invalid_argument("--sub-cases: a shake-table study has no sub cases");
-  auto kind = std::make_unique<ShakeTableKind>(load_shake_table_study(a.study));
-  const ShakeTableKind* k = kind.get();  // lives as long as the CliStudy holds it
-  CliStudy s;
-  s.kind = std::move(kind);
-  s.report = [k](CaseStore& store, const std::filesystem::path& out, bool plot) {
-    return report_shake_table(*k, store, out, plot);
-  };
-  return s;
+  return simple_cli_study<ShakeTableKind>(a, "shake-table", load_shake_table_study(a.study), report_shake_table);
 }
 
 void register_shake_table_command(CommandRegistry& r) {

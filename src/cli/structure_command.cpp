@@ -144,15 +144,7 @@ int run_structure_command(const StructureArguments& a) {
 }
 
 CliStudy load_line_response_cli_study(const StudyArguments& a) {
-  if (!a.sub_cases.empty()) throw std::invalid_argument("--sub-cases: a line-response study has no sub cases");
-  auto kind = std::make_unique<LineResponseKind>(load_line_response_study(a.study));
-  const LineResponseKind* k = kind.get();  // lives as long as the CliStudy holds it
-  CliStudy s;
-  s.kind = std::move(kind);
-  s.report = [k](CaseStore& store, const std::filesystem::path& out, bool plot) {
-    return report_line_response(*k, store, out, plot);
-  };
-  return s;
+  return simple_cli_study<LineResponseKind>(a, "line-response", load_line_response_study(a.study), report_line_response);
 }
 
 }  // namespace railquake::cli

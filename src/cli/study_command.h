@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,20 @@ CliStudy load_cli_study(const StudyArguments& args);
 CliStudy load_fragility_cli_study(const StudyArguments& args);
 CliStudy load_shake_table_cli_study(const StudyArguments& args);
 CliStudy load_line_response_cli_study(const StudyArguments& args);
+
+// The CliStudy of a kind that has no sub cases and one report function (shake table, line
+// response): `what` names it in the message for --sub-cases.
+template <class Kind, class Study>
+CliStudy simple_cli_study(const StudyArguments& a, const char* what, Study study,
+                          int (*report)(const Kind&, const CaseStore&, const std::filesystem::path&, bool)) {
+  if (!a.sub_cases.empty()) throw std::invalid_argument(std::string("--sub-cases: a ") + what + " study has no sub cases");
+  auto kind = std::make_unique<Kind>(std::move(study));
+  const Kind* k = kind.get();  // lives as long as the CliStudy holds it
+  CliStudy s;
+  s.kind = std::move(kind);
+  s.report = [k, report](CaseStore& store, const std::filesystem::path& out, bool plot) { return report(*k, store, out, plot); };
+  return s;
+}
 
 std::filesystem::path study_out_dir(const StudyArguments& a);
 int run_study_command(const StudyArguments& args);

@@ -34,12 +34,6 @@ CREATE TABLE IF NOT EXISTS cases(key TEXT PRIMARY KEY, kind TEXT NOT NULL, input
   reason TEXT NOT NULL, wall_s REAL, started_at TEXT, finished_at TEXT, worker TEXT);
 )sql";
 
-CaseStatus status_from(const std::string& s) {
-  if (s == "done") return CaseStatus::done;
-  if (s == "failed") return CaseStatus::failed;
-  return CaseStatus::running;
-}
-
 constexpr const char* kRecordColumns =
     "key, kind, input_hash, code_version, status, reason, wall_s, started_at, finished_at, worker";
 
@@ -49,7 +43,7 @@ CaseRecord record_row(const StoreStatement& s) {
   c.kind = s.text(1);
   c.input_hash = s.text(2);
   c.code_version = s.text(3);
-  c.status = status_from(s.text(4));
+  c.status = case_status_from(s.text(4));
   c.reason = s.text(5);
   c.wall_seconds = s.real(6, 0.0);
   c.started_at = s.text(7);
@@ -59,6 +53,12 @@ CaseRecord record_row(const StoreStatement& s) {
 }
 
 }  // namespace
+
+CaseStatus case_status_from(const std::string& s) {
+  if (s == "done") return CaseStatus::done;
+  if (s == "failed") return CaseStatus::failed;
+  return CaseStatus::running;
+}
 
 const char* to_string(CaseStatus s) {
   switch (s) {

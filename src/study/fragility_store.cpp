@@ -45,8 +45,7 @@ StoredCase case_row(const StoreStatement& s) {
   c.input_hash = s.text(4);
   c.code_version = s.text(5);
   c.seed = static_cast<std::uint64_t>(s.integer(6));
-  const std::string status = s.text(7);
-  c.status = status == "done" ? CaseStatus::done : status == "failed" ? CaseStatus::failed : CaseStatus::running;
+  c.status = case_status_from(s.text(7));
   c.reason = s.text(8);
   c.result.sub_case.index = c.sub_case;
   c.result.failure = c.status == CaseStatus::failed ? c.reason : "";

@@ -28,6 +28,8 @@ namespace railquake {
 
 enum class CaseStatus { running = 0, done = 1, failed = 2 };
 const char* to_string(CaseStatus s);
+// The status of its text in the store ('done', 'failed'; anything else is running).
+CaseStatus case_status_from(const std::string& text);
 
 // Errors of the store (cannot open, not a railquake store, SQL failure) with the file name.
 class StoreError : public std::runtime_error {
