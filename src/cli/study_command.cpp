@@ -164,7 +164,7 @@ void register_study_commands(CommandRegistry& registry) {
   CLI::App* s = registry.add("study", "A study: plan its cases, run them into its store, status, report", run_it);
   s->require_subcommand(1);
   auto common = [&](CLI::App* c) {
-    c->add_option("STUDY", a.study, "Study file (YAML: fragility or shake_table, e.g. studies/fragility.yaml)")->required();
+    c->add_option("STUDY", a.study, "Study file (YAML; study: fragility, shake_table or line_response)")->required();
     c->add_option("--out", a.out_dir, "Output directory with the store study.sqlite (default: out/<study name>)");
     c->add_option("--sub-cases", a.sub_cases, "Fragility: only these sub cases (e.g. --sub-cases 8 9 10), instead of the file's");
   };
