@@ -282,5 +282,39 @@ TEST_F(StudyRuns, AKilledShakeTableStudyResumesToTheUninterruptedResult) {
   EXPECT_EQ(results("mpi"), reference_results);
 }
 
+
+// The line-response kind under mpirun -np 2 (the same generic runner as the fragility and
+// shake-table kinds): the same store (apart from timings) and result files (apart from the
+// wall and CPU times) as two threads.
+TEST_F(StudyRuns, ALineResponseStudyUnderMpiEqualsTheThreadedRun) {
+  if (std::string(RAILQUAKE_MPIEXEC).empty()) GTEST_SKIP() << "built without MPI";
+  const std::string source = RAILQUAKE_SOURCE_DIR;
+  const auto file = dir_ / "lr.yaml";
+  std::ofstream(file) << "study: line_response\nname: lr\nline: " << kModels << "/line_6300.csv\nmotions:\n"
+                      << "  - {name: elcentro, record: " << source
+                      << "/tests/data/records/elcentro_1940_ns_chopra.AT2, pga_gal: 400}\n"
+                      << "  - {name: chinohills, record: " << source
+                      << "/tests/data/records/chinohills_2008_rsn8883_360.AT2, pga_gal: 300}\n"
+                      << "structure: {law: trilinear, yaw: true}\nt_end: 2.0\n";
+  auto results = [&](const std::string& out) {
+    static const std::regex timing("\"(wall_seconds|cpu_seconds)\": ?[-+.0-9e]+");
+    return read_file(dir_ / out / "line_response_blocks.csv") + read_file(dir_ / out / "line_response_joints.csv") +
+           std::regex_replace(read_file(dir_ / out / "line_response.json"), timing, "");
+  };
+  auto store_dump = [&](const std::string& out) {
+    CaseStore s((dir_ / out / "study.sqlite").string(), CaseStore::Mode::read_only);
+    return s.dump_cases(false);
+  };
+  const auto threads = run("study run '" + file.string() + "' --out '" + (dir_ / "j2").string() + "' --jobs 2 --no-plot");
+  ASSERT_EQ(threads.exit_code, 0) << threads.out << threads.err;
+  const auto mpi = shell("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '" + std::string(RAILQUAKE_MPIEXEC) +
+                         "' --oversubscribe -np 2 '" + RAILQUAKE_CLI + "' study run '" + file.string() + "' --out '" +
+                         (dir_ / "mpi").string() + "' --no-plot");
+  ASSERT_EQ(mpi.exit_code, 0) << mpi.out << mpi.err;
+  EXPECT_NE(mpi.out.find("on 1 MPI worker rank(s)"), std::string::npos) << mpi.out;
+  EXPECT_EQ(store_dump("mpi"), store_dump("j2"));
+  EXPECT_EQ(results("mpi"), results("j2"));
+}
+
 }  // namespace
 }  // namespace railquake
