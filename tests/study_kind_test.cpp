@@ -194,7 +194,9 @@ TEST(StudyEngine, AStoreOfAnotherKindIsRefused) {
   }
 }
 
-// A run_case that throws (memory) fails its case with the text; the others go on.
+// A run_case that throws (memory) fails its case with the text; the others go on. The case
+// that threw has no result, so its kind's write_rows is not asked to read one (a kind's
+// reader of its own result text would refuse the empty text and stop the whole study).
 class ThrowingKind final : public StudyKind {
  public:
   std::string kind() const override { return "throwing"; }
@@ -203,10 +205,14 @@ class ThrowingKind final : public StudyKind {
   std::vector<PlannedCase> plan() const override { return {{"a", "0"}, {"b", "0"}}; }
   void create_tables(CaseStore&) const override {}
   void start_rows(CaseStore&, const PlannedCase&) const override {}
-  void write_rows(CaseStore&, const PlannedCase&, const CaseOutcome&) const override {}
+  void write_rows(CaseStore&, const PlannedCase& c, const CaseOutcome& o) const override {
+    if (o.payload.empty()) throw std::invalid_argument("write_rows of " + c.key + " without a result");
+  }
   CaseOutcome run_case(const PlannedCase& c, const CaseContext&) const override {
     if (c.key == "a") throw std::runtime_error("out of toys");
-    return {};
+    CaseOutcome done;
+    done.payload = "b's result";
+    return done;
   }
 };
 

@@ -1,12 +1,9 @@
 #include "railquake/study/line_response.h"
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "railquake/base/json.h"
 
@@ -93,33 +90,6 @@ LineResponseResult run_line_response_motion(const LineResponseStudy& study, std:
   }
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
-}
-
-std::vector<LineResponseResult> run_line_response(const LineResponseStudy& study, int jobs,
-                                                  const std::function<void(int, int)>& progress) {
-  std::vector<LineResponseResult> results(study.motions.size());
-  std::atomic<std::size_t> next{0};
-  std::mutex lock;
-  int done = 0;
-  auto worker = [&] {
-    for (std::size_t k = next++; k < results.size(); k = next++) {
-      try {
-        results[k] = run_line_response_motion(study, k);
-      } catch (const std::exception& e) {  // a failed motion never stops the others
-        results[k].motion = study.motions[k].name;
-        results[k].summary.reason = TerminationReason::solver_failure;
-        results[k].summary.message = e.what();
-      }
-      std::lock_guard<std::mutex> g(lock);
-      ++done;
-      if (progress) progress(done, static_cast<int>(results.size()));
-    }
-  };
-  const int n = std::max(1, std::min(jobs, static_cast<int>(results.size())));
-  std::vector<std::thread> pool;
-  for (int i = 0; i < n; ++i) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  return results;
 }
 
 using io_detail::Bound;

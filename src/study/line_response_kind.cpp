@@ -112,13 +112,11 @@ void LineResponseKind::write_rows(CaseStore& store, const PlannedCase& c, const 
 }
 
 CaseOutcome LineResponseKind::run_case(const PlannedCase& c, const CaseContext&) const {
-  std::size_t k = 0;
-  while (k < plan_.size() && plan_[k].key != c.key) ++k;
-  if (k == plan_.size()) throw std::out_of_range("line-response study: no planned motion '" + c.key + "'");
+  const std::size_t k = plan_index(plan_, c.key);
   LineResponseResult r;
   try {
     r = run_line_response_motion(study_, k);
-  } catch (const std::exception& e) {  // as run_line_response: the motion failed, with why
+  } catch (const std::exception& e) {  // the motion failed, with why: its row shows it (the report lists it with its message)
     r = LineResponseResult{};
     r.motion = study_.motions[k].name;
     r.summary.reason = TerminationReason::solver_failure;

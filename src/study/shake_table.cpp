@@ -1,15 +1,12 @@
 #include "railquake/study/shake_table.h"
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <mutex>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include "railquake/base/json.h"
 
@@ -202,39 +199,6 @@ ShakeTableLimit search_shake_table_limit(const ShakeTableStudy& st, double speed
   }
   r.status = ShakeTableLimit::Status::found;
   return finish();
-}
-
-std::vector<ShakeTableLimit> run_shake_table(const ShakeTableStudy& st, int jobs,
-                                             const std::function<void(const ShakeTableProgress&)>& progress) {
-  std::string why;
-  if (!st.IsValid(&why)) throw std::invalid_argument("shake-table study: " + why);
-  struct Task { double speed, freq; };
-  std::vector<Task> tasks;
-  for (double v : st.speeds_kmh)
-    for (double f : st.frequencies_hz) tasks.push_back({v, f});
-  std::vector<ShakeTableLimit> out(tasks.size());
-  std::atomic<std::size_t> next{0};
-  std::mutex lock;
-  ShakeTableProgress p;
-  p.total = static_cast<int>(tasks.size());
-  auto worker = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < tasks.size();) {
-      const double speed = tasks[i].speed, freq = tasks[i].freq;
-      out[i] = search_shake_table_limit(st, speed, freq, [&](double amplitude) {
-        return run_shake_table_case(st, speed, freq, amplitude);
-      });
-      std::lock_guard<std::mutex> g(lock);
-      ++p.done;
-      if (out[i].status == ShakeTableLimit::Status::solver_failure) ++p.failures;
-      if (progress) progress(p);
-    }
-  };
-  const int n = std::max(1, std::min<int>(jobs, static_cast<int>(tasks.size())));
-  std::vector<std::thread> pool;
-  for (int k = 1; k < n; ++k) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  return out;
 }
 
 namespace {

@@ -1,5 +1,6 @@
 #include "railquake/study/shake_table_kind.h"
 
+#include <algorithm>
 #include <charconv>
 #include <stdexcept>
 
@@ -149,9 +150,7 @@ void ShakeTableKind::write_rows(CaseStore& store, const PlannedCase& c, const Ca
 }
 
 CaseOutcome ShakeTableKind::run_case(const PlannedCase& c, const CaseContext&) const {
-  std::size_t i = 0;
-  while (i < plan_.size() && plan_[i].key != c.key) ++i;
-  if (i == plan_.size()) throw std::out_of_range("shake-table study: no planned case '" + c.key + "'");
+  const std::size_t i = plan_index(plan_, c.key);
   const double speed = tasks_[i].speed_kmh, frequency = tasks_[i].frequency_hz;
   const ShakeTableLimit l = search_shake_table_limit(
       study_, speed, frequency, [&](double amplitude) { return run_shake_table_case(study_, speed, frequency, amplitude); });
@@ -161,6 +160,25 @@ CaseOutcome ShakeTableKind::run_case(const PlannedCase& c, const CaseContext&) c
   out.wall_seconds = l.wall_seconds;
   out.payload = encode_shake_table_limit(l);
   return out;
+}
+
+std::vector<ShakeTableLimit> run_shake_table(const ShakeTableStudy& study, int jobs,
+                                             const std::function<void(const ShakeTableProgress&)>& progress) {
+  ShakeTableKind kind(study);
+  CaseStore store(":memory:");
+  StudyRunOptions o;
+  o.jobs = std::max(1, jobs);
+  run_study(kind, store, o, [&](const StudyProgress& p) {
+    if (!progress || p.note) return;
+    ShakeTableProgress s;
+    s.done = p.done;
+    s.total = p.total;
+    s.failures = p.failures;
+    progress(s);
+  });
+  ComposedShakeTable c = compose_shake_table(kind, store);
+  if (!c.missing.empty()) throw std::logic_error("shake-table study: case " + c.missing.front() + " has no result");
+  return std::move(c.limits);
 }
 
 ComposedShakeTable compose_shake_table(const ShakeTableKind& kind, const CaseStore& store) {

@@ -65,6 +65,12 @@ std::vector<PlannedCase> pending_cases(const StudyKind& kind, const CaseStore& s
   return out;
 }
 
+std::size_t plan_index(const std::vector<PlannedCase>& plan, const std::string& key) {
+  for (std::size_t k = 0; k < plan.size(); ++k)
+    if (plan[k].key == key) return k;
+  throw std::out_of_range("study: no planned case '" + key + "'");
+}
+
 std::vector<std::string> stored_results(const StudyKind& kind, const CaseStore& store, const std::string& table,
                                         std::vector<std::string>& missing) {
   std::vector<std::string> out;
@@ -108,7 +114,12 @@ void mark_case_running(const StudyKind& kind, CaseStore& store, const PlannedCas
 
 void commit_case(const StudyKind& kind, CaseStore& store, const PlannedCase& c, const CaseOutcome& outcome,
                  const std::string& worker) {
-  store.commit(finished_record(kind, c, outcome, worker), [&] { kind.write_rows(store, c, outcome); });
+  store.commit(finished_record(kind, c, outcome, worker), [&] {
+    if (outcome.payload.empty())
+      kind.start_rows(store, c);  // the case threw: no result to write (study_kind.h)
+    else
+      kind.write_rows(store, c, outcome);
+  });
 }
 
 CaseOutcome run_guarded_case(const StudyKind& kind, const PlannedCase& c, const CaseContext& context) {

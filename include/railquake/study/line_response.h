@@ -3,8 +3,9 @@
 // per block the maximum lateral displacement relative to its ground, the residual
 // displacement, the ductility and the maximum yaw; per joint the maximum kink angle between
 // the decks meeting there (paper Fig. 10, its structure rows). Each motion is one IDA run
-// of the whole line (about 2 DOFs per block); motions run in parallel, the results do not
-// depend on the number of threads.
+// of the whole line (about 2 DOFs per block); the study engine runs the motions as the
+// cases of the line_response kind (line_response_kind.h), in parallel, and the results do
+// not depend on the number of threads.
 #pragma once
 
 #include <cstdint>
@@ -64,10 +65,6 @@ struct LineResponseResult {
   double wall_seconds = 0.0;
 };
 
-// `progress(done, total)` is called from the workers under a lock.
-std::vector<LineResponseResult> run_line_response(
-    const LineResponseStudy& study, int jobs,
-    const std::function<void(int, int)>& progress = {});
 LineResponseResult run_line_response_motion(const LineResponseStudy& study, std::size_t motion);
 
 // Strict YAML (models/README.md conventions), paths relative to the file:

@@ -93,8 +93,9 @@ struct ShakeTableProgress {
   int done = 0, total = 0, failures = 0;
 };
 
-// Runs every (speed, frequency) on `jobs` threads; the result order and numbers do not
-// depend on `jobs`. `progress` (optional) is called from the workers under a lock.
+// Runs every (speed, frequency) on `jobs` threads, through the study engine with a store in
+// memory (shake_table_kind.cpp); the result order and numbers do not depend on `jobs`.
+// `progress` (optional) is called after each case, under the engine's lock.
 std::vector<ShakeTableLimit> run_shake_table(const ShakeTableStudy& study, int jobs,
                                              const std::function<void(const ShakeTableProgress&)>& progress = {});
 

@@ -38,6 +38,8 @@ struct CaseRow {
 std::vector<CaseRow> case_rows(const StudyKind& kind, const CaseStore& store);
 // The planned cases to run (missing, running, stale; failed with retry_failed).
 std::vector<PlannedCase> pending_cases(const StudyKind& kind, const CaseStore& store, bool retry_failed);
+// The index of `key` in `plan`; std::out_of_range when it is not planned.
+std::size_t plan_index(const std::vector<PlannedCase>& plan, const std::string& key);
 // For a kind that keeps each case's result as text in column `result` of `table` (keyed by
 // `key`): the texts of the planned cases stored done or failed with the planned hash, in
 // plan order; `missing` gets the keys of the others.

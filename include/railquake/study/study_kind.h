@@ -53,6 +53,8 @@ class StudyKind {
   // write what is known before it runs, if anything).
   virtual void start_rows(CaseStore& store, const PlannedCase& c) const = 0;
   // Inside the store's transaction that commits `c`: replace the key's rows by the outcome's.
+  // Called only for an outcome with a payload: a case that threw has none, and the engine
+  // then clears the key's rows with start_rows instead (its shared row says why it failed).
   virtual void write_rows(CaseStore& store, const PlannedCase& c, const CaseOutcome& outcome) const = 0;
 
   // Once, before the pending cases run, on the process that holds the store (what several
