@@ -88,6 +88,13 @@ std::vector<Probe> probes() {
        "s\\.yaml:5:\\d+: error: unknown key 'colour'"},
       {"a lead time of 1e300 s", {{"s.yaml", study("", "run: {lead_s: 1.0e300}\n")}}, "study plan {d}/s.yaml", 2,
        "s\\.yaml:8:\\d+: .*lead_s must be at most 3600"},
+      // The run: section's ida: / newmark: (issue 17: the one reader of every file kind).
+      {"rtol given twice in run:", {{"s.yaml", study("", "run: {rtol: 1.0e-4, ida: {rtol: 1.0e-5}}\n")}},
+       "study plan {d}/s.yaml", 2, "s\\.yaml:8:\\d+: error: rtol and ida\\.rtol say the same: give one \\[duplicate\\]"},
+      {"an unknown key in run.ida", {{"s.yaml", study("", "run: {ida: {rtol: 1.0e-4, colour: red}}\n")}},
+       "study plan {d}/s.yaml", 2, "s\\.yaml:8:\\d+: error: unknown key 'colour'"},
+      {"a negative Newmark step in run.newmark", {{"s.yaml", study("", "run: {newmark: {step: -1.0e-4}}\n")}},
+       "study plan {d}/s.yaml", 2, "s\\.yaml:8:\\d+: .*step.*\\[positive\\]"},
       {"a shake-table resolution of 1e-300", {{"t.yaml", shake_table("[0]", "  resolution: 1.0e-300\n")}},
        "shake-table {d}/t.yaml --out {d}/out", 2, "t\\.yaml:7:\\d+: .*resolution must be at least"},
       {"a shake-table speed of 1e300 km/h", {{"t.yaml", shake_table("[1.0e300]", "")}},
@@ -124,7 +131,7 @@ TEST_F(BadInput, EveryProbeExitsTwoWithALocatedMessageAndWritesNothing) {
     fs::remove_all(dir_ / "out");
     ++rows;
   }
-  EXPECT_EQ(rows, 24);
+  EXPECT_EQ(rows, 27);  // every probe ran (three added with issue 17: run.ida and run.newmark)
 }
 
 }  // namespace
