@@ -10,12 +10,18 @@
 #include <unordered_map>
 #include <utility>
 
+#include "railquake/contact/ground_point_contact.h"
 #include "railquake/contact/hertz_spring.h"
+#include "railquake/elements/body.h"
 #include "railquake/elements/end_point.h"
 #include "railquake/elements/external_force.h"
 #include "railquake/elements/gap_spring.h"
 #include "railquake/elements/point_mass.h"
+#include "railquake/elements/rigid_body.h"
 #include "railquake/elements/spring_damper.h"
+#include "railquake/structure/block_support.h"
+#include "railquake/structure/trilinear.h"
+#include "railquake/system/constants.h"
 #include "railquake/integrators/linear_solver.h"
 #include "railquake/seismic/time_function.h"
 #include "railquake/io/vehicle_file.h"
@@ -43,6 +49,25 @@ LinearSolverKind linear_solver_of(const std::string& s) {
   parse_linear_solver(s, k);  // s is one of kLinearSolvers, checked by choice()
   return k;
 }
+
+// factor * f(t), with its rate: a ground acceleration as the inertial force -m a(t).
+class ScaledTimeFunction final : public TimeFunction {
+ public:
+  ScaledTimeFunction(double factor, std::shared_ptr<const TimeFunction> f)
+      : factor_(factor), f_(std::move(f)) {}
+  double value(double t) const override { return factor_ * f_->value(t); }
+  double rate(double t) const override { return factor_ * f_->rate(t); }
+  std::string describe() const override {
+    std::ostringstream s;
+    s.precision(17);
+    s << factor_ << " x " << f_->describe();
+    return s.str();
+  }
+
+ private:
+  double factor_;
+  std::shared_ptr<const TimeFunction> f_;
+};
 
 // The two columns of a table map ({x: [...], value: [...]} or {times, values}): both
 // required, at least 2 points, equal lengths, the first strictly increasing; each failure
@@ -87,6 +112,9 @@ class ModelBuilder {
     std::string type;
     std::vector<std::string> keys;  // besides `type` and `name`
     BuildFn build;
+    // Makes DOFs of its own: built in the first pass, so that any component (whatever its
+    // place in the file) can name them.
+    bool makes_dofs = false;
   };
   static const std::vector<ComponentKind>& component_kinds();
   static std::vector<std::string> component_type_names();
@@ -103,6 +131,7 @@ class ModelBuilder {
   void read_outputs(const MapReader& top);
   void default_output_dofs();
   void check_inertia() const;
+  void check_block_masses() const;
 
   void build_point_mass(const MapReader& m);
   void build_spring_damper(const MapReader& m);
@@ -112,13 +141,18 @@ class ModelBuilder {
   void build_beam_line(const MapReader& m);
   void build_moving_force(const MapReader& m);
   void build_moving_spring(const MapReader& m);
+  void build_block_support(const MapReader& m);
+  void build_rocking_block(const MapReader& m);
 
   DofId dof_ref(const MapReader& m, const std::string& key) const;
   DofId dof_by_name(const std::string& name, const std::string& field, SourceLocation at) const;
   EndPoint end_ref(const MapReader& m, const std::string& key) const;
   void check_two_ends(const MapReader& m, const EndPoint& a, const EndPoint& b) const;
-  std::shared_ptr<const TimeFunction> time_function(const MapReader& m,
-                                                    const std::string& key) const;
+  // `quantity`: when the value is a {motion: ...}, the quantity it must give (rule
+  // "quantity" otherwise): a support's ground displacement, a block's ground acceleration.
+  std::shared_ptr<const TimeFunction> time_function(
+      const MapReader& m, const std::string& key,
+      std::optional<MotionQuantity> quantity = std::nullopt) const;
   const BeamLine& beam_ref(const MapReader& m, const std::string& key) const;
   MovingLoadPath load_path(const MapReader& m) const;
 
@@ -127,12 +161,24 @@ class ModelBuilder {
   template <class Make>
   void add_component(const MapReader& m, Make make);
   void register_dof(const std::string& name, SourceLocation at);
+  // The DOF `dof` that a component will make must be free (rule "duplicate-dof" at `key`'s
+  // value otherwise).
+  void check_free_dof(const MapReader& m, const std::string& key, const std::string& dof) const;
 
   const SchemaContext& ctx_;
   Model& model_;
   std::unordered_map<std::string, SourceLocation> dof_origin_;
   std::vector<std::pair<DofId, SourceLocation>> declared_dofs_;  // from `dofs:`
   std::vector<DofId> inertia_dofs_;                              // carry a point_mass
+  std::unordered_map<DofId, double> point_mass_total_;           // kg of point_mass per DOF
+  struct BlockMassCheck {
+    DofId dof;
+    double mass;
+    std::string what;
+    SourceLocation at;  // the support's `mass` value
+  };
+  std::vector<BlockMassCheck> block_masses_;                     // from block_support
+  std::vector<DofId> body_output_dofs_;                          // rocking blocks' DOFs
   std::unordered_map<std::string, std::size_t> beam_index_;
   std::unordered_map<std::string, SourceLocation> component_names_;
   std::unordered_map<std::string, std::string> component_what_;  // name -> what
@@ -154,12 +200,20 @@ const std::vector<ModelBuilder::ComponentKind>& ModelBuilder::component_kinds() 
       {"beam_line",
        {"x_start", "element_length", "elements", "EI", "mass_per_length", "alpha_m", "beta_k",
         "pinned_nodes", "clamped_nodes"},
-       &ModelBuilder::build_beam_line},
+       &ModelBuilder::build_beam_line, true},
       {"moving_force", {"beam", "x0", "speed", "force", "window_elements"},
        &ModelBuilder::build_moving_force},
       {"moving_spring",
        {"beam", "rider", "x0", "speed", "stiffness", "damping", "window_elements"},
        &ModelBuilder::build_moving_spring},
+      {"block_support",
+       {"dof", "mass", "seismic_coefficient", "period", "law", "damping_ratio",
+        "unloading_exponent", "ground"},
+       &ModelBuilder::build_block_support},
+      {"rocking_block",
+       {"width", "height", "mass", "hertz_G", "friction", "slip_speed", "initial_tilt",
+        "ground_acceleration"},
+       &ModelBuilder::build_rocking_block, true},
   };
   return kinds;
 }
@@ -182,6 +236,7 @@ void ModelBuilder::build(const YAML::Node& root) {
   read_dofs(top);
   read_components(top);
   check_inertia();
+  check_block_masses();
   read_integrator(top);
   read_static(top);
   read_outputs(top);
@@ -442,19 +497,19 @@ void ModelBuilder::read_components(const MapReader& top) {
       what = kind->type + " '" + name + "'";
     }
     parsed.push_back({kind, what, name});
-    if (kind->build == &ModelBuilder::build_beam_line) {
+    if (kind->makes_dofs) {
       std::vector<std::string> keys = {"type", "name"};
       keys.insert(keys.end(), kind->keys.begin(), kind->keys.end());
       const MapReader m(ctx_, node, what, keys, item_at);
       current_name_ = name;
-      build_beam_line(m);
+      (this->*kind->build)(m);
     }
   }
 
   // Pass 2: everything else, in file order.
   for (std::size_t i = 0; i < items.size(); ++i) {
     const Item& item = parsed[i];
-    if (item.kind->build == &ModelBuilder::build_beam_line) continue;
+    if (item.kind->makes_dofs) continue;
     std::vector<std::string> keys = {"type", "name"};
     keys.insert(keys.end(), item.kind->keys.begin(), item.kind->keys.end());
     const MapReader m(ctx_, items[i], item.what, keys, top.item_location("components", items[i]));
@@ -541,8 +596,8 @@ void ModelBuilder::check_two_ends(const MapReader& m, const EndPoint& a,
   }
 }
 
-std::shared_ptr<const TimeFunction> ModelBuilder::time_function(const MapReader& m,
-                                                                const std::string& key) const {
+std::shared_ptr<const TimeFunction> ModelBuilder::time_function(
+    const MapReader& m, const std::string& key, std::optional<MotionQuantity> quantity) const {
   const YAML::Node& v = m.value(key);
   const std::string field = m.field(key);
   if (v.IsScalar()) {
@@ -563,6 +618,17 @@ std::shared_ptr<const TimeFunction> ModelBuilder::time_function(const MapReader&
   }
   if (f.has("motion")) {
     const MotionSpec spec = io_detail::read_motion_spec(f, "motion");
+    if (quantity && spec.quantity != *quantity) {
+      // A motion is a displacement unless it says otherwise: where another quantity is
+      // meant, the file must say so (no silent change of the motion schema's default).
+      const auto written = io_detail::peek_key(f.value("motion"), "quantity");
+      const SourceLocation at = written ? location_of(written->second) : f.value_location("motion");
+      ctx_.fail(at,
+                "'motion' of " + field + " must have quantity: " + to_string(*quantity) +
+                    (written ? ", got " + std::string(to_string(spec.quantity))
+                             : " (a motion gives its displacement unless it says otherwise)"),
+                "quantity");
+    }
     try {
       return motion_time_function(spec, load_motion(spec));
     } catch (const std::invalid_argument& e) {
@@ -630,6 +696,7 @@ void ModelBuilder::build_point_mass(const MapReader& m) {
   if (!(std::abs(gravity) <= 1000.0)) m.fail("gravity", "gravity must be in [-1000, 1000] m/s2", "range");
   add_component(m, [&] { return std::make_unique<PointMass>(dof, mass, gravity); });
   inertia_dofs_.push_back(dof);
+  point_mass_total_[dof] += mass;
 }
 
 void ModelBuilder::build_spring_damper(const MapReader& m) {
@@ -748,6 +815,160 @@ void ModelBuilder::build_moving_spring(const MapReader& m) {
   add_component(m, [&] { return std::make_unique<MovingSpring>(line, path, rider, k, c); });
 }
 
+// A viaduct block on its yielding foundation (structure/block_support.h), lateral only: the
+// skeleton from kh, Teq and the mass as a line block's (skeleton_from_block). The support is
+// only the spring and damper to the ground: the block's inertia is the point_mass of its
+// DOF, whose mass must be `mass` (check_block_masses), since the stiffness and the damping
+// are computed from `mass`.
+void ModelBuilder::build_block_support(const MapReader& m) {
+  const DofId dof = dof_ref(m, "dof");
+  BlockSupportParameters p;
+  p.mass = m.number("mass", Bound::positive);
+  const double kh = m.number("seismic_coefficient", Bound::positive);
+  const double teq = m.number("period", Bound::positive);
+  p.law = m.choice_or("law", "trilinear", {"trilinear", "linear"}) == "linear"
+              ? SupportLaw::linear
+              : SupportLaw::trilinear;
+  m.number_into("damping_ratio", p.damping_ratio, Bound::non_negative);
+  if (!(p.damping_ratio < 1.0)) {
+    m.fail("damping_ratio",
+           m.field("damping_ratio") + " must be < 1 (a fraction of critical damping), got " +
+               m.value("damping_ratio").Scalar(),
+           "range");
+  }
+  m.number_into("unloading_exponent", p.unloading_exponent, Bound::non_negative);
+  if (!(p.unloading_exponent <= 1.0)) {
+    m.fail("unloading_exponent",
+           m.field("unloading_exponent") + " must be <= 1 (Takeda's alpha is in [0, 1]), got " +
+               m.value("unloading_exponent").Scalar(),
+           "range");
+  }
+  const auto ground = time_function(m, "ground", MotionQuantity::displacement);
+  p.yaw_inertia = 0.0;  // lateral only: no yaw DOF, no yaw spring
+  p.yaw_radius = 0.0;
+  try {
+    p.skeleton = skeleton_from_block(p.mass, kh, teq);
+  } catch (const std::invalid_argument& e) {
+    ctx_.fail(m.location(), m.what() + ": " + e.what(), "component");  // e.g. an overflow
+  }
+  add_component(m, [&] { return std::make_unique<BlockSupport>(dof, -1, p, ground); });
+  block_masses_.push_back({dof, p.mass, m.what(), m.value_location("mass")});
+}
+
+// A rigid rectangular block (width along y, height along z, CG at its centre) with DOFs
+// "<name>.y", "<name>.z", "<name>.roll" (finite rotation), its weight along -z (RigidBody),
+// standing on two Hertz corner contacts with regularised Coulomb friction
+// (contact/ground_point_contact.h). Positive roll turns +y towards +z (elements/body.h): a
+// positive initial_tilt lifts the +y corner and pivots on the -y corner. The block starts at
+// rest with its pivot corner (both corners when upright) at the static Hertz sink under the
+// weight it carries, so that an upright block starts in equilibrium and the pivot contact
+// starts closed (not at a root of its contact function).
+void ModelBuilder::build_rocking_block(const MapReader& m) {
+  const std::string name = m.string("name");
+  const double width = m.number("width", Bound::positive);
+  const double height = m.number("height", Bound::positive);
+  const double mass = m.number("mass", Bound::positive);
+  GroundPointContactParameters contact;
+  m.number_into("hertz_G", contact.hertz_G, Bound::positive);
+  m.number_into("friction", contact.friction, Bound::non_negative);
+  m.number_into("slip_speed", contact.slip_speed, Bound::positive);
+  const double tilt = m.number_or("initial_tilt", 0.0);
+  // Released at rest beyond alpha = atan(b / h) = atan(width / height), the weight acts
+  // outside the pivot corner: the block topples at once (Housner 1963), not a rocking run.
+  const double alpha = std::atan(width / height);
+  if (!(std::abs(tilt) < alpha)) {
+    std::ostringstream limit;
+    limit.precision(6);
+    limit << alpha;
+    // (Absent, the tilt is 0: it fails only when atan(width / height) underflows to 0.)
+    const bool written = m.has("initial_tilt");
+    ctx_.fail(written ? m.value_location("initial_tilt") : m.location(),
+              m.field("initial_tilt") + " must be within +-atan(width / height) = +-" +
+                  limit.str() + " rad (beyond it the block topples at once), got " +
+                  (written ? m.value("initial_tilt").Scalar() : std::string("0")),
+              "range");
+  }
+  const double b = 0.5 * width, h = 0.5 * height;
+  RigidBodyProperties body_properties;
+  body_properties.mass = mass;
+  body_properties.roll_inertia = mass * (width * width + height * height) / 12.0;  // about the CG
+  if (!std::isfinite(body_properties.roll_inertia)) {
+    ctx_.fail(m.location(), m.what() + ": the roll inertia m (width^2 + height^2) / 12 overflows",
+              "range");
+  }
+  for (const char* axis : {".y", ".z", ".roll"}) check_free_dof(m, "name", name + axis);
+
+  BodyDofs body;
+  try {
+    body = add_body_dofs(model_.system, name, "y z roll");
+  } catch (const std::exception& e) {
+    ctx_.fail(m.location(), m.what() + ": " + e.what(), "component");
+  }
+  const SourceLocation at = m.value_location("name");
+  for (int axis : {body_y, body_z, body_roll}) {
+    const DofId d = body.dof[static_cast<std::size_t>(axis)];
+    register_dof(model_.system.dof_name(d), at);
+    body_output_dofs_.push_back(d);
+  }
+  add_component(m, [&] { return std::make_unique<RigidBody>(body, body_properties); });
+  for (double side : {-1.0, 1.0}) {
+    add_component(m, [&] {
+      return std::make_unique<GroundPointContact>(
+          BodyPoint::on(body, Eigen::Vector3d(0.0, side * b, -h)), contact);
+    });
+  }
+  if (m.has("ground_acceleration")) {
+    // The block in the ground's frame: the ground's acceleration a(t) acts as the inertial
+    // force -m a(t) at the CG (the frame is not rotating, so nothing else changes).
+    const auto a = time_function(m, "ground_acceleration", MotionQuantity::acceleration);
+    auto force = std::make_shared<ScaledTimeFunction>(-mass, a);
+    add_component(m, [&] { return std::make_unique<ExternalForce>(body.dof[body_y], force); });
+  }
+
+  // Initial state: the pivot corner r = (s, -h) (s = -b for a positive tilt) kept at its
+  // reference position, u_cg = r - R r, then sunk by the static Hertz compression
+  // G (W / n)^(2/3) of the n corners carrying the weight W.
+  const double s = tilt > 0.0 ? -b : b;
+  const double c = std::cos(tilt), sn = std::sin(tilt);
+  const int corners = tilt == 0.0 ? 2 : 1;
+  const double sink =
+      contact.hertz_G * std::pow(mass * body_properties.gravity / corners, 2.0 / 3.0);
+  model_.system.set_initial(body.dof[body_y], s - (s * c + h * sn), 0.0);
+  model_.system.set_initial(body.dof[body_z], -h - (s * sn - h * c) - sink, 0.0);
+  model_.system.set_initial(body.dof[body_roll], tilt, 0.0);
+}
+
+void ModelBuilder::check_free_dof(const MapReader& m, const std::string& key,
+                                  const std::string& dof) const {
+  if (auto it = dof_origin_.find(dof); it != dof_origin_.end()) {
+    m.fail(key,
+           m.what() + " makes DOF '" + dof + "', already defined at line " +
+               std::to_string(it->second.line),
+           "duplicate-dof");
+  }
+}
+
+void ModelBuilder::check_block_masses() const {
+  for (const BlockMassCheck& c : block_masses_) {
+    const auto it = point_mass_total_.find(c.dof);
+    const double carried = it == point_mass_total_.end() ? 0.0 : it->second;
+    if (!(std::abs(carried - c.mass) <= 1e-9 * c.mass)) {
+      std::ostringstream s;
+      s.precision(10);
+      s << c.what << ": 'mass' (" << c.mass << " kg) must equal the point_mass on its DOF '"
+        << model_.system.dof_name(c.dof) << "' (";
+      if (it == point_mass_total_.end()) {
+        s << "none";
+      } else {
+        s << carried << " kg";
+      }
+      s << "): the support's stiffness and damping come from 'mass', the block's inertia "
+           "from the point_mass";
+      ctx_.fail(c.at, s.str(), "mass-mismatch");
+    }
+  }
+}
+
 void ModelBuilder::check_inertia() const {
   for (const auto& [dof, at] : declared_dofs_) {
     bool found = false;
@@ -829,6 +1050,8 @@ void ModelBuilder::default_output_dofs() {
   for (const auto& [dof, at] : declared_dofs_) {
     model_.outputs.dofs.push_back(model_.system.dof_name(dof));
   }
+  // The rocking blocks' y, z and roll.
+  for (DofId d : body_output_dofs_) model_.outputs.dofs.push_back(model_.system.dof_name(d));
   // With a train: each car body's lateral displacement and roll (the derailment mode's
   // two signals).
   if (model_.train) {

@@ -40,7 +40,29 @@
 //     - type: moving_force    beam, x0, speed, force (time function), window_elements? (2, >= 2)
 //     - type: moving_spring   beam, rider (DOF), x0, speed, stiffness (> 0),
 //                             damping? (0, >= 0), window_elements? (2, >= 2)
-//     every component may have name? (unique among components; beam_line requires it).
+//     - type: block_support   dof, mass (> 0), seismic_coefficient (kh, > 0), period (Teq,
+//                             > 0), law? (trilinear | linear), damping_ratio? (0.05, [0, 1)),
+//                             unloading_exponent? (0.4, [0, 1]), ground (time function: the
+//                             ground's lateral displacement; a motion must give quantity
+//                             displacement)
+//       A viaduct block's yielding foundation (structure/block_support.h, lateral only)
+//       with the skeleton of skeleton_from_block(mass, kh, Teq). It adds only the support:
+//       the DOF's inertia is its point_mass, whose mass (the sum, if several) must equal
+//       `mass` (rule mass-mismatch).
+//     - type: rocking_block   name, width (> 0), height (> 0), mass (> 0), hertz_G? (1e-8,
+//                             > 0), friction? (0.7, >= 0), slip_speed? (1e-3, > 0),
+//                             initial_tilt? (0, |tilt| < atan(width / height)),
+//                             ground_acceleration? (time function; a motion must give
+//                             quantity acceleration)
+//       A rigid rectangular block (RigidBody with its weight, roll inertia
+//       m (width^2 + height^2) / 12) on two GroundPointContact corners (defaults of
+//       GroundPointContactParameters). Makes DOFs "<name>.y", "<name>.z", "<name>.roll"
+//       (finite rotation; positive roll lifts the +y corner), usable wherever a DOF name can
+//       be. It starts at rest on its pivot corner (the -y corner for a positive tilt, both
+//       when upright) at the static Hertz sink under the weight that corner carries. The
+//       ground acceleration a(t) acts as the inertial force -m a(t) on "<name>.y".
+//     every component may have name? (unique among components; beam_line and rocking_block
+//     require it).
 //     An end a/b is a DOF name, the word `ground` (fixed), or {ground: <time function>}
 //     (prescribed support motion).
 //     A time function is a number (constant), {harmonic: {amplitude, frequency_hz (> 0),
@@ -66,8 +88,9 @@
 //                     linear_solver: klu | dense, jacobian_shift (1 with a train, else 0)}
 //                     (StaticOptions)
 //   outputs?:
-//     dofs?: [<DOF name>, ...]           # (the DOFs of `dofs:`, then each car's body y and
-//                                        # roll) recorded q and v
+//     dofs?: [<DOF name>, ...]           # (the DOFs of `dofs:`, then each rocking block's
+//                                        # y, z, roll, then each car's body y and roll)
+//                                        # recorded q and v
 //     interval?: <number>                # (output_interval) a whole multiple of it
 //     wheels?: false                     # with a train: each wheel's lateral displacement
 //                                        # relative to its rail and rise, in history.csv
