@@ -89,6 +89,7 @@ endif()
 file(GLOB RAILQUAKE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cpp)
 list(FILTER RAILQUAKE_SOURCES EXCLUDE REGEX ".*/src/cli/.*\\.cpp$")
+list(FILTER RAILQUAKE_SOURCES EXCLUDE REGEX ".*/src/python/.*\\.cpp$")
 
 # The multibody kernels run in every residual and Jacobian: finite rotations are small
 # Eigen products at every connector end, the contacts are ceres::Jet AD. Unoptimised they
@@ -102,8 +103,12 @@ set(RAILQUAKE_HOT_SOURCES
     ${CMAKE_CURRENT_SOURCE_DIR}/src/elements/rigid_body.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/contact/wheel_rail_contact.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/contact/post_derailment.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/src/system/assembler.cpp)
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/system/assembler.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/problem/problem.cpp)  # the explicit form's LU, per call from Python
 set_source_files_properties(${RAILQUAKE_HOT_SOURCES} PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Debug>:-O2>")
+# A catalogue name (problem/problem.h) is looked up here unless $RAILQUAKE_PROBLEMS says.
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/problem/problem.cpp APPEND PROPERTY
+  COMPILE_DEFINITIONS "RAILQUAKE_PROBLEMS_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/problems\"")
 
 configure_file(src/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/railquake/version.h @ONLY)
 
@@ -117,6 +122,8 @@ add_custom_target(railquake_git_info
 
 add_library(railquake ${RAILQUAKE_SOURCES})
 add_library(railquake::railquake ALIAS railquake)
+# Position-independent: the Python module (src/python) links it into a shared object.
+set_target_properties(railquake PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_dependencies(railquake railquake_git_info)
 target_include_directories(railquake PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -144,6 +151,34 @@ target_compile_options(railquake_cli PRIVATE -Wall -Wextra -Wpedantic)
 if(MPI_C_FOUND)
   target_link_libraries(railquake_cli PRIVATE MPI::MPI_C)
   target_compile_definitions(railquake_cli PRIVATE RAILQUAKE_HAVE_MPI=1)
+endif()
+
+# --- the Python module `railquake` (src/python, benchmarks/problems/README.md) --------------
+# Built when Python 3 with its headers and pybind11 are found (Debian: python3-dev,
+# pybind11-dev); importable from the build tree with PYTHONPATH=<build>/python.
+option(RAILQUAKE_PYTHON "Build the Python module (pybind11)" ON)
+if(RAILQUAKE_PYTHON)
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(RAILQUAKE_PYTHON_DIR ${CMAKE_CURRENT_BINARY_DIR}/python/railquake)
+    pybind11_add_module(railquake_python MODULE src/python/module.cpp)
+    set_target_properties(railquake_python PROPERTIES OUTPUT_NAME _railquake
+      LIBRARY_OUTPUT_DIRECTORY ${RAILQUAKE_PYTHON_DIR}
+      BUILD_RPATH "${SUNDIALS_DIR}/../.." INSTALL_RPATH "${SUNDIALS_DIR}/../..")
+    target_link_libraries(railquake_python PRIVATE railquake)
+    target_compile_options(railquake_python PRIVATE -Wall -Wextra $<$<CONFIG:Debug>:-O2>)
+    add_custom_command(TARGET railquake_python POST_BUILD
+      COMMAND ${CMAKE_COMMAND} -E copy_if_different
+              ${CMAKE_CURRENT_SOURCE_DIR}/src/python/railquake/__init__.py ${RAILQUAKE_PYTHON_DIR}/__init__.py)
+    set(RAILQUAKE_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
+        "Where `cmake --install` puts the railquake Python package (relative to the prefix)")
+    install(TARGETS railquake_python LIBRARY DESTINATION ${RAILQUAKE_PYTHON_INSTALL_DIR}/railquake)
+    install(FILES src/python/railquake/__init__.py DESTINATION ${RAILQUAKE_PYTHON_INSTALL_DIR}/railquake)
+    message(STATUS "railquake: the Python module is built (${Python3_EXECUTABLE})")
+  else()
+    message(STATUS "railquake: Python 3 development files or pybind11 not found: no Python module")
+  endif()
 endif()
 
 # --- install + exported config ---------------------------------------------------------

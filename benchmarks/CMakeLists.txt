@@ -3,7 +3,7 @@
 # runs them all, benchmarks/compare-sundials-builds compares the two SUNDIALS builds.
 find_package(benchmark REQUIRED)
 
-foreach(name bench_linear_solver bench_work_precision bench_train bench_motion bench_structure bench_coupled bench_study_store)
+foreach(name bench_linear_solver bench_work_precision bench_train bench_motion bench_structure bench_coupled bench_study_store bench_problem)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE railquake benchmark::benchmark)
   target_compile_options(${name} PRIVATE -Wall -Wextra -Wpedantic)

@@ -41,3 +41,26 @@ if(Python3_Interpreter_FOUND)
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layers_upward.cmake)
   set_tests_properties(Layers.IncludesPointDown Layers.AnUpwardIncludeIsCaught PROPERTIES LABELS unit)
 endif()
+
+# The C API from C (tests/c_api_smoke.c, compiled as C11: the header stays C).
+add_executable(railquake_c_smoke c_api_smoke.c)
+set_target_properties(railquake_c_smoke PROPERTIES C_STANDARD 11 LINKER_LANGUAGE CXX)
+target_link_libraries(railquake_c_smoke PRIVATE railquake m)
+add_test(NAME CApi.AnImplicitEulerDriverInCRocksTheBlock COMMAND railquake_c_smoke)
+set_tests_properties(CApi.AnImplicitEulerDriverInCRocksTheBlock PROPERTIES LABELS unit)
+
+# The Python module's tests (tests/python, pytest): the fast ones labelled unit, the
+# cross-checks with scipy's integrators labelled slow.
+add_executable(railquake_problem_values problem_values.cpp)
+target_link_libraries(railquake_problem_values PRIVATE railquake)
+if(TARGET railquake_python)
+  set(RAILQUAKE_PYTEST_ENV
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;RAILQUAKE_PROBLEM_VALUES=$<TARGET_FILE:railquake_problem_values>;RAILQUAKE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  add_test(NAME Python.ProblemInterface
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_problem.py)
+  add_test(NAME Python.ExternalSolversReproduceTheReferences
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_cross_check.py)
+  set_tests_properties(Python.ProblemInterface PROPERTIES LABELS unit ENVIRONMENT "${RAILQUAKE_PYTEST_ENV}")
+  set_tests_properties(Python.ExternalSolversReproduceTheReferences PROPERTIES LABELS slow ENVIRONMENT "${RAILQUAKE_PYTEST_ENV}")
+  add_dependencies(railquake_tests railquake_python railquake_problem_values railquake_c_smoke)
+endif()

@@ -238,6 +238,8 @@ bool run_precursor(Precursor& p, const Line& section, const CoupledCase& c, cons
   return true;
 }
 
+}  // namespace
+
 // Structure, rails and train in one system: the shaken one (ground set) and the still copy
 // the train's statics are solved on (ground null) are built by this one function, so their
 // DOFs match by name.
@@ -249,6 +251,9 @@ struct CoupledModel {
   TrainRails rails;
   TrainHandles train;
 };
+
+namespace {
+
 
 void build_coupled_model(CoupledModel& m, const Line& section, const CoupledRunOptions& o, const GroundMotion* ground,
                          const TrainSpec& spec) {
@@ -417,20 +422,25 @@ void run_window(CoupledModel& m, Assembler& a, const CoupledCase& c, const Coupl
 
 }  // namespace
 
-CoupledRunResult run_coupled(const CoupledCase& c, const CoupledRunOptions& o) {
-  const auto wall0 = std::chrono::steady_clock::now();
+CoupledStart prepare_coupled(const CoupledCase& c, const CoupledRunOptions& o) {
   check_case(c, o);
-  CoupledRunResult out;
+  CoupledStart st;
   const Window w = window_of(c, o);
-  out.t_start = w.t_s;
-  out.t_end = w.t_e;
+  st.t_start = w.t_s;
+  st.t_end = w.t_e;
   const Line section = coupled_section(*c.line, o, w);
-  out.x_section_start = section.x_start();
-  out.x_section_end = section.x_end();
+  st.x_section_start = section.x_start();
+  st.x_section_end = section.x_end();
+  CoupledRunResult out;
 
   // 1. The structure alone up to t_s.
   Precursor precursor;
-  if (!run_precursor(precursor, section, c, o, w.t_s, out)) return out;
+  const bool precursor_ok = run_precursor(precursor, section, c, o, w.t_s, out);
+  st.precursor = out.precursor;
+  if (!precursor_ok) {
+    st.failure = out.summary;
+    return st;
+  }
 
   // 2. The coupled system: structure, rails, train.
   TrainSpec spec;
@@ -439,21 +449,48 @@ CoupledRunResult run_coupled(const CoupledCase& c, const CoupledRunOptions& o) {
   spec.heading = o.heading;
   spec.x_front = w.front(w.t_s);
   spec.t0 = w.t_s;
-  CoupledModel model;
+  st.model = std::make_shared<CoupledModel>();
+  CoupledModel& model = *st.model;
   build_coupled_model(model, section, o, c.ground, spec);
-  Assembler a(model.system);
-  out.dofs = a.num_dofs();
-  std::vector<double> y(static_cast<std::size_t>(a.size())), yp(y.size());
-  a.initial_state(y, yp);
+  st.assembler = std::make_shared<Assembler>(model.system);
+  Assembler& a = *st.assembler;
+  st.y.assign(static_cast<std::size_t>(a.size()), 0.0);
+  st.yp.assign(st.y.size(), 0.0);
+  a.initial_state(st.y, st.yp);
 
   // 3. The train's statics on the still copy; 4. the structure's state at t_s; the rails
   //    and the train on the moved deck.
-  if (!static_start(model, a, y, section, o, spec, w.t_s, out)) return out;
-  copy_structure_state(precursor, model, a, y);
-  place_on_deck(model, a, section, o, spec, y, yp);
+  if (!static_start(model, a, st.y, section, o, spec, w.t_s, out)) {
+    st.failure = out.summary;
+    return st;
+  }
+  copy_structure_state(precursor, model, a, st.y);
+  place_on_deck(model, a, section, o, spec, st.y, st.yp);
+  st.ok = true;
+  return st;
+}
+
+System& CoupledStart::system() { return model->system; }
+const TrainHandles& CoupledStart::train() const { return model->train; }
+
+CoupledRunResult run_coupled(const CoupledCase& c, const CoupledRunOptions& o) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  CoupledStart st = prepare_coupled(c, o);
+  CoupledRunResult out;
+  out.t_start = st.t_start;
+  out.t_end = st.t_end;
+  out.x_section_start = st.x_section_start;
+  out.x_section_end = st.x_section_end;
+  out.precursor = st.precursor;
+  if (!st.ok) {
+    out.summary = st.failure;
+    if (st.assembler) out.dofs = st.assembler->num_dofs();
+    return out;
+  }
+  out.dofs = st.assembler->num_dofs();
 
   // 5. The coupled run.
-  run_window(model, a, c, o, w, y, yp, out);
+  run_window(*st.model, *st.assembler, c, o, window_of(c, o), st.y, st.yp, out);
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return out;
 }

@@ -27,15 +27,13 @@ void print_header(const Model& model, std::ostream& log) {
   }
 }
 
-// From zero the Hertz springs carry nothing (KINSOL would not start): the wheels at their
-// static compression, the suspension at its static deflection.
-RunSummary static_start(Model& model, Assembler& assembler, std::vector<double>& y, std::vector<double>& yp) {
+}  // namespace
+
+RunSummary model_static_start(Model& model, Assembler& assembler, std::vector<double>& y, std::vector<double>& yp) {
   return model.train ? solve_train_static(assembler, model.train->vehicle, model.train->handles, y, yp,
                                           model.static_options)
                      : solve_static_equilibrium(assembler, model.static_options, y, yp);
 }
-
-}  // namespace
 
 ModelRun run_model(Model& model, const std::string& out_dir, std::ostream& log) {
   ModelRun run;
@@ -62,7 +60,7 @@ ModelRun run_model(Model& model, const std::string& out_dir, std::ostream& log) 
   std::vector<double> y(static_cast<std::size_t>(assembler.size())), yp(y.size());
   assembler.initial_state(y, yp);
   if (model.static_start) {
-    run.static_summary = static_start(model, assembler, y, yp);
+    run.static_summary = model_static_start(model, assembler, y, yp);
     log << run.static_summary->report() << "\n";
     if (!run.static_summary->ok()) {
       // Nothing was run, so nothing is written: the writer's partial files go with it (a

@@ -30,6 +30,7 @@
 // derailed and (when deviation is watched) deviated: nothing later can change them.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,7 @@
 #include "railquake/seismic/ground_motion.h"
 #include "railquake/structure/line.h"
 #include "railquake/structure/viaduct.h"
+#include "railquake/system/assembler.h"
 #include "railquake/track/deck_rails.h"
 #include "railquake/track/rail_track.h"
 #include "railquake/vehicle/car.h"
@@ -130,6 +132,27 @@ struct CoupledRunResult {
   double wall_seconds = 0.0;
   std::vector<SeriesSample> series;
 };
+
+struct CoupledModel;  // structure, rails and train in one system (coupled_run.cpp)
+
+// The coupled system of a case at the start of its window (the structure's precursor run,
+// the train's statics, the train placed on the moved deck): what run_coupled integrates,
+// for a caller that integrates it itself (problem/problem.h). When ok is false, failure
+// says why (the precursor or the statics failed) and only the window is set.
+struct CoupledStart {
+  bool ok = false;
+  RunSummary failure;
+  RunSummary precursor;
+  double t_start = 0.0, t_end = 0.0;
+  double x_section_start = 0.0, x_section_end = 0.0;
+  std::shared_ptr<CoupledModel> model;
+  std::shared_ptr<Assembler> assembler;  // over model's system
+  std::vector<double> y, yp;             // the state at t_start
+  System& system();
+  const TrainHandles& train() const;
+};
+// std::invalid_argument as run_coupled.
+CoupledStart prepare_coupled(const CoupledCase& c, const CoupledRunOptions& options);
 
 // std::invalid_argument for invalid options or case (null line or ground, watch of the wrong
 // size, a train that leaves the line during the run). Solver failures are reported in the

@@ -7,6 +7,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "railquake/integrators/run_summary.h"
 #include "railquake/io/model_file.h"
@@ -27,6 +28,12 @@ struct ModelRun {
   std::string error;  // for every outcome but completed: one line, what and why
   bool ok() const { return outcome == Outcome::completed; }
 };
+
+class Assembler;
+
+// The model's static start (the train's static solve when it has a train: from zero its Hertz
+// springs carry nothing and KINSOL would not start; else KINSOL), from (y, yp) into them.
+RunSummary model_static_start(Model& model, Assembler& assembler, std::vector<double>& y, std::vector<double>& yp);
 
 // Runs `model` and writes its results to out_dir. The lines `railquake run` prints (the
 // model, the static and run reports, the monitor's report, the files written) go to `log`.
