@@ -6,7 +6,7 @@
 // problems (fryba 160 unknowns, rocking_block 6, yielding_block 2, car_flange 66).
 //
 //   build/bench/benchmarks/bench_problem --benchmark_out=benchmarks/results/problem_calls.csv \
-//     --benchmark_out_format=csv
+//     --benchmark_out_format=csv --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <cmath>

@@ -5,8 +5,10 @@ scipy's Radau, BDF and LSODA integrate the explicit form y' = f(t, y) of a probl
 problem's accepted-step call (the history of tri-linear supports, post-derailment
 switches, coupling changes) is made after every accepted step, as IDA and Newmark make it;
 a step that asks for a restart (a component switched its law) starts the solver afresh at
-that point. The observables are read on the problem's output grid from the solver's dense
-output. A run that fails, raises or passes its CPU budget is kept as a failure, with why.
+that point. Where a component rejects a state (railquake.RecoverableError: a contact
+compressed past its range) the right-hand side returns NaN, which scipy's implicit solvers
+take as a failed Newton iteration and answer with a shorter step. The observables are read
+on the problem's output grid from the solver's dense output. A run that fails, raises or passes its CPU budget is kept as a failure, with why.
 
 Debian 12's archive has no other DAE solver for Python (no assimulo, scikits.odes or
 casadi); scipy.integrate.ode's 'vode' (BDF) is the same family as BDF here and is not added.
@@ -40,8 +42,20 @@ def run_scipy(problem, solver, rtol, atol, interval, t_end=None, cpu_budget=math
     t_end = problem.t_end if t_end is None else t_end
     grid = output_grid(problem, interval, t_end)
     run = Run()
-    fun = problem.rhs
-    jac = problem.rhs_jacobian
+    import railquake
+
+    def fun(tt, yy):
+        try:
+            return problem.rhs(tt, yy)
+        except railquake.RecoverableError:
+            return np.full(problem.n, np.nan)
+
+    def jac(tt, yy):
+        try:
+            return problem.rhs_jacobian(tt, yy)
+        except railquake.RecoverableError:
+            return np.full((problem.n, problem.n), np.nan)
+
     cls = SOLVERS[solver]
     start = time.process_time()
     t, y = problem.t0, problem.y0
@@ -49,7 +63,7 @@ def run_scipy(problem, solver, rtol, atol, interval, t_end=None, cpu_budget=math
 
     def record(tt, yy):
         run.t.append(tt)
-        run.obs.append(problem.observe_array(tt, yy, fun(tt, yy)))
+        run.obs.append(problem.observe_array(tt, yy, problem.rhs(tt, yy)))
 
     record(t, y)
     next_out = 1
@@ -65,7 +79,7 @@ def run_scipy(problem, solver, rtol, atol, interval, t_end=None, cpu_budget=math
             while next_out < len(grid) and grid[next_out] <= s.t + 1e-12:
                 record(grid[next_out], dense(grid[next_out]))
                 next_out += 1
-            eff = problem.accept_step(s.t, s.y, fun(s.t, s.y))
+            eff = problem.accept_step(s.t, s.y, problem.rhs(s.t, s.y))
             if time.process_time() - start > cpu_budget:
                 run.status, run.message = "budget", f"CPU budget of {cpu_budget} s passed at t = {s.t}"
                 break

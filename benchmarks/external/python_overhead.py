@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
-"""The Python call path's overhead: the same calls as benchmarks/bench_problem.cpp
-(residual, iteration matrix, explicit right-hand side at the same state of the same four
-problems) through the module, timed with timeit (best of 5 repeats of N calls, process
-CPU time), against the C++ times in benchmarks/results/problem_calls.csv. Writes
-benchmarks/results/python_overhead.csv.
+"""The Python call path's overhead, side by side in one process: the same call (residual,
+iteration matrix, explicit right-hand side) at the same state of four catalogue problems,
+timed from C++ (the module's _cpp_seconds_per_call: the library called in a C++ loop,
+thread CPU time) and through the module from Python (timeit, process CPU time); each the
+best of 5 repeats of 2000 calls. The iteration matrix is timed twice from Python: as a
+scipy.sparse.csc_matrix (`jacobian`) and as its values alone (`jacobian_values`).
+benchmarks/bench_problem.cpp times the C++ calls with Google Benchmark as well
+(benchmarks/results/problem_calls.csv). Writes benchmarks/results/python_overhead.csv.
 
     PYTHONPATH=build/bench/python benchmarks/external/python_overhead.py
 """
@@ -21,18 +24,7 @@ RESULTS = os.path.join(HERE, "..", "results")
 NAMES = ["fryba", "rocking_block", "yielding_block", "car_flange"]
 
 
-def cpp_times():
-    out = {}
-    with open(os.path.join(RESULTS, "problem_calls.csv")) as f:
-        lines = [line for line in f if line.startswith('"Problem/')]
-    for row in csv.reader(lines):
-        name, k = row[0].strip('"').split("/")[1], int(row[0].split("/")[2])
-        out[(name, NAMES[k])] = float(row[3]) * {"ns": 1e-9, "us": 1e-6, "ms": 1e-3}[row[5]]  # cpu_time, time_unit
-    return out
-
-
 def main():
-    cpp = cpp_times()
     rows = []
     for name in NAMES:
         p = railquake.Problem(name)
@@ -40,11 +32,12 @@ def main():
         yp = p.yp0
         t = p.t0 + 0.1 * (p.t_end - p.t0)
         calls = {"residual": lambda: p.residual(t, y, yp), "jacobian": lambda: p.jacobian(t, y, yp, 250.0),
-                 "rhs": lambda: p.rhs(t, y)}
+                 "jacobian_values": lambda: p.jacobian_values(t, y, yp, 250.0), "rhs": lambda: p.rhs(t, y)}
         for call, fn in calls.items():
             n = 2000
             best = min(timeit.repeat(fn, number=n, repeat=5, timer=time.process_time)) / n
-            c = cpp[(call, name)]
+            base = call.replace("_values", "")
+            c = min(p._p._cpp_seconds_per_call(base, t, y, yp, 250.0, n) for _ in range(5))
             rows.append({"problem": name, "call": call, "n": p.n, "nnz": p.nnz, "cpp_us": c * 1e6,
                          "python_us": best * 1e6, "overhead_us": (best - c) * 1e6, "ratio": best / c})
             print(f"{name:15s} {call:9s} C++ {c * 1e6:9.2f} us  Python {best * 1e6:9.2f} us  x{best / c:6.2f}")

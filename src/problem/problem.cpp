@@ -545,23 +545,35 @@ void Problem::rhs(double t, std::span<const double> y, std::span<double> yp) {
   check_finite(y, "y", "rhs");
   Assembler& a = *instance_->a;
   if (!mass_) mass_ = std::make_unique<MassFactor>();
+  // q' = v exactly (F_q = q' - v): components that read the rates of q (contact damping,
+  // friction on a slip rate) then see the consistent ones from the start.
   std::fill(yp.begin(), yp.end(), 0.0);
+  for (int d = 0; d < a.num_dofs(); ++d)
+    yp[static_cast<std::size_t>(a.q_index(d))] = y[static_cast<std::size_t>(a.v_index(d))];
   std::vector<double> F(n);
-  if (a.residual(t, y, yp, F) == EvalStatus::fatal)
-    throw ProblemError(Code::evaluation_failed, "rhs: the residual failed at t = " + std::to_string(t));
+  const auto evaluate = [&] {
+    const EvalStatus st = a.residual(t, y, yp, F);
+    if (st == EvalStatus::fatal)
+      throw ProblemError(Code::evaluation_failed, "rhs: the residual failed at t = " + std::to_string(t));
+    if (st == EvalStatus::recoverable)
+      throw ProblemError(Code::recoverable, "rhs: " + a.last_rejecting_component() + " rejected the state at t = " +
+                                                std::to_string(t) + " (recoverable: retry with a shorter step)");
+  };
+  evaluate();
   const double tol = 1e-9 * (1.0 + max_abs(F));
-  // F is linear in y' for every component (mass matrices, rate laws): one Newton step is
-  // exact up to roundoff; the residual after it is checked, and a second step taken if not.
-  for (int it = 0; it < 3; ++it) {
+  // F is linear in v' and z' for every component (mass matrices, rate laws): one Newton
+  // step is exact up to roundoff; the residual after it is checked, and more steps taken
+  // (each with a fresh dF/dy') where some component is not.
+  constexpr int kMaxNewton = 8;
+  for (int it = 0; it < kMaxNewton; ++it) {
     factor_mass(*mass_, a, t, y, yp);
     const Eigen::MatrixXd d = solve_mass(*mass_, Eigen::Map<const Eigen::VectorXd>(F.data(), static_cast<Eigen::Index>(n)));
     for (std::size_t k = 0; k < n; ++k) yp[k] -= d(static_cast<Eigen::Index>(k), 0);
-    if (a.residual(t, y, yp, F) == EvalStatus::fatal)
-      throw ProblemError(Code::evaluation_failed, "rhs: the residual failed at t = " + std::to_string(t));
+    evaluate();
     if (max_abs(F) <= tol) return;
   }
   throw ProblemError(Code::evaluation_failed, "rhs: F(t, y, y') = 0 not solved for y' (|F| = " +
-                                                  std::to_string(max_abs(F)) + " after 3 Newton steps)");
+                                                  std::to_string(max_abs(F)) + " after " + std::to_string(kMaxNewton) + " Newton steps)");
 }
 
 void Problem::rhs_jacobian(double t, std::span<const double> y, Eigen::MatrixXd& J) {

@@ -1,7 +1,7 @@
 // The compiled part of the Python module `railquake` (src/python/railquake/__init__.py is
 // the rest): railquake::Problem with numpy arrays in and out. Every ProblemError becomes
 // the Python exception of its code (railquake.InputError, ArgumentError, NotAvailableError,
-// EvaluationError; all railquake.Error) with the library's message; no C++ exception
+// EvaluationError and its RecoverableError; all railquake.Error) with the library's message; no C++ exception
 // reaches the interpreter otherwise.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "railquake/base/cpu_time.h"
 #include "railquake/problem/problem.h"
 #include "railquake/version.h"
 
@@ -82,6 +83,7 @@ PYBIND11_MODULE(_railquake, m) {
   static py::exception<ProblemError> argument_error(m, "ArgumentError", error.ptr());
   static py::exception<ProblemError> not_available(m, "NotAvailableError", error.ptr());
   static py::exception<ProblemError> evaluation_error(m, "EvaluationError", error.ptr());
+  static py::exception<ProblemError> recoverable_error(m, "RecoverableError", evaluation_error.ptr());
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -92,6 +94,7 @@ PYBIND11_MODULE(_railquake, m) {
         case C::bad_argument: argument_error(e.what()); break;
         case C::not_available: not_available(e.what()); break;
         case C::evaluation_failed: evaluation_error(e.what()); break;
+        case C::recoverable: recoverable_error(e.what()); break;
       }
     }
   });
@@ -168,6 +171,25 @@ PYBIND11_MODULE(_railquake, m) {
         return out;
       })
       .def("reset", &Problem::reset)
+      // The C++ side of benchmarks/external/python_overhead.py: `calls` evaluations of
+      // residual | jacobian | rhs at (t, y, yp) from C++, thread CPU seconds per call.
+      .def("_cpp_seconds_per_call", [](Problem& p, const std::string& call, double t, const Array& y, const Array& yp,
+                                       double cj, int calls) {
+        const std::size_t n = size_of(p);
+        const auto ys = vector_of(y, n, "y", "_cpp_seconds_per_call");
+        const auto yps = vector_of(yp, n, "yp", "_cpp_seconds_per_call");
+        std::vector<double> out(std::max<std::size_t>(n, static_cast<std::size_t>(p.nnz())));
+        if (call != "residual" && call != "jacobian" && call != "rhs")
+          throw ProblemError(ProblemError::Code::bad_argument, "unknown call " + call);
+        py::gil_scoped_release release;
+        const double c0 = railquake::thread_cpu_seconds();
+        for (int k = 0; k < calls; ++k) {
+          if (call == "residual") p.residual(t, ys, yps, {out.data(), n});
+          else if (call == "jacobian") p.jacobian(t, ys, yps, cj, {out.data(), static_cast<std::size_t>(p.nnz())});
+          else p.rhs(t, ys, {out.data(), n});
+        }
+        return (railquake::thread_cpu_seconds() - c0) / calls;
+      })
       .def("solve_raw", [](const Problem& p, const std::string& integrator, const std::vector<std::pair<std::string, double>>& options) {
         railquake::SolveRequest r{integrator, options};
         railquake::ProblemSolution s;

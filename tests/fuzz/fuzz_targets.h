@@ -15,6 +15,7 @@
 #include "railquake/analysis/risk.h"
 #include "railquake/io/line_file.h"
 #include "railquake/io/model_file.h"
+#include "railquake/io/problem_entry_file.h"
 #include "railquake/io/record_reader.h"
 #include "railquake/io/synthesis_file.h"
 #include "railquake/io/vehicle_file.h"
@@ -41,7 +42,12 @@ inline bool parse(std::string_view target, const std::string& text) {
     } else if (target == "two_column") {
       parse_record(text, file, {RecordFormat::two_column, std::nullopt});  // the unit from the header
     } else if (target == "model") {
-      parse_model(text, file);
+      // As Problem::open reads a file: a catalogue entry (a top-level `problem:`) or a model.
+      if (is_problem_entry_text(text)) {
+        parse_problem_entry(text, file, IdaOptions{}, NewmarkOptions{});
+      } else {
+        parse_model(text, file);
+      }
     } else if (target == "vehicle") {
       parse_vehicle(text, file);
     } else if (target == "line") {

@@ -49,7 +49,9 @@ class Assembler;
 // is out of range. code() says which kind.
 class ProblemError : public std::runtime_error {
  public:
-  enum class Code { bad_input = 1, bad_argument = 2, not_available = 3, evaluation_failed = 4 };
+  // recoverable: a component rejected the state (past a physical limit: a contact
+  // compressed beyond its range); an integrator should retry with a shorter step.
+  enum class Code { bad_input = 1, bad_argument = 2, not_available = 3, evaluation_failed = 4, recoverable = 5 };
   ProblemError(Code code, const std::string& message) : std::runtime_error(message), code_(code) {}
   Code code() const { return code_; }
 

@@ -8,15 +8,16 @@
 
 Every failure of the library is a railquake.Error (InputError: a file or name that does not
 open, with its file:line:column and rule; ArgumentError: a wrong shape, a non-finite value,
-an unknown option; NotAvailableError; EvaluationError) carrying the library's message.
+an unknown option; NotAvailableError; EvaluationError and its RecoverableError: a component
+rejected the state, retry with a shorter step) carrying the library's message.
 """
 import numpy as _np
 
 from ._railquake import (ArgumentError, Error, EvaluationError, InputError, NotAvailableError,
-                         __version__, _Problem)
+                         RecoverableError, __version__, _Problem)
 
 __all__ = ["Problem", "Solution", "Error", "InputError", "ArgumentError", "NotAvailableError",
-           "EvaluationError", "catalogue", "catalogue_dir", "scd", "__version__"]
+           "EvaluationError", "RecoverableError", "catalogue", "catalogue_dir", "scd", "__version__"]
 
 # The component status of a residual: 0 ok, 1 recoverable (retry shorter), -1 fatal.
 OK, RECOVERABLE, FATAL = 0, 1, -1
@@ -69,12 +70,13 @@ class Problem:
     pattern_epoch = property(lambda self: self._p.pattern_epoch)
 
     def residual(self, t, y, yp):
-        """F(t, y, y'). A state a component rejects (recoverable) raises EvaluationError; use
-        residual_status for the status instead."""
+        """F(t, y, y'). A state a component rejects raises RecoverableError (a failure,
+        EvaluationError); residual_status gives the status instead."""
         F, status = self._p.residual_status(float(t), y, yp)
+        if status == RECOVERABLE:
+            raise RecoverableError(f"residual: a component rejected the state at t = {t} (retry with a shorter step)")
         if status != OK:
-            raise EvaluationError(f"residual: a component {'rejected' if status == RECOVERABLE else 'failed at'} "
-                                  f"the state at t = {t} (status {status})")
+            raise EvaluationError(f"residual: a component failed at the state at t = {t}")
         return F
 
     def residual_status(self, t, y, yp):
@@ -97,6 +99,14 @@ class Problem:
         indptr, indices = self._pattern
         return sp.csc_matrix((values, indices, indptr), shape=(self.n, self.n))
 
+    def jacobian_values(self, t, y, yp, cj):
+        """The values of dF/dy + cj dF/dy' in the order of pattern() (no scipy matrix built:
+        for a caller that keeps the pattern until pattern_epoch changes)."""
+        values, status = self._p.jacobian_values(float(t), y, yp, float(cj))
+        if status == FATAL:
+            raise EvaluationError(f"jacobian: a component failed at t = {t}")
+        return values
+
     def roots(self, t, y, yp):
         return self._p.roots(float(t), y, yp)
 
@@ -118,7 +128,8 @@ class Problem:
         return self._p.observe_values(float(t), y, yp)
 
     def rhs(self, t, y):
-        """y' = f(t, y) solved from F(t, y, y') = 0 (NotAvailableError with algebraic parts)."""
+        """y' = f(t, y) solved from F(t, y, y') = 0 (NotAvailableError with algebraic parts;
+        RecoverableError where a component rejects the state)."""
         return self._p.rhs(float(t), y)
 
     def rhs_jacobian(self, t, y):
@@ -145,12 +156,11 @@ class Problem:
         return f"railquake.Problem({self.name!r}: n = {self.n}, t = [{self.t0}, {self.t_end}])"
 
 
-def scd(value, reference, atol=None, rtol=None):
-    """Significant correct digits in the IVP Test Set's mixed convention:
-    scd = -log10(max_i |v_i - r_i| / (atol_i/rtol + |r_i|))... with the Test Set's default
-    (atol = rtol): -log10(max_i |v_i - r_i| / (1 + |r_i|)). A scalar or arrays."""
+def scd(value, reference, ratio=1.0):
+    """Significant correct digits in the IVP Test Set's mixed convention,
+    -log10 max_i |v_i - r_i| / (ratio + |r_i|), ratio = atol / rtol (1: the Test Set's
+    default atol = rtol). Scalars or arrays; inf when they are equal."""
     v = _np.atleast_1d(_np.asarray(value, dtype=float))
     r = _np.atleast_1d(_np.asarray(reference, dtype=float))
-    scale = (1.0 if atol is None or rtol is None else atol / rtol) + _np.abs(r)
-    err = _np.max(_np.abs(v - r) / scale)
+    err = _np.max(_np.abs(v - r) / (ratio + _np.abs(r)))
     return float("inf") if err == 0 else float(-_np.log10(err))
