@@ -192,6 +192,10 @@ TEST(Problem, BadInputGivesItsCodeAndMessage) {
   auto [c1, m1] = code_of([] { Problem::open("/nonexistent/model.yaml"); });
   EXPECT_EQ(c1, Code::bad_input);
   EXPECT_NE(m1.find("/nonexistent/model.yaml"), std::string::npos) << m1;
+  // A device is refused by the readers' rule, not read (reading /dev/zero never ends).
+  auto [c1b, m1b] = code_of([] { Problem::open("/dev/zero"); });
+  EXPECT_EQ(c1b, Code::bad_input);
+  EXPECT_NE(m1b.find("not a regular file"), std::string::npos) << m1b;
   auto [c2, m2] = code_of([] { Problem::open("no_such_problem"); });
   EXPECT_EQ(c2, Code::bad_input);
   EXPECT_NE(m2.find("fryba"), std::string::npos) << m2;  // names what the catalogue has

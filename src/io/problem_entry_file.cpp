@@ -11,6 +11,8 @@ using io_detail::Bound;
 using io_detail::MapReader;
 using io_detail::SchemaContext;
 
+std::string read_problem_file(const std::string& path) { return io_detail::read_file_bytes(path, "problem file"); }
+
 bool is_problem_entry_text(const std::string& text) {
   try {
     const YAML::Node root = YAML::Load(text);
@@ -25,7 +27,7 @@ ProblemEntry parse_problem_entry(const std::string& text, const std::string& fil
   const SchemaContext ctx(file);
   const YAML::Node root = io_detail::load_single_document(ctx, text, "catalogue entry file");
   const MapReader top(ctx, root, "the catalogue entry",
-                      {"problem", "name", "description", "line", "motion", "sub_case", "unit_length", "cars",
+                      {"problem", "name", "description", "line", "motion", "sub_case", "cars",
                        "speed_kmh", "lead_time", "tail_time", "integrator"});
   ProblemEntry e;
   e.file = file;
@@ -39,7 +41,6 @@ ProblemEntry parse_problem_entry(const std::string& text, const std::string& fil
   e.motion = io_detail::read_motion_spec(top, "motion");
   e.motion.quantity = MotionQuantity::acceleration;
   e.sub_case = static_cast<int>(top.integer("sub_case", 0, 1'000'000));
-  e.unit_length = top.number_or("unit_length", e.unit_length, Bound::positive);
   e.cars = static_cast<int>(top.integer_or("cars", e.cars, 1, 16));
   e.speed = top.number_or("speed_kmh", e.speed * 3.6, Bound::non_negative) / 3.6;
   e.lead_time = top.number_or("lead_time", e.lead_time, Bound::non_negative);
@@ -74,12 +75,6 @@ ProblemEntry parse_problem_entry(const std::string& text, const std::string& fil
   }
   e.ida.output_interval = e.newmark.output_interval = e.output_interval;
   return e;
-}
-
-ProblemEntry load_problem_entry(const std::string& path, const IdaOptions& ida_defaults,
-                                const NewmarkOptions& newmark_defaults) {
-  return parse_problem_entry(io_detail::read_file_bytes(path, "catalogue entry file"), path, ida_defaults,
-                             newmark_defaults);
 }
 
 }  // namespace railquake

@@ -4,9 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
 
 #include <Eigen/Sparse>
 #include <Eigen/LU>
@@ -46,12 +44,23 @@ struct Problem::Instance {
 
   std::vector<double> y0, yp0, ids;
   double t0 = 0.0, t1 = 0.0;
-  IntegratorMethod method = IntegratorMethod::ida;
-  IdaOptions ida;
+  IdaOptions ida;  // the file's integrator sections: what solve() starts from
   NewmarkOptions newmark;
   std::vector<std::string> names;
-  using Read = std::function<double(double, std::span<const double>, std::span<const double>)>;
-  std::vector<Read> reads;
+  // The observables in groups that share one evaluation (a wheel's contact state gives its
+  // four): each writes its `count` values, in the order of `names`.
+  using Fill = std::function<void(double, std::span<const double>, std::span<const double>, double*)>;
+  struct Group {
+    std::size_t count;
+    Fill fill;
+  };
+  std::vector<Group> groups;
+  void observe(double t, std::span<const double> y, std::span<const double> yp, double* out) const {
+    for (const Group& g : groups) {
+      g.fill(t, y, yp, out);
+      out += g.count;
+    }
+  }
   bool has_algebraic = false;
 };
 
@@ -68,27 +77,27 @@ std::string lower_extension(const std::string& path) {
 void add_common_observables(Problem::Instance& in, const std::vector<std::string>& dofs, const TrainHandles* train) {
   Assembler& a = *in.a;
   const System& sys = a.system();
+  auto add = [&in](std::vector<std::string> names, Problem::Instance::Fill fill) {
+    in.groups.push_back({names.size(), std::move(fill)});
+    in.names.insert(in.names.end(), names.begin(), names.end());
+  };
   for (const std::string& name : dofs) {
     const auto d = sys.find_dof(name);
     if (!d) continue;
     const auto i = static_cast<std::size_t>(a.q_index(*d));
-    in.names.push_back(name);
-    in.reads.push_back([i](double, std::span<const double> y, std::span<const double>) { return y[i]; });
+    add({name}, [i](double, std::span<const double> y, std::span<const double>, double* out) { *out = y[i]; });
   }
   if (train) {
     for (const MonitoredWheel& w : monitored_wheels(*train)) {
       const WheelRailContact* c = w.contact;
-      auto state = [&a, c](double t, std::span<const double> y, std::span<const double> yp) {
-        return c->state(a.local_state(*c, t, y, yp));
-      };
-      in.names.push_back(w.label + ".lateral");
-      in.reads.push_back([state](double t, auto y, auto yp) { return state(t, y, yp).lateral_displacement; });
-      in.names.push_back(w.label + ".rise");
-      in.reads.push_back([state](double t, auto y, auto yp) { return state(t, y, yp).rise; });
-      in.names.push_back(w.label + ".normal_force");
-      in.reads.push_back([state](double t, auto y, auto yp) { return state(t, y, yp).normal_force; });
-      in.names.push_back(w.label + ".lateral_force");
-      in.reads.push_back([state](double t, auto y, auto yp) { return state(t, y, yp).lateral_force; });
+      add({w.label + ".lateral", w.label + ".rise", w.label + ".normal_force", w.label + ".lateral_force"},
+          [&a, c](double t, std::span<const double> y, std::span<const double> yp, double* out) {
+            const WheelRailState st = c->state(a.local_state(*c, t, y, yp));
+            out[0] = st.lateral_displacement;
+            out[1] = st.rise;
+            out[2] = st.normal_force;
+            out[3] = st.lateral_force;
+          });
     }
   }
   int blocks = 0, contacts = 0;
@@ -97,13 +106,15 @@ void add_common_observables(Problem::Instance& in, const std::vector<std::string
     if (const auto* b = dynamic_cast<const BlockSupport*>(c)) {
       const std::string label = b->name().empty() ? "block_support" + std::to_string(blocks) : b->name();
       ++blocks;
-      in.names.push_back(label + ".relative_displacement");
-      in.reads.push_back([&a, b](double t, auto y, auto yp) { return b->relative_displacement(a.local_state(*b, t, y, yp)); });
+      add({label + ".relative_displacement"}, [&a, b](double t, auto y, auto yp, double* out) {
+        *out = b->relative_displacement(a.local_state(*b, t, y, yp));
+      });
     } else if (const auto* g = dynamic_cast<const GroundPointContact*>(c)) {
       const std::string label = g->name().empty() ? "ground_contact" + std::to_string(contacts) : g->name();
       ++contacts;
-      in.names.push_back(label + ".normal_force");
-      in.reads.push_back([&a, g](double t, auto y, auto yp) { return g->normal_force(a.local_state(*g, t, y, yp)); });
+      add({label + ".normal_force"}, [&a, g](double t, auto y, auto yp, double* out) {
+        *out = g->normal_force(a.local_state(*g, t, y, yp));
+      });
     }
   }
 }
@@ -117,9 +128,9 @@ void make_names_unique(std::vector<std::string>& names) {
   }
 }
 
-std::unique_ptr<Problem::Instance> build_from_model(const std::string& path) {
+std::unique_ptr<Problem::Instance> build_from_model(const std::string& path, const std::string& text) {
   auto in = std::make_unique<Problem::Instance>();
-  in->model = std::make_shared<Model>(load_model(path));
+  in->model = std::make_shared<Model>(parse_model(text, path));
   Model& m = *in->model;
   in->own_assembler = std::make_unique<Assembler>(m.system);
   in->a = in->own_assembler.get();
@@ -133,22 +144,29 @@ std::unique_ptr<Problem::Instance> build_from_model(const std::string& path) {
   }
   in->t0 = m.ida.t_start;
   in->t1 = m.ida.t_end;
-  in->method = m.integrator;
   in->ida = m.ida;
   in->newmark = m.newmark;
   add_common_observables(*in, m.outputs.dofs, m.train ? &m.train->handles : nullptr);
   return in;
 }
 
-std::unique_ptr<Problem::Instance> build_from_entry(const std::string& path) {
-  const CoupledRunOptions defaults;
-  const ProblemEntry e = load_problem_entry(path, defaults.ida, defaults.newmark);
+std::unique_ptr<Problem::Instance> build_from_entry(const std::string& path, const std::string& text) {
+  CoupledRunOptions o;
+  const ProblemEntry e = parse_problem_entry(text, path, o.ida, o.newmark);
+  o.cars = e.cars;
+  o.speed = e.speed;
+  o.lead_time = e.lead_time;
+  o.tail_time = e.tail_time;
+  o.integrator = e.method;
+  o.ida = e.ida;
+  o.newmark = e.newmark;
   auto in = std::make_unique<Problem::Instance>();
   in->line = std::make_shared<const Line>(load_line(e.line));
   in->ground = std::make_shared<const GroundMotion>(load_motion(e.motion));
   std::vector<SubCase> plan;
   try {
-    plan = plan_sub_cases(*in->line, e.unit_length, e.cars, 1);
+    // Units of the car length, as the fragility study plans them (railquake coupled too).
+    plan = plan_sub_cases(*in->line, o.vehicle.car_length, o.cars, o.heading);
   } catch (const std::invalid_argument& x) {
     throw ProblemError(Code::bad_input, path + ": " + x.what());
   }
@@ -160,14 +178,6 @@ std::unique_ptr<Problem::Instance> build_from_entry(const std::string& path) {
   c.ground = in->ground.get();
   c.dominance_time = dominance_time_of(e.motion, *in->ground);
   c.x_front_at_dominance = plan[static_cast<std::size_t>(e.sub_case)].x_front_at_dominance;
-  CoupledRunOptions o;
-  o.cars = e.cars;
-  o.speed = e.speed;
-  o.lead_time = e.lead_time;
-  o.tail_time = e.tail_time;
-  o.integrator = e.method;
-  o.ida = e.ida;
-  o.newmark = e.newmark;
   try {
     in->coupled = std::make_shared<CoupledStart>(prepare_coupled(c, o));
   } catch (const std::invalid_argument& x) {
@@ -180,7 +190,6 @@ std::unique_ptr<Problem::Instance> build_from_entry(const std::string& path) {
   in->yp0 = in->coupled->yp;
   in->t0 = in->coupled->t_start;
   in->t1 = in->coupled->t_end;
-  in->method = e.method;
   in->ida = e.ida;
   in->newmark = e.newmark;
   std::vector<std::string> dofs;
@@ -213,15 +222,16 @@ double max_abs(std::span<const double> v) {
   return m;
 }
 
-// dF/dy (cj = 0) and dF/dy' (J(1) - J(0)) at (t, y, yp).
-void partials(Assembler& a, double t, std::span<const double> y, std::span<const double> yp, SparseMatrix& dy,
-              SparseMatrix& dyp) {
-  std::vector<double> j0(static_cast<std::size_t>(a.nnz())), j1(j0.size());
-  if (a.jacobian(t, y, yp, 0.0, j0) == EvalStatus::fatal || a.jacobian(t, y, yp, 1.0, j1) == EvalStatus::fatal)
-    throw ProblemError(Code::evaluation_failed, "the Jacobian could not be evaluated at t = " + std::to_string(t));
-  for (std::size_t k = 0; k < j1.size(); ++k) j1[k] -= j0[k];
-  dy = to_sparse(a, j0);
-  dyp = to_sparse(a, j1);
+// The iteration matrix split by linearity in cj: dF/dy = J(0) into dy, dF/dy' = J(1) - J(0)
+// into dyp, at (t, y, yp), in the assembler's pattern.
+void split_jacobian(Assembler& a, double t, std::span<const double> y, std::span<const double> yp,
+                    std::vector<double>& dy, std::vector<double>& dyp, const char* call) {
+  dy.resize(static_cast<std::size_t>(a.nnz()));
+  dyp.resize(dy.size());
+  if (a.jacobian(t, y, yp, 0.0, dy) == EvalStatus::fatal || a.jacobian(t, y, yp, 1.0, dyp) == EvalStatus::fatal)
+    throw ProblemError(Code::evaluation_failed,
+                       std::string(call) + ": the Jacobian could not be evaluated at t = " + std::to_string(t));
+  for (std::size_t k = 0; k < dyp.size(); ++k) dyp[k] -= dy[k];
 }
 
 // y' (differential components) and y (algebraic ones) from F(t0, y, y') = 0: Newton on the
@@ -233,10 +243,11 @@ void make_consistent(Problem::Instance& in) {
   if (a.residual(in.t0, in.y0, in.yp0, F) != EvalStatus::ok)
     throw ProblemError(Code::evaluation_failed, "the residual is not defined at the initial state");
   const double tol = 1e-9 * (1.0 + max_abs(F));
+  std::vector<double> j0, j1;
   for (int it = 0; it < 6 && max_abs(F) > tol; ++it) {
-    SparseMatrix dy, dyp;
-    partials(a, in.t0, in.y0, in.yp0, dy, dyp);
-    SparseMatrix mixed = dyp;
+    split_jacobian(a, in.t0, in.y0, in.yp0, j0, j1, "consistent initial values");
+    const SparseMatrix dy = to_sparse(a, j0);
+    SparseMatrix mixed = to_sparse(a, j1);
     for (int j = 0; j < static_cast<int>(n); ++j)
       if (in.ids[static_cast<std::size_t>(j)] == 0.0) mixed.col(j) = dy.col(j);
     mixed.makeCompressed();
@@ -341,8 +352,8 @@ class Recorder final : public Observer {
   bool on_output(double t, std::span<const double> y, std::span<const double> yp) override {
     s_.t.push_back(t);
     s_.y.emplace_back(y.begin(), y.end());
-    std::vector<double> o(in_.reads.size());
-    for (std::size_t k = 0; k < o.size(); ++k) o[k] = in_.reads[k](t, y, yp);
+    std::vector<double> o(in_.names.size());
+    in_.observe(t, y, yp, o.data());
     s_.observables.push_back(std::move(o));
     return true;
   }
@@ -389,21 +400,18 @@ Problem Problem::open(const std::string& path_or_name) {
                                               catalogue_dir() + " (" + (known.empty() ? "empty" : known) + ")");
     }
   }
+  // Read once, under every reader's rules (a pipe or /dev/zero is refused, not read); the
+  // builder parses these bytes at open, reset() and solve().
   std::string text;
-  {
-    std::ifstream f(path, std::ios::binary);
-    if (!f || std::filesystem::is_directory(path))
-      throw ProblemError(Code::bad_input, path + ": cannot open the file (rule file-not-readable)");
-    std::ostringstream s;
-    s << f.rdbuf();
-    text = s.str();
+  try {
+    text = read_problem_file(path);
+  } catch (const ModelError& e) {
+    throw ProblemError(Code::bad_input, e.what());
   }
-  Builder build;
-  if (is_problem_entry_text(text)) {
-    build = [path] { return guarded([&] { return build_from_entry(path); }); };
-  } else {
-    build = [path] { return guarded([&] { return build_from_model(path); }); };
-  }
+  const bool entry = is_problem_entry_text(text);
+  Builder build = [path, text = std::move(text), entry] {
+    return guarded([&] { return entry ? build_from_entry(path, text) : build_from_model(path, text); });
+  };
   std::string name = std::filesystem::path(path).filename() == "model.yaml" ||
                              std::filesystem::path(path).filename() == "problem.yaml"
                          ? std::filesystem::path(path).parent_path().filename().string()
@@ -481,9 +489,9 @@ const std::vector<std::string>& Problem::observable_names() const { return insta
 
 void Problem::observe(double t, std::span<const double> y, std::span<const double> yp, std::span<double> values) {
   check_sizes(t, y, yp, "observe");
-  if (values.size() != instance_->reads.size())
-    throw ProblemError(Code::bad_argument, "observe: values must have size " + std::to_string(instance_->reads.size()));
-  for (std::size_t k = 0; k < values.size(); ++k) values[k] = instance_->reads[k](t, y, yp);
+  if (values.size() != instance_->names.size())
+    throw ProblemError(Code::bad_argument, "observe: values must have size " + std::to_string(instance_->names.size()));
+  instance_->observe(t, y, yp, values.data());
 }
 
 // The factorisation of dF/dy' for the explicit form, kept while its values do not change
@@ -503,12 +511,7 @@ namespace {
 // dF/dy (in f.j0) and dF/dy' (f.j1) at (t, y, yp); refactorises dF/dy' when it changed.
 void factor_mass(Problem::MassFactor& f, Assembler& a, double t, std::span<const double> y,
                  std::span<const double> yp) {
-  const auto nnz = static_cast<std::size_t>(a.nnz());
-  f.j0.resize(nnz);
-  f.j1.resize(nnz);
-  if (a.jacobian(t, y, yp, 0.0, f.j0) == EvalStatus::fatal || a.jacobian(t, y, yp, 1.0, f.j1) == EvalStatus::fatal)
-    throw ProblemError(Code::evaluation_failed, "rhs: the Jacobian could not be evaluated at t = " + std::to_string(t));
-  for (std::size_t k = 0; k < nnz; ++k) f.j1[k] -= f.j0[k];
+  split_jacobian(a, t, y, yp, f.j0, f.j1, "rhs");
   if (f.epoch == a.pattern_generation() && f.values == f.j1) return;
   f.values = f.j1;
   f.epoch = a.pattern_generation();
