@@ -13,7 +13,9 @@ target_compile_definitions(railquake_tests PRIVATE
   RAILQUAKE_STUDIES_DIR="${PROJECT_SOURCE_DIR}/studies"  # src/cli/cli_support.h, as the CLI has it
   RAILQUAKE_CLI="$<TARGET_FILE:railquake_cli>")
 add_dependencies(railquake_tests railquake_cli)
-gtest_discover_tests(railquake_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+# Synthesised waves are cached (io/synthesis_cache.h) in the build tree, not in $HOME.
+gtest_discover_tests(railquake_tests PROPERTIES LABELS unit
+                     ENVIRONMENT "RAILQUAKE_CACHE_DIR=${CMAKE_BINARY_DIR}/wave-cache" DISCOVERY_TIMEOUT 60)
 
 if(RAILQUAKE_SLOW_TEST_SOURCES)
   add_executable(railquake_slow_tests ${RAILQUAKE_SLOW_TEST_SOURCES})
@@ -26,7 +28,8 @@ if(RAILQUAKE_SLOW_TEST_SOURCES)
   target_compile_definitions(railquake_slow_tests PRIVATE RAILQUAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     RAILQUAKE_CLI="$<TARGET_FILE:railquake_cli>" RAILQUAKE_MPIEXEC="${RAILQUAKE_TEST_MPIEXEC}")
   add_dependencies(railquake_slow_tests railquake_cli)
-  gtest_discover_tests(railquake_slow_tests PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(railquake_slow_tests PROPERTIES LABELS slow
+                       ENVIRONMENT "RAILQUAKE_CACHE_DIR=${CMAKE_BINARY_DIR}/wave-cache" DISCOVERY_TIMEOUT 60)
 endif()
 
 # The folder layering (scripts/check-layers, README "Architecture"): the tree keeps it, and the
@@ -55,7 +58,7 @@ add_executable(railquake_problem_values problem_values.cpp)
 target_link_libraries(railquake_problem_values PRIVATE railquake)
 if(TARGET railquake_python)
   set(RAILQUAKE_PYTEST_ENV
-      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;RAILQUAKE_PROBLEM_VALUES=$<TARGET_FILE:railquake_problem_values>;RAILQUAKE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;RAILQUAKE_PROBLEM_VALUES=$<TARGET_FILE:railquake_problem_values>;RAILQUAKE_SOURCE_DIR=${PROJECT_SOURCE_DIR};RAILQUAKE_CACHE_DIR=${CMAKE_BINARY_DIR}/wave-cache")
   add_test(NAME Python.ProblemInterface
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_problem.py)
   add_test(NAME Python.ExternalSolversReproduceTheReferences

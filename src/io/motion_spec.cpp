@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "railquake/io/synthesis_cache.h"
 #include "railquake/io/synthesis_file.h"
 #include "railquake/seismic/time_function.h"
 #include "railquake/seismic/wave_passage.h"
@@ -15,9 +16,8 @@ GroundMotion load_motion(const MotionSpec& spec) {
   if (!spec.record.empty()) {
     g = read_record(spec.record, spec.read);
   } else {
-    SynthesisFile f = load_synthesis_file(spec.synthesis);
-    f.options.seed = spec.seed;
-    g = synthesise(f.target, f.options).motion;
+    // Through the wave cache (io/synthesis_cache.h): the same wave, read back to the bit.
+    g = synthesise_cached(load_synthesis_file(spec.synthesis), spec.seed).motion;
   }
   if (spec.pga) g = scale_to_pga(g, *spec.pga);
   if (spec.baseline) g = baseline_correct(g, spec.baseline_options);
