@@ -151,6 +151,83 @@ TEST(AssemblerPattern, ChangesInsideThePatternKeepItAndOthersRebuildIt) {
   expect_same_as_fresh(a, c.s);
 }
 
+// A hopper that says where it will go next (Component::anticipated_dofs): the pattern
+// reserves the block over its DOFs and those, so a hop into them is no rebuild, and values
+// stay those of a fresh assembler (the reserved entries are explicit zeros).
+class LookingHopper final : public Component {
+ public:
+  LookingHopper(DofId a, DofId b, std::vector<DofId> ahead) : Component({a, b}, 0), ahead_(std::move(ahead)) {}
+  std::string_view type_name() const override { return "looking_hopper"; }
+  void hop(DofId b, std::vector<DofId> ahead) {
+    ahead_ = std::move(ahead);
+    set_dofs({dofs()[0], b});
+  }
+  void anticipated_dofs(std::vector<DofId>& out) const override {
+    if (looking) out.insert(out.end(), ahead_.begin(), ahead_.end());
+  }
+  // Off while the fresh assembler of a comparison is built: it must hold what the
+  // components write, not what this one expects next.
+  bool looking = true;
+
+ private:
+  EvalStatus DoResidual(const LocalState& s, LocalVector r) const override {
+    const double f = 7.0 * (s.q[0] - s.q[1]) + 0.3 * (s.v[0] - s.v[1]);
+    r[0] = f;
+    r[1] = -f;
+    return EvalStatus::ok;
+  }
+  EvalStatus DoJacobian(const LocalState&, double, LocalMatrix J) const override {
+    J(0, 0) = 7.0; J(0, 1) = -7.0; J(0, 2) = 0.3; J(0, 3) = -0.3;
+    J(1, 0) = -7.0; J(1, 1) = 7.0; J(1, 2) = -0.3; J(1, 3) = 0.3;
+    return EvalStatus::ok;
+  }
+  std::vector<DofId> ahead_;
+};
+
+TEST(AssemblerPattern, AnticipatedCouplingsAreReservedSoAHopIntoThemIsNoRebuild) {
+  System s;
+  std::vector<DofId> d;
+  for (int i = 0; i < 6; ++i) {
+    d.push_back(s.add_dof("x" + std::to_string(i)));
+    s.add<PointMass>(d.back(), 10.0 + i);
+  }
+  s.add<SpringDamper>(EndPoint::at(d[0]), EndPoint::fixed(), 50.0, 0.5);
+  LookingHopper& h = s.add<LookingHopper>(d[0], d[1], std::vector<DofId>{d[2], d[3]});
+  Assembler a(s);
+  auto same_as_fresh = [&] {
+    h.looking = false;
+    expect_same_as_fresh(a, s);
+    h.looking = true;
+  };
+  // Point masses: 6 x (F_q in q and v, F_v in v) = 18; the spring adds F_v0 in q_0 (1);
+  // the block over {0, 1, 2, 3} is 4 rows x 4 DOFs x (q, v) = 32 entries, of which the
+  // masses' F_vi in v_i (4) and the spring's F_v0 in q_0 (1) were there. The hopper's own
+  // entries lie inside the block.
+  EXPECT_EQ(a.nnz(), 18 + 1 + (32 - 5));
+  same_as_fresh();
+  const auto g0 = a.pattern_generation();
+  // Into the anticipated DOFs: a coupling change, no rebuild.
+  h.hop(d[2], {d[3], d[4]});
+  EXPECT_FALSE(a.update_coupling());
+  EXPECT_EQ(a.pattern_generation(), g0);
+  EXPECT_EQ(a.coupling_changes(), 1);
+  same_as_fresh();
+  h.hop(d[3], {d[4], d[5]});
+  EXPECT_FALSE(a.update_coupling());
+  EXPECT_EQ(a.pattern_rebuilds(), 0);
+  same_as_fresh();
+  // Beyond them (DOF 5 was anticipated only after the last rebuild): a rebuild, which now
+  // reserves the new block (DOFs 0, 5 and 4) and drops the old one.
+  h.hop(d[5], {d[4]});
+  EXPECT_TRUE(a.update_coupling());
+  EXPECT_EQ(a.pattern_rebuilds(), 1);
+  same_as_fresh();
+  h.hop(d[4], {});
+  EXPECT_FALSE(a.update_coupling());
+  EXPECT_EQ(a.pattern_rebuilds(), 1);
+  same_as_fresh();
+}
+
 TEST(AssemblerPattern, NoChangeIsNotACouplingChange) {
   Chain c;
   Assembler a(c.s);

@@ -115,6 +115,41 @@ TEST(DeckRails, FollowerKeepsThePieceThatPieceAtGives) {
     }
 }
 
+TEST(DeckRails, TheFollowersPiecesAheadAreThePiecesItWillReach) {
+  // DeckFollower::ahead (what a wheel anticipates for the pattern, Component::
+  // anticipated_dofs): the DOFs of the next pieces in the direction of travel are those of
+  // the pieces update() reaches next, walking in 1 cm steps, in both directions; at the end
+  // of the line it returns what is left.
+  for (double l : {3.4, 0.0}) {
+    Deck d(true, l, 5);
+    const Line& line = d.viaduct->line();
+    for (int heading : {1, -1}) {
+      const double x0 = heading > 0 ? line.x_start() + 0.005 : line.x_end() - 0.005;
+      DeckFollower f(d.rails.get(), x0);
+      std::vector<DofId> ahead;
+      f.ahead(3, heading, ahead);
+      std::vector<DofId> reached;
+      int pieces = 0;
+      DeckFollower walker(d.rails.get(), x0);
+      for (double x = x0; pieces < 3 && x > line.x_start() && x < line.x_end(); x += 0.01 * heading) {
+        const int before = walker.piece().id;
+        walker.update(x);
+        if (walker.piece().id != before) {
+          reached.insert(reached.end(), walker.piece().dofs.begin(), walker.piece().dofs.begin() + walker.piece().count);
+          ++pieces;
+        }
+      }
+      EXPECT_EQ(pieces, 3) << "heading " << heading << " l " << l;
+      EXPECT_EQ(ahead, reached) << "heading " << heading << " l " << l;
+      // From the last piece of the line, nothing lies ahead.
+      DeckFollower last(d.rails.get(), heading > 0 ? line.x_end() - 1e-9 : line.x_start());
+      std::vector<DofId> none;
+      last.ahead(2, heading, none);
+      EXPECT_TRUE(none.empty()) << "heading " << heading << " l " << l;
+    }
+  }
+}
+
 TEST(DeckRails, RejectsATransitionLongerThanARow) {
   System sys;
   Viaduct v(sys, testing::uniform_line(3, true), ViaductOptions{}, nullptr);

@@ -41,6 +41,49 @@ TEST(FiniteRotation, BryantRotationIsRxRyRz) {
   EXPECT_LT((bryant_rotation(M_PI / 2, 0, 0) * Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitZ()).norm(), 1e-15);
 }
 
+// The connector's projection (project_point_kinematics) is e . point_kinematics made by the
+// same operations: equal to the bit, on bodies with every axis, with some axes missing, with
+// small rotations, for a ground point, with and without the Hessian, at many states (and
+// with the body's rotation cache hit: the same state twice).
+TEST(FiniteRotation, TheConnectorsProjectionIsThePointKinematicsToTheBit) {
+  System s;
+  const BodyDofs full = add_body_dofs(s, "full", "x y z roll pitch yaw");
+  const BodyDofs some = add_body_dofs(s, "some", "y z roll yaw");
+  const BodyDofs small = add_body_dofs(s, "small", "x y z roll pitch yaw", RotationKinematics::small);
+  const BodyPoint points[] = {BodyPoint::on(full, Eigen::Vector3d(8.75, -1.23, -0.62)),
+                              BodyPoint::on(some, Eigen::Vector3d(-1.25, 1.0, 0.43)),
+                              BodyPoint::on(small, Eigen::Vector3d(2.0, 0.5, -1.1)),
+                              BodyPoint::fixed()};
+  const Eigen::Vector3d e = Eigen::Vector3d(0.3, -0.8, 0.52).normalized();
+  int compared = 0;
+  for (int k = 0; k < 40; ++k) {
+    const double x = 0.37 * k;
+    const std::array<double, 6> q = {0.01 * std::sin(x), -0.02 * std::cos(x), 0.003 * x, 0.61 * std::sin(1.3 * x),
+                                     -0.17 * std::cos(0.7 * x), 0.29 * std::sin(2.1 * x)};
+    for (const BodyPoint& p : points) {
+      for (int twice = 0; twice < 2; ++twice) {
+        for (bool hessian : {false, true}) {
+          const PointKinematics want = point_kinematics(p, q, hessian);
+          PointProjection got;
+          project_point_kinematics(p, q, e, hessian, got);
+          ASSERT_EQ(got.d, e.dot(want.displacement)) << k;
+          for (int a = 0; a < 6; ++a)
+            if (p.body.has(a)) ASSERT_EQ(got.g[static_cast<std::size_t>(a)], e.dot(want.jacobian.col(a))) << k << " " << a;
+          if (hessian)
+            for (int a = 3; a < 6; ++a)
+              for (int b = 3; b < 6; ++b)
+                if (p.body.has(a) && p.body.has(b)) {
+                  const auto h = static_cast<std::size_t>(3 * (a - 3) + (b - 3));
+                  ASSERT_EQ(got.h[h], e.dot(want.hessian[h])) << k << " " << a << b;
+                }
+          ++compared;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 40 * 4 * 2 * 2);
+}
+
 TEST(FiniteRotation, PointJacobianAndHessianAgainstDifferences) {
   System s;
   const BodyDofs b = add_body_dofs(s, "b", "x y z roll pitch yaw");

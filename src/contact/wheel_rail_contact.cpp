@@ -176,6 +176,10 @@ void WheelRailContact::reset_to_time(double t) {
   update_deck(t);
 }
 
+void WheelRailContact::anticipated_dofs(std::vector<DofId>& out) const {
+  if (deck_.active() && !derailed_) deck_.ahead(kDeckPiecesAhead, path_.heading, out);
+}
+
 void WheelRailContact::update_deck(double t) {
   if (!deck_.active() || !deck_.update(x_at(t))) return;
   std::vector<DofId> d = {dofs()[0], dofs()[1], dofs()[2], dofs()[3]};

@@ -20,10 +20,6 @@ std::string_view body_axis_name(int axis) {
   return kAxisNames[static_cast<std::size_t>(axis)];
 }
 
-int BodyDofs::count() const {
-  return static_cast<int>(std::count_if(dof.begin(), dof.end(), [](DofId d) { return d >= 0; }));
-}
-
 BodyDofs add_body_dofs(System& system, const std::string& name, std::string_view mask,
                        RotationKinematics rotations) {
   if (name.empty()) throw std::invalid_argument("add_body_dofs: a body needs a name");
@@ -131,34 +127,58 @@ namespace {
 
 std::shared_ptr<RotationCache> make_rotation_cache() { return std::make_shared<RotationCache>(); }
 
-// The elementary rotations at (roll, pitch, yaw), from the body's cache when it holds them.
-void elementary_rotations(const BodyDofs& body, double roll, double pitch, double yaw, Elementary& X,
-                          Elementary& Y, Elementary& Z) {
-  RotationCache* c = body.rotation_cache.get();
-  if (c && c->valid && c->roll == roll && c->pitch == pitch && c->yaw == yaw) {
-    X = c->X;
-    Y = c->Y;
-    Z = c->Z;
-    return;
-  }
-  X = rot_x(roll);
-  Y = rot_y(pitch);
-  Z = rot_z(yaw);
-  if (c) {
-    c->valid = true;
-    c->roll = roll;
-    c->pitch = pitch;
-    c->yaw = yaw;
-    c->X = X;
-    c->Y = Y;
-    c->Z = Z;
-  }
+// The elementary rotations at (roll, pitch, yaw): the body's cache, refreshed when it holds
+// other angles, or `own` when the body has no cache. Read in place (no copy: a point's
+// kinematics runs at every connector end in every residual).
+const RotationCache& elementary_rotations(const BodyDofs& body, double roll, double pitch, double yaw,
+                                          RotationCache& own) {
+  RotationCache* c = body.rotation_cache ? body.rotation_cache.get() : &own;
+  if (c->valid && c->roll == roll && c->pitch == pitch && c->yaw == yaw) return *c;
+  c->X = rot_x(roll);
+  c->Y = rot_y(pitch);
+  c->Z = rot_z(yaw);
+  c->valid = true;
+  c->roll = roll;
+  c->pitch = pitch;
+  c->yaw = yaw;
+  return *c;
 }
 
 std::array<double, kBodyAxes> present_values(const BodyDofs& b, const std::array<double, kBodyAxes>& v) {
   std::array<double, kBodyAxes> out{};
   for (std::size_t a = 0; a < kBodyAxes; ++a) out[a] = b.dof[a] >= 0 ? v[a] : 0.0;
   return out;
+}
+
+// The rotated arm of a point on a body with finite rotations: R r - r at the body's angles
+// and its derivatives in (roll, pitch, yaw), innermost first (R = Rx Ry Rz); the second
+// derivatives only with_hessian. point_kinematics and project_point_kinematics both read
+// these, so they agree to the bit.
+struct ArmDerivatives {
+  Eigen::Vector3d arm;           // R r - r
+  Eigen::Vector3d d[3];          // dR/da r, a = roll, pitch, yaw
+  Eigen::Vector3d dd[3][3];      // d2R/da db r
+};
+void arm_derivatives(const BodyDofs& body, const std::array<double, kBodyAxes>& q, const Eigen::Vector3d& r,
+                     bool with_hessian, ArmDerivatives& out) {
+  RotationCache own;
+  const RotationCache& c = elementary_rotations(body, q[3], q[4], q[5], own);
+  const Elementary &X = c.X, &Y = c.Y, &Z = c.Z;
+  const Eigen::Vector3d z0 = Z.R * r, z1 = Z.dR * r;
+  const Eigen::Vector3d yz = Y.R * z0, y1z = Y.dR * z0, yz1 = Y.R * z1;
+  out.arm = X.R * yz - r;
+  out.d[0] = X.dR * yz;
+  out.d[1] = X.R * y1z;
+  out.d[2] = X.R * yz1;
+  if (!with_hessian) return;
+  const Eigen::Vector3d z2 = Z.ddR * r;
+  const Eigen::Vector3d y2z = Y.ddR * z0, y1z1 = Y.dR * z1, yz2 = Y.R * z2;
+  out.dd[0][0] = X.ddR * yz;
+  out.dd[0][1] = out.dd[1][0] = X.dR * y1z;
+  out.dd[0][2] = out.dd[2][0] = X.dR * yz1;
+  out.dd[1][1] = X.R * y2z;
+  out.dd[1][2] = out.dd[2][1] = X.R * y1z1;
+  out.dd[2][2] = X.R * yz2;
 }
 
 }  // namespace
@@ -179,7 +199,10 @@ Eigen::Matrix3d bryant_body_rate_matrix(double /*roll*/, double pitch, double ya
 PointKinematics point_kinematics(const BodyPoint& p, const std::array<double, kBodyAxes>& axis_values,
                                  bool with_hessian) {
   PointKinematics k;
-  for (Eigen::Vector3d& h : k.hessian) h.setZero();  // Eigen's vectors start uninitialised
+  const bool finite = p.body.rotations == RotationKinematics::finite && !p.is_ground();
+  // Eigen's vectors start uninitialised; the finite path below writes all nine.
+  if (with_hessian && !finite)
+    for (Eigen::Vector3d& h : k.hessian) h.setZero();
   if (p.is_ground()) return k;
   const std::array<double, kBodyAxes> q = present_values(p.body, axis_values);
   const Eigen::Vector3d& r = p.offset;
@@ -195,26 +218,48 @@ PointKinematics point_kinematics(const BodyPoint& p, const std::array<double, kB
       if (p.body.has(3 + a)) k.jacobian.col(3 + a) = Eigen::Vector3d::Unit(a).cross(r);
     return k;
   }
-  Elementary X, Y, Z;
-  elementary_rotations(p.body, q[3], q[4], q[5], X, Y, Z);
-  // R r and its derivatives, innermost first (R = Rx Ry Rz).
-  const Eigen::Vector3d z0 = Z.R * r, z1 = Z.dR * r;
-  const Eigen::Vector3d yz = Y.R * z0, y1z = Y.dR * z0, yz1 = Y.R * z1;
-  k.displacement += X.R * yz - r;
+  ArmDerivatives arm;
+  arm_derivatives(p.body, q, r, with_hessian, arm);
+  k.displacement += arm.arm;
   const bool has[3] = {p.body.has(body_roll), p.body.has(body_pitch), p.body.has(body_yaw)};
-  if (has[0]) k.jacobian.col(body_roll) = X.dR * yz;
-  if (has[1]) k.jacobian.col(body_pitch) = X.R * y1z;
-  if (has[2]) k.jacobian.col(body_yaw) = X.R * yz1;
+  for (int a = 0; a < 3; ++a)
+    if (has[a]) k.jacobian.col(3 + a) = arm.d[a];
   if (!with_hessian) return k;
-  const Eigen::Vector3d z2 = Z.ddR * r;
-  const Eigen::Vector3d y2z = Y.ddR * z0, y1z1 = Y.dR * z1, yz2 = Y.R * z2;
-  const Eigen::Vector3d h[3][3] = {{X.ddR * yz, X.dR * y1z, X.dR * yz1},
-                                   {X.dR * y1z, X.R * y2z, X.R * y1z1},
-                                   {X.dR * yz1, X.R * y1z1, X.R * yz2}};
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b)
-      k.hessian[static_cast<std::size_t>(3 * a + b)] = (has[a] && has[b]) ? h[a][b] : Eigen::Vector3d::Zero();
+      k.hessian[static_cast<std::size_t>(3 * a + b)] = (has[a] && has[b]) ? arm.dd[a][b] : Eigen::Vector3d::Zero();
   return k;
+}
+
+void project_point_kinematics(const BodyPoint& p, const std::array<double, kBodyAxes>& axis_values,
+                              const Eigen::Vector3d& e, bool with_hessian, PointProjection& out) {
+  if (p.body.rotations != RotationKinematics::finite || p.is_ground()) {
+    const PointKinematics k = point_kinematics(p, axis_values, with_hessian);
+    out.d = e.dot(k.displacement);
+    for (int a = 0; a < kBodyAxes; ++a) out.g[static_cast<std::size_t>(a)] = e.dot(k.jacobian.col(a));
+    if (with_hessian)
+      for (std::size_t h = 0; h < 9; ++h) out.h[h] = e.dot(k.hessian[h]);
+    return;
+  }
+  // The finite path of point_kinematics, projected.
+  const std::array<double, kBodyAxes> q = present_values(p.body, axis_values);
+  const Eigen::Vector3d& r = p.offset;
+  Eigen::Vector3d u = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 3; ++i) {
+    const bool has = p.body.has(i);
+    if (has) u[i] = q[static_cast<std::size_t>(i)];
+    out.g[static_cast<std::size_t>(i)] = has ? e.dot(Eigen::Vector3d::Unit(i)) : 0.0;
+  }
+  ArmDerivatives arm;
+  arm_derivatives(p.body, q, r, with_hessian, arm);
+  u += arm.arm;
+  out.d = e.dot(u);
+  const bool has[3] = {p.body.has(body_roll), p.body.has(body_pitch), p.body.has(body_yaw)};
+  for (int a = 0; a < 3; ++a) out.g[static_cast<std::size_t>(3 + a)] = has[a] ? e.dot(arm.d[a]) : 0.0;
+  if (!with_hessian) return;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      out.h[static_cast<std::size_t>(3 * a + b)] = (has[a] && has[b]) ? e.dot(arm.dd[a][b]) : 0.0;
 }
 
 Eigen::Vector3d point_displacement(const BodyPoint& p, const std::array<double, kBodyAxes>& axis_values,

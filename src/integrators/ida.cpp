@@ -175,7 +175,7 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
   detail::SolverPtr LS;
   if (options_.linear_solver == LinearSolverKind::klu) {
     A.reset(SUNSparseMatrix(a.size(), a.size(), a.nnz(), CSC_MAT, ctx));
-    LS.reset(SUNLinSol_KLU(y.get(), A.get(), ctx));
+    LS.reset(detail::make_klu(y.get(), A.get(), ctx));
   } else {
     A.reset(SUNDenseMatrix(a.size(), a.size(), ctx));
     LS.reset(SUNLinSol_Dense(y.get(), A.get(), ctx));

@@ -187,7 +187,7 @@ RunSummary solve_static_equilibrium(Assembler& a, const StaticOptions& o, std::s
   detail::SolverPtr LS;
   if (o.linear_solver == LinearSolverKind::klu) {
     A.reset(SUNSparseMatrix(red.size(), red.size(), std::max<std::size_t>(red.row_index().size(), 1), CSC_MAT, ctx));
-    LS.reset(SUNLinSol_KLU(u.get(), A.get(), ctx));
+    LS.reset(detail::make_klu(u.get(), A.get(), ctx));
   } else {
     A.reset(SUNDenseMatrix(red.size(), red.size(), ctx));
     LS.reset(SUNLinSol_Dense(u.get(), A.get(), ctx));

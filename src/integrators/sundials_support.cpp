@@ -49,6 +49,15 @@ void scatter_csc_to_dense(SUNMatrix A, const std::vector<Assembler::Index>& col_
       SM_ELEMENT_D(A, row_index[k], j) = values[k];
 }
 
+SUNLinearSolver make_klu(N_Vector x, SUNMatrix A, SUNContext ctx) {
+  SUNLinearSolver ls = SUNLinSol_KLU(x, A, ctx);
+  if (ls && SUNLinSol_KLUSetOrdering(ls, 0) != SUNLS_SUCCESS) {  // 0 = AMD
+    SUNLinSolFree(ls);
+    return nullptr;
+  }
+  return ls;
+}
+
 LinearSystem::LinearSystem(LinearSolverKind kind, Assembler::Index n, SUNContext ctx)
     : kind_(kind), n_(n), ctx_(ctx) {
   std::vector<double> zeros(static_cast<std::size_t>(n), 0.0);
@@ -56,7 +65,7 @@ LinearSystem::LinearSystem(LinearSolverKind kind, Assembler::Index n, SUNContext
   x_ = make_vector(zeros, ctx);
   if (kind == LinearSolverKind::klu) {
     A_.reset(SUNSparseMatrix(n, n, std::max<sunindextype>(n, 1), CSC_MAT, ctx));
-    LS_.reset(SUNLinSol_KLU(x_.get(), A_.get(), ctx));
+    LS_.reset(make_klu(x_.get(), A_.get(), ctx));
   } else {
     A_.reset(SUNDenseMatrix(n, n, ctx));
     LS_.reset(SUNLinSol_Dense(x_.get(), A_.get(), ctx));

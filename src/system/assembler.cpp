@@ -55,7 +55,9 @@ void Assembler::build_slot(int c) {
 
 void Assembler::build_pattern() {
   // CSC by a counting pass over columns (no global sort): count the entries of each column
-  // (duplicates included), place them, then sort and deduplicate each short column.
+  // (duplicates included), place them with who wrote them, then per column sort and
+  // deduplicate its rows and resolve every writer's position through a row -> position map
+  // of that column (no binary search per entry: a rebuild places every slot).
   const auto n = static_cast<std::size_t>(size_);
   std::vector<Index>& count = scratch_count_;
   count.assign(n + 1, 0);
@@ -65,27 +67,75 @@ void Assembler::build_pattern() {
   }
   for (const Slot& s : slots_)
     for (auto [r, c] : s.structure) ++count[static_cast<std::size_t>(s.gather[c]) + 1];
+  // The anticipated couplings (Component::anticipated_dofs): a dense block over each such
+  // component's DOFs and its anticipated ones, entries nobody writes.
+  std::vector<std::vector<DofId>>& block = scratch_blocks_;
+  block.assign(slots_.size(), {});
+  std::vector<DofId> ahead;
+  for (std::size_t c = 0; c < slots_.size(); ++c) {
+    ahead.clear();
+    slots_[c].component->anticipated_dofs(ahead);
+    if (ahead.empty()) continue;
+    std::vector<DofId>& b = block[c];
+    b = slots_[c].component->dofs();
+    for (DofId d : ahead)
+      if (d >= 0 && d < num_dofs_ && std::find(b.begin(), b.end(), d) == b.end()) b.push_back(d);
+    for (DofId col : b) {
+      count[static_cast<std::size_t>(q_index(col)) + 1] += static_cast<Index>(b.size());
+      count[static_cast<std::size_t>(v_index(col)) + 1] += static_cast<Index>(b.size());
+    }
+  }
   for (std::size_t j = 0; j < n; ++j) count[j + 1] += count[j];
   std::vector<Index>& rows = scratch_rows_;
   rows.resize(static_cast<std::size_t>(count[n]));
+  // Who wrote each placed entry: where its position goes (an entry of fq_pos_q_, fq_pos_v_
+  // or a slot's jac_pos).
+  std::vector<Index*>& owner = scratch_owner_;
+  owner.resize(rows.size());
   std::vector<Index>& fill = scratch_fill_;
   fill.assign(count.begin(), count.end() - 1);
+  fq_pos_q_.resize(num_dofs_);
+  fq_pos_v_.resize(num_dofs_);
+  auto place = [&](Index col, Index row, Index* where) {
+    const auto k = static_cast<std::size_t>(fill[static_cast<std::size_t>(col)]++);
+    rows[k] = row;
+    owner[k] = where;
+  };
   for (DofId d = 0; d < num_dofs_; ++d) {
-    rows[static_cast<std::size_t>(fill[static_cast<std::size_t>(q_index(d))]++)] = q_index(d);
-    rows[static_cast<std::size_t>(fill[static_cast<std::size_t>(v_index(d))]++)] = q_index(d);
+    place(q_index(d), q_index(d), &fq_pos_q_[static_cast<std::size_t>(d)]);
+    place(v_index(d), q_index(d), &fq_pos_v_[static_cast<std::size_t>(d)]);
   }
-  for (const Slot& s : slots_)
-    for (auto [r, c] : s.structure)
-      rows[static_cast<std::size_t>(fill[static_cast<std::size_t>(s.gather[c])]++)] = s.rows[r];
+  for (Slot& s : slots_) {
+    s.jac_pos.resize(s.structure.size());
+    for (std::size_t e = 0; e < s.structure.size(); ++e) {
+      auto [r, c] = s.structure[e];
+      place(s.gather[c], s.rows[r], &s.jac_pos[e]);
+    }
+  }
+  for (const std::vector<DofId>& b : block)
+    for (DofId col : b)
+      for (DofId row : b) {
+        place(q_index(col), v_index(row), nullptr);
+        place(v_index(col), v_index(row), nullptr);
+      }
 
   std::vector<Index> col_ptr(n + 1, 0), row_index;
   row_index.reserve(rows.size());
+  std::vector<Index>& sorted = scratch_sorted_;
+  std::vector<Index>& at = scratch_at_;  // row -> its position in the column being placed
+  at.resize(n);
   for (std::size_t j = 0; j < n; ++j) {
-    auto first = rows.begin() + count[j], last = rows.begin() + count[j + 1];
-    std::sort(first, last);
-    last = std::unique(first, last);
-    row_index.insert(row_index.end(), first, last);
+    const auto first = static_cast<std::size_t>(count[j]), last = static_cast<std::size_t>(count[j + 1]);
+    sorted.assign(rows.begin() + static_cast<std::ptrdiff_t>(first), rows.begin() + static_cast<std::ptrdiff_t>(last));
+    std::sort(sorted.begin(), sorted.end());
+    sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+    for (Index row : sorted) {
+      at[static_cast<std::size_t>(row)] = static_cast<Index>(row_index.size());
+      row_index.push_back(row);
+    }
     col_ptr[j + 1] = static_cast<Index>(row_index.size());
+    for (std::size_t k = first; k < last; ++k)
+      if (owner[k]) *owner[k] = at[static_cast<std::size_t>(rows[k])];
   }
 
   const bool changed = col_ptr != col_ptr_ || row_index != row_index_;
@@ -95,13 +145,6 @@ void Assembler::build_pattern() {
     ++pattern_generation_;
     if (pattern_generation_ > 1) ++pattern_rebuilds_;
   }
-  fq_pos_q_.resize(num_dofs_);
-  fq_pos_v_.resize(num_dofs_);
-  for (DofId d = 0; d < num_dofs_; ++d) {
-    fq_pos_q_[d] = position(q_index(d), q_index(d));
-    fq_pos_v_[d] = position(q_index(d), v_index(d));
-  }
-  for (Slot& s : slots_) place_slot(s);
 }
 
 Assembler::Index Assembler::position(Index row, Index col) const {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "railquake/structure/viaduct.h"
@@ -159,6 +160,24 @@ double DeckRails::slope(const std::vector<double>& q, double x) const {
 
 DeckFollower::DeckFollower(const DeckRails* rails, double x) : rails_(rails) {
   if (rails_) piece_ = rails_->piece_at(x);
+}
+
+void DeckFollower::ahead(int pieces, int heading, std::vector<DofId>& out) const {
+  if (!rails_) return;
+  DeckRails::Piece p = piece_;
+  for (int k = 0; k < pieces; ++k) {
+    // Pieces hold [x_lo, x_hi): the next one up holds x_hi, the next one down x_lo - ulp.
+    const double x = heading > 0 ? p.x_hi : std::nextafter(p.x_lo, -std::numeric_limits<double>::infinity());
+    DeckRails::Piece next;
+    try {
+      next = rails_->piece_at(x);
+    } catch (const std::out_of_range&) {
+      return;  // the end of the line
+    }
+    if (next.id == p.id) return;  // the line's last piece holds its own end
+    p = next;
+    out.insert(out.end(), p.dofs.begin(), p.dofs.begin() + p.count);
+  }
 }
 
 bool DeckFollower::update(double x) {

@@ -35,6 +35,8 @@ Connector::Connector(BodyPoint a, BodyPoint b, const Eigen::Vector3d& direction,
     : Component({}, checked_law(law)->num_internal()), a_(std::move(a)), b_(std::move(b)), law_(std::move(law)) {
   check_point(a_, "a");
   check_point(b_, "b");
+  a_moves_ = a_.has_ground_motion();
+  b_moves_ = b_.has_ground_motion();
   const double norm = direction.norm();
   if (!direction.allFinite() || !(std::abs(norm - 1.0) <= 1e-6)) {
     std::ostringstream s;
@@ -107,11 +109,11 @@ Connector::Connector(BodyPoint a, BodyPoint b, const Eigen::Vector3d& direction,
 void Connector::kinematics(const LocalState& s, Kinematics& k, bool with_hessian) const {
   const int nd = num_dofs();
   double ground_d = 0.0, ground_w = 0.0;
-  if (a_.has_ground_motion()) {
+  if (a_moves_) {
     ground_d += e_.dot(a_.ground_displacement(s.t));
     ground_w += e_.dot(a_.ground_velocity(s.t));
   }
-  if (b_.has_ground_motion()) {
+  if (b_moves_) {
     ground_d -= e_.dot(b_.ground_displacement(s.t));
     ground_w -= e_.dot(b_.ground_velocity(s.t));
   }
@@ -134,16 +136,17 @@ void Connector::kinematics(const LocalState& s, Kinematics& k, bool with_hessian
     if (terms.empty()) return;
     std::array<double, kBodyAxes> axis_values{};
     for (const Term& t : terms) axis_values[static_cast<std::size_t>(t.axis)] = s.q[static_cast<std::size_t>(t.local)];
-    const PointKinematics pk = point_kinematics(p, axis_values, with_hessian);
-    d += sign * e_.dot(pk.displacement);
-    for (const Term& t : terms) k.G[static_cast<std::size_t>(t.local)] += sign * e_.dot(pk.jacobian.col(t.axis));
+    PointProjection pk;
+    project_point_kinematics(p, axis_values, e_, with_hessian, pk);
+    d += sign * pk.d;
+    for (const Term& t : terms) k.G[static_cast<std::size_t>(t.local)] += sign * pk.g[static_cast<std::size_t>(t.axis)];
     if (!with_hessian) return;
     for (const Term& ti : terms) {
       if (ti.axis < 3) continue;
       for (const Term& tj : terms) {
         if (tj.axis < 3) continue;
         const auto h = static_cast<std::size_t>(3 * (ti.axis - 3) + (tj.axis - 3));
-        k.H[static_cast<std::size_t>(ti.local * nd + tj.local)] += sign * e_.dot(pk.hessian[h]);
+        k.H[static_cast<std::size_t>(ti.local * nd + tj.local)] += sign * pk.h[h];
       }
     }
   };

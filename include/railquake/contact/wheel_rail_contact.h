@@ -209,6 +209,12 @@ class WheelRailContact final : public Component {
   bool keeps_step_history() const override { return true; }
   void accept_step(const LocalState& s) override;
   void reset_to_time(double t) override;
+  // On deck rails, the DOFs of the next kDeckPiecesAhead pieces (the next two blocks): the
+  // pattern then holds a wheel's next couplings before it gets there (Component::
+  // anticipated_dofs). Measured on the coupled sub case (benchmarks/README.md, "Speed toward
+  // the limit"): 704 pattern rebuilds in 10 s without it.
+  static constexpr int kDeckPiecesAhead = 4;
+  void anticipated_dofs(std::vector<DofId>& out) const override;
 
  protected:
   EvalStatus DoResidual(const LocalState& s, LocalVector r) const override;

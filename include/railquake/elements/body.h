@@ -61,7 +61,11 @@ struct BodyDofs {
   std::shared_ptr<RotationCache> rotation_cache;  // set by add_body_dofs; may be null
 
   bool has(int axis) const { return dof[static_cast<std::size_t>(axis)] >= 0; }
-  int count() const;
+  int count() const {
+    int n = 0;
+    for (DofId d : dof) n += d >= 0 ? 1 : 0;
+    return n;
+  }
   bool is_ground() const { return count() == 0; }
 };
 
@@ -119,11 +123,24 @@ Eigen::Vector3d point_displacement(const BodyPoint& p, const std::array<double, 
 struct PointKinematics {
   Eigen::Vector3d displacement = Eigen::Vector3d::Zero();
   Eigen::Matrix<double, 3, kBodyAxes> jacobian = Eigen::Matrix<double, 3, kBodyAxes>::Zero();
-  std::array<Eigen::Vector3d, 9> hessian;  // zeroed by point_kinematics
+  std::array<Eigen::Vector3d, 9> hessian;  // set by point_kinematics with with_hessian only
 };
-// with_hessian = false leaves the Hessian at zero (the residual needs none).
+// with_hessian = false leaves the Hessian unset (the residual needs none).
 PointKinematics point_kinematics(const BodyPoint& p, const std::array<double, kBodyAxes>& axis_values,
                                  bool with_hessian = true);
+
+// What a connector along the unit vector e reads of point_kinematics: d = e . u,
+// g[a] = e . du/dq_a and h[3 (a-3) + (b-3)] = e . d2u/dq_a dq_b (with_hessian only), made by
+// the same operations (so the same bits) without filling the 3 x 6 Jacobian and the nine
+// Hessian vectors: a connector's two ends are evaluated at every connector in every
+// residual (benchmarks/README.md, "Speed toward the limit"). Entries of absent axes are 0.
+struct PointProjection {
+  double d = 0.0;
+  std::array<double, kBodyAxes> g;
+  std::array<double, 9> h;
+};
+void project_point_kinematics(const BodyPoint& p, const std::array<double, kBodyAxes>& axis_values,
+                              const Eigen::Vector3d& e, bool with_hessian, PointProjection& out);
 
 // omega_body = K(angles) angles' for R = Rx Ry Rz (header): the columns of K belong to roll,
 // pitch, yaw. And the line-frame matrix K_line = R K (omega = K_line angles').

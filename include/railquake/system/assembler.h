@@ -131,6 +131,9 @@ class Assembler {
   int last_rejecting_ = -1;  // slot of the first non-ok residual in the last evaluation
   std::int64_t coupling_changes_ = 0;
   std::vector<Index> scratch_count_, scratch_rows_, scratch_fill_;  // build_pattern's buffers
+  std::vector<Index> scratch_sorted_, scratch_at_;
+  std::vector<Index*> scratch_owner_;
+  std::vector<std::vector<DofId>> scratch_blocks_;
 };
 
 }  // namespace railquake

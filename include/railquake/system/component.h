@@ -98,6 +98,15 @@ class Component {
   // moving component can re-anchor to time t. Default: nothing.
   virtual void reset_to_time(double /*t*/) {}
 
+  // DOFs this component is likely to couple to at its next coupling changes (a contact
+  // moving along deck rails: the DOFs of the pieces ahead), beside dofs(). Whenever the
+  // assembler rebuilds its pattern it also reserves a dense block over dofs() and these
+  // (rows F_v, columns q and v), left as explicit zeros, so that a later change into them
+  // fits the pattern and costs neither a rebuild nor a new symbolic factorisation. Only
+  // the pattern sees them; the component's local rows and columns stay dofs(). Default:
+  // none.
+  virtual void anticipated_dofs(std::vector<DofId>& /*out*/) const {}
+
   std::uint64_t coupling_version() const { return coupling_version_; }
   // True once after the component called request_restart() (read and cleared by assembly).
   bool take_restart_request() {

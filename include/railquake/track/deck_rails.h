@@ -88,6 +88,9 @@ class DeckFollower {
   const DeckRails::Piece& piece() const { return piece_; }
   bool update(double x);
   void shape(double x, double* n, double* dn) const { rails_->shape(piece_, x, n, dn); }
+  // Appends the DOFs of the `pieces` pieces after the current one in the direction of
+  // travel (heading +1: increasing x), as far as the line goes.
+  void ahead(int pieces, int heading, std::vector<DofId>& out) const;
 
  private:
   const DeckRails* rails_ = nullptr;

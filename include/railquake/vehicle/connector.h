@@ -88,6 +88,7 @@ class Connector final : public Component {
   };
   std::vector<Term> terms_a_, terms_b_;
   bool finite_ = false;
+  bool a_moves_ = false, b_moves_ = false;  // a ground point with prescribed motion (set once)
   BodyPoint a_, b_;
   Eigen::Vector3d e_;
   std::shared_ptr<const ConnectorLaw> law_;
