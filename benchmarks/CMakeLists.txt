@@ -16,3 +16,9 @@ add_executable(bench_integrators bench_integrators.cpp)
 target_link_libraries(bench_integrators PRIVATE railquake)
 target_compile_options(bench_integrators PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(bench_integrators PRIVATE RAILQUAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The cost of one implicit step on the coupled sub case against its floor (its own CSV).
+add_executable(bench_step_cost bench_step_cost.cpp)
+target_link_libraries(bench_step_cost PRIVATE railquake SUNDIALS::sunlinsolklu_shared SUNDIALS::nvecserial_shared)
+target_compile_options(bench_step_cost PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_definitions(bench_step_cost PRIVATE RAILQUAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
