@@ -1,23 +1,25 @@
 // The wave cache (io/synthesis_cache.h) on a small synthesis target (a 6 s wave at 0.02 s,
-// 20 control periods: a fraction of a second; the match is not what is tested here): a cached wave equals a fresh synthesis bit for bit
-// in every field; the second call reads the file; the key changes with the seed and the
-// target's bytes; a damaged file (a changed sample, a cut file, another key's contents, a
-// non-finite sample with a matching checksum) is refused and replaced; no directory means
-// no cache; an unwritable directory costs only the synthesis; load_motion goes through it.
+// 20 control periods: a fraction of a second; the match is not what is tested here): a
+// cached wave equals a fresh synthesis bit for bit in every field; the second call reads the
+// file; the key changes with the seed and the target's bytes; a damaged file (a changed
+// sample, a cut file, another key's contents, a non-finite sample with a matching checksum,
+// a FIFO in its place) is refused and replaced; no directory means no cache; an unwritable
+// directory costs only the synthesis; load_motion goes through it.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>  // mkfifo
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "railquake/base/hash.h"
 #include "railquake/io/motion_spec.h"
 #include "railquake/io/synthesis_cache.h"
 #include "railquake/io/synthesis_file.h"
 #include "railquake/seismic/synthesis.h"
+#include "cli_support.h"
 
 namespace railquake {
 namespace {
@@ -29,37 +31,24 @@ envelope: {t0: 0.5, tb: 1, tc: 3, decay: 0.5}
 matching: {band: [0.1, 1.0], control_range: [0.05, 2.0], control_points: 20}
 )";
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 void spill(const std::filesystem::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary | std::ios::trunc) << text;
 }
 
-class WaveCache : public ::testing::Test {
+// A scratch directory per test (testing::CliFixture's dir_), the target file in it.
+class WaveCache : public testing::CliFixture {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() / ("railquake_wave_cache_" + std::to_string(::getpid()) + "_" + info->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
+    CliFixture::SetUp();
     target_ = (dir_ / "target.yaml").string();
     spill(target_, kTarget);
     cache_ = (dir_ / "cache").string();
-  }
-  void TearDown() override {
-    std::filesystem::remove_all(dir_);
   }
   GroundMotion fresh(std::uint64_t seed) const {
     SynthesisFile f = load_synthesis_file(target_);
     f.options.seed = seed;
     return synthesise(f.target, f.options).motion;
   }
-  std::filesystem::path dir_;
   std::string target_, cache_;
 };
 
@@ -115,7 +104,7 @@ TEST_F(WaveCache, ADamagedFileIsRefusedAndReplaced) {
   const SynthesisFile f = load_synthesis_file(target_);
   const GroundMotion want = fresh(5);
   const CachedWave w = synthesise_cached(f, 5, cache_);
-  const std::string good = slurp(w.file);
+  const std::string good = testing::read_file(w.file);
   const std::size_t eol = good.find('\n');
   ASSERT_NE(eol, std::string::npos);
   // A non-finite sample behind a checksum that matches it: only the field checks catch it.
@@ -145,16 +134,25 @@ TEST_F(WaveCache, ADamagedFileIsRefusedAndReplaced) {
     EXPECT_FALSE(again.from_cache);
     expect_same(again.motion, want);
     EXPECT_NE(err.find("is not used"), std::string::npos) << err;
-    EXPECT_EQ(slurp(w.file), good);  // replaced by the good file
+    EXPECT_EQ(testing::read_file(w.file), good);  // replaced by the good file
   }
   // The contents of another key's file under this key's name.
   const CachedWave other = synthesise_cached(f, 6, cache_);
-  spill(w.file, slurp(other.file));
+  spill(w.file, testing::read_file(other.file));
   ::testing::internal::CaptureStderr();
   const CachedWave again = synthesise_cached(f, 5, cache_);
   EXPECT_NE(::testing::internal::GetCapturedStderr().find("another key"), std::string::npos);
   EXPECT_FALSE(again.from_cache);
   expect_same(again.motion, want);
+  // A FIFO in the file's place: read, it would never end; refused as not a regular file.
+  std::filesystem::remove(w.file);
+  ASSERT_EQ(::mkfifo(w.file.c_str(), 0600), 0);
+  ::testing::internal::CaptureStderr();
+  const CachedWave fifo = synthesise_cached(f, 5, cache_);
+  EXPECT_NE(::testing::internal::GetCapturedStderr().find("is not used"), std::string::npos);
+  EXPECT_FALSE(fifo.from_cache);
+  expect_same(fifo.motion, want);
+  EXPECT_EQ(testing::read_file(w.file), good);
 }
 
 TEST_F(WaveCache, NoDirectoryNoCacheAndAnUnwritableOneCostsOnlyTheSynthesis) {

@@ -2,6 +2,9 @@
 
 #include <cstdio>
 
+#include "railquake/git_info.h"
+#include "railquake/version.h"
+
 namespace railquake {
 
 std::uint64_t fnv1a64(const std::string& bytes) {
@@ -17,6 +20,10 @@ std::string hash_hex(std::uint64_t h) {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
+}
+
+std::string railquake_code_identity() {
+  return std::string("railquake ") + kVersion + " (" + kGitDescribe + ")";
 }
 
 }  // namespace railquake

@@ -41,9 +41,10 @@ using NVectorPtr = std::unique_ptr<_generic_N_Vector, NVectorDeleter>;
 NVectorPtr make_vector(std::span<const double> values, SUNContext ctx);
 
 // SUNDIALS' KLU linear solver with AMD as its fill-reducing ordering (SUNDIALS' default is
-// COLAMD). Measured on the coupled sub case (benchmarks/bench_step_cost.cpp, 660 unknowns,
-// 9 452 entries): refactorisation 61 against 95 us, solve 8.8 against 11.8 us, analysis and
-// factorisation after a pattern change 333 against 535 us. Null when SUNDIALS cannot make it.
+// COLAMD). Measured on the coupled sub case's matrix (benchmarks/bench_step_cost.cpp,
+// results/step_cost.csv: 660 unknowns, 10 604 entries): refactorisation 80 against 211 us,
+// solve 15 against 19 us, analysis and factorisation after a pattern change 601 against
+// 928 us. Null when SUNDIALS cannot make it.
 SUNLinearSolver make_klu(N_Vector x, SUNMatrix A, SUNContext ctx);
 inline std::span<double> data(N_Vector v) {
   return {N_VGetArrayPointer(v), static_cast<std::size_t>(N_VGetLength(v))};

@@ -1,6 +1,5 @@
 #include "railquake/io/synthesis_cache.h"
 
-#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -11,10 +10,10 @@
 
 #include <unistd.h>  // getpid
 
+#include "railquake/base/error.h"  // ModelError
 #include "railquake/base/field_text.h"
 #include "railquake/base/hash.h"
-#include "railquake/git_info.h"
-#include "railquake/version.h"
+#include "yaml_schema.h"  // read_file_bytes
 
 namespace railquake {
 namespace {
@@ -44,11 +43,17 @@ std::string body_of(const std::string& key, std::uint64_t seed, const GroundMoti
 // The wave of a cache file, or nullopt with `why` set.
 std::optional<GroundMotion> read_cache(const std::filesystem::path& file, const std::string& key,
                                        std::uint64_t seed, std::string& why) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return std::nullopt;  // no file: a plain miss, nothing to say
-  std::ostringstream s;
-  s << in.rdbuf();
-  const std::string text = s.str();
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) return std::nullopt;  // a plain miss, nothing to say
+  std::string text;
+  try {
+    // The readers' rules: a regular file only (a FIFO or a device in its place must not
+    // hang the run), at most kMaxInputFileBytes, no NUL byte.
+    text = io_detail::read_file_bytes(file.string(), "wave cache file");
+  } catch (const ModelError& e) {
+    why = e.what();
+    return std::nullopt;
+  }
   const std::string magic(kMagic);
   const std::size_t eol = text.find('\n');
   if (text.compare(0, magic.size(), magic) != 0 || eol != magic.size() + 16) {
@@ -136,7 +141,7 @@ std::string synthesis_cache_key(const SynthesisFile& f, std::uint64_t seed) {
   std::string k;
   put_field(k, hash_hex(f.source_hash));
   put_field(k, static_cast<long long>(seed));
-  put_field(k, std::string("railquake ") + kVersion + " (" + kGitDescribe + ")");
+  put_field(k, railquake_code_identity());
   return hash_hex(fnv1a64(k));
 }
 

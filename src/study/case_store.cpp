@@ -15,9 +15,6 @@
 #include <sys/file.h>
 #include <unistd.h>
 
-#include "railquake/git_info.h"
-#include "railquake/version.h"
-
 namespace railquake {
 
 namespace {
@@ -67,10 +64,6 @@ const char* to_string(CaseStatus s) {
     case CaseStatus::failed: return "failed";
   }
   return "?";
-}
-
-std::string railquake_code_identity() {
-  return std::string("railquake ") + kVersion + " (" + kGitDescribe + ")";
 }
 
 std::string utc_now() {

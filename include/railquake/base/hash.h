@@ -13,4 +13,8 @@ std::uint64_t fnv1a64(const std::string& bytes);
 // h as 16 lower-case hex digits (the store's input_hash column).
 std::string hash_hex(std::uint64_t h);
 
+// "railquake <version> (<git describe>)": the code in every reproducibility record (a study
+// case's code_version and input hash, the key of a cached wave).
+std::string railquake_code_identity();
+
 }  // namespace railquake

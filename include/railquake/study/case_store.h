@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "railquake/base/field_text.h"
+#include "railquake/base/hash.h"  // railquake_code_identity: recorded in each case and part of its hash
 
 struct sqlite3;
 struct sqlite3_stmt;
@@ -37,8 +38,6 @@ class StoreError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// "railquake <version> (<git describe>)": recorded in each case and part of its hash.
-std::string railquake_code_identity();
 // The current time, UTC, ISO 8601 (started_at, finished_at).
 std::string utc_now();
 
