@@ -164,7 +164,10 @@ TEST_F(WaveCache, NoDirectoryNoCacheAndAnUnwritableOneCostsOnlyTheSynthesis) {
   expect_same(none.motion, want);
   // A directory that cannot be made (its parent is a regular file: even root cannot).
   spill(dir_ / "plain", "a file\n");
+  ::testing::internal::CaptureStderr();
   const CachedWave ro = synthesise_cached(f, 7, (dir_ / "plain" / "cache").string());
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("the wave is not cached: cannot make its directory"), std::string::npos) << err;
   EXPECT_FALSE(ro.from_cache);
   EXPECT_TRUE(ro.file.empty());
   expect_same(ro.motion, want);

@@ -97,27 +97,36 @@ std::optional<GroundMotion> read_cache(const std::filesystem::path& file, const 
   }
 }
 
-bool write_cache(const std::filesystem::path& file, const std::string& body) {
+// Writes the file whole or not at all; false with `why` set when it cannot.
+bool write_cache(const std::filesystem::path& file, const std::string& body, std::string& why) {
   std::error_code ec;
   std::filesystem::create_directories(file.parent_path(), ec);
-  if (ec) return false;
+  if (ec) {
+    why = "cannot make its directory: " + ec.message();
+    return false;
+  }
   // Unique per process and thread, so that concurrent writers never share a temporary.
   std::ostringstream tmp_name;
   tmp_name << file.string() << ".tmp." << ::getpid() << "." << std::hash<std::thread::id>{}(std::this_thread::get_id());
   const std::filesystem::path tmp(tmp_name.str());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return false;
+    if (!out) {
+      why = "cannot create '" + tmp.string() + "'";
+      return false;
+    }
     out << kMagic << hash_hex(fnv1a64(body)) << "\n" << body;
     out.flush();
     if (!out) {
       out.close();
       std::filesystem::remove(tmp, ec);
+      why = "cannot write '" + tmp.string() + "'";
       return false;
     }
   }
   std::filesystem::rename(tmp, file, ec);
   if (ec) {
+    why = "cannot rename '" + tmp.string() + "' to it: " + ec.message();
     std::filesystem::remove(tmp, ec);
     return false;
   }
@@ -167,7 +176,11 @@ CachedWave synthesise_cached(const SynthesisFile& f, std::uint64_t seed,
     std::cerr << "railquake: note: the wave cache file '" << file.string() << "' is not used (" << why
               << "); synthesising the wave again\n";
   w.motion = synthesise(f.target, options).motion;
-  if (!write_cache(file, body_of(key, seed, w.motion))) w.file.clear();
+  if (!write_cache(file, body_of(key, seed, w.motion), why)) {
+    std::cerr << "railquake: note: the wave is not cached: " << why << " (the cache file '" << file.string()
+              << "'; RAILQUAKE_CACHE_DIR=off turns the cache off)\n";
+    w.file.clear();
+  }
   return w;
 }
 

@@ -15,7 +15,7 @@
 // whole file or none. A file that fails any check (its first line, its checksum, its key,
 // its seed, its fields, a sample that is not finite) is not used: the wave is synthesised
 // again and the file replaced, with one line on stderr saying why. A cache that cannot be
-// written (a read-only directory) costs only the synthesis.
+// written (a read-only directory) costs only the synthesis, and one line on stderr.
 #pragma once
 
 #include <cstdint>
