@@ -111,6 +111,52 @@ TEST(CoupledRun, ADerailedWheelSwitchesAndTheGuideDecidesDeviation) {
   EXPECT_TRUE(r[1].cars[0].deviated);
 }
 
+TEST(CoupledRun, AWatchedCarStopsTheRunOnceWhatItIsWatchedForIsSettled) {
+  // The case above with the guide (derailment at 2.24 s, no deviation): with
+  // stop_when_settled, a car watched for its derailment only ends the run right after it
+  // derails; watched for deviation too, the run must go on to the end (it never deviates).
+  const Line line = testing::uniform_line(3, false, 1.5, 0.3);
+  const GroundMotion g = burst(8.0, 2.0, 6.0, 0.5, 8.0);
+  CoupledRunResult r[2];
+  for (int k = 0; k < 2; ++k) {
+    CoupledCase c;
+    c.line = &line;
+    c.ground = &g;
+    c.dominance_time = 2.0;
+    c.x_front_at_dominance = line.blocks[1].x_centre();
+    c.stop_when_settled = true;
+    c.watch = {true};
+    c.watch_deviation = true;
+    c.watch_deviation_cars = {k == 1};
+    CoupledRunOptions o = small_options(1);
+    o.speed = 0.0;
+    o.lead_time = 1.5;
+    o.tail_time = 3.0;
+    o.vehicle = limit_free_car();
+    r[k] = run_coupled(c, o);
+    ASSERT_TRUE(r[k].summary.ok()) << r[k].summary.report();
+    ASSERT_TRUE(r[k].cars[0].derailed);
+    EXPECT_FALSE(r[k].cars[0].deviated);
+  }
+  EXPECT_TRUE(r[0].stopped_early);
+  // It stops at the first step after the derailment (one IDA step: well under 10 ms).
+  EXPECT_LT(r[0].summary.t_final, r[0].cars[0].derailed_at + 0.01) << r[0].summary.report();
+  EXPECT_FALSE(r[1].stopped_early);
+  EXPECT_NEAR(r[1].summary.t_final, r[1].t_end, 1e-9);
+  // The same derailment in both (the runs are the same up to the stop).
+  EXPECT_EQ(r[0].cars[0].derailed_at, r[1].cars[0].derailed_at);
+
+  CoupledCase c;
+  c.line = &line;
+  c.ground = &g;
+  c.dominance_time = 2.0;
+  c.x_front_at_dominance = line.blocks[1].x_centre();
+  c.watch_deviation_cars = {true, false};
+  CoupledRunOptions o = small_options(1);
+  o.speed = 0.0;
+  EXPECT_THROW(run_coupled(c, o), std::invalid_argument);
+}
+
 TEST(CoupledRun, StartingEarlierDoesNotChangeTheVerdicts) {
   // The coupled run starts from the structure's state at t_d - lead with the train in its
   // static equilibrium moved with the deck: a transient. Starting 2 s and 4 s before the

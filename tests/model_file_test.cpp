@@ -128,7 +128,7 @@ TEST(ModelFile, ShippedVerificationModelLoads) {
 TEST(ModelFile, WrittenOptionsAreKeptAndOmittedOnesDefault) {
   const std::string text = std::string(kGood) +
                            "  method: newmark\n"
-                           "  ida: {max_order: 3, event_location: true}\n"
+                           "  ida: {max_order: 3, event_location: true, stall_steps: 500, stall_advance: 1.0e-4}\n"
                            "  newmark: {step: 1.0e-3, hht_alpha: -0.1, linear_solver: dense}\n"
                            "static_start: true\n"
                            "static_options: {max_iterations: 50}\n"
@@ -138,6 +138,8 @@ TEST(ModelFile, WrittenOptionsAreKeptAndOmittedOnesDefault) {
   // Both differ from the defaults (order 2, events off), so they prove the write is kept.
   EXPECT_EQ(m.ida.max_order, 3);
   EXPECT_TRUE(m.ida.event_location);
+  EXPECT_EQ(m.ida.stall_steps, 500);
+  EXPECT_DOUBLE_EQ(m.ida.stall_advance, 1e-4);
   EXPECT_DOUBLE_EQ(m.ida.rtol, IdaOptions{}.rtol);
   EXPECT_DOUBLE_EQ(m.newmark.hht_alpha, -0.1);
   EXPECT_EQ(m.newmark.linear_solver, LinearSolverKind::dense);
@@ -356,6 +358,10 @@ TEST(ModelFileError, InvalidIntegratorOptionFromTheCoreValidator) {
             "[-1/3, 0] (Hughes' sign convention) [integrator-option]");
   EXPECT_EQ(error_of(std::string(kGood) + "  ida: {rtol: 2}\n"),
             "test.yaml:15:15: error: invalid ida options: rtol (2.000000) must be in (0, 1) "
+            "[integrator-option]");
+  // The stall check needs both (IdaOptions::IsValid); the message points at the one written.
+  EXPECT_EQ(error_of(std::string(kGood) + "  ida: {stall_steps: 100}\n"),
+            "test.yaml:15:22: error: invalid ida options: stall_advance must be > 0 when stall_steps (100) is set "
             "[integrator-option]");
   // A rule only the core holds (the reader accepts any count >= 0); checked even when the
   // method is not the one chosen, because the file configures it.

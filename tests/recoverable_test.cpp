@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
 
 #include "railquake/contact/hertz_spring.h"
 #include "railquake/elements/point_mass.h"
@@ -104,6 +107,82 @@ TEST(Recoverable, ALimitBelowThePhysicalPeakFailsCleanly) {
   EXPECT_NE(nm.message.find("recoverable"), std::string::npos) << nm.message;
   // The failure names the component that rejected the state, with its index in the system.
   EXPECT_NE(nm.message.find("(hertz_spring #"), std::string::npos) << nm.message;
+}
+
+// Without min_step, IDA creeps towards the limit that the true solution violates; the stall
+// check ends it once a block of stall_steps steps has advanced less than stall_advance, at a
+// step count that is a multiple of stall_steps, with a message that says so.
+TEST(Recoverable, AStallEndsACreepingRun) {
+  const double limit = 0.5 * max_compression();
+  IdaOptions o;
+  o.t_end = 2e-3;
+  o.max_steps = 200'000;
+  System s = landing(limit);
+  Assembler a(s);
+  testing::State st(a);
+  const RunSummary creep = IdaIntegrator(o).run(a, st.y, st.yp);
+  ASSERT_EQ(creep.reason, TerminationReason::solver_failure) << creep.report();
+  // The creep itself: far more steps than the stall block below before IDA gives up.
+  ASSERT_GT(creep.steps, 2000) << creep.report();
+
+  o.stall_steps = 500;
+  o.stall_advance = 1e-5;  // the impact takes ~1 ms: 500 steps that advance < 10 us are a crawl
+  System s2 = landing(limit);
+  Assembler a2(s2);
+  testing::State st2(a2);
+  const RunSummary stalled = IdaIntegrator(o).run(a2, st2.y, st2.yp);
+  ASSERT_EQ(stalled.reason, TerminationReason::solver_failure) << stalled.report();
+  EXPECT_NE(stalled.message.find("stalled"), std::string::npos) << stalled.message;
+  EXPECT_EQ(stalled.steps % o.stall_steps, 0) << stalled.report();
+  EXPECT_LT(stalled.steps, creep.steps) << stalled.report();
+  std::printf("creeping: %ld steps (%s); with the stall check: %ld steps (%s)\n", static_cast<long>(creep.steps),
+              creep.message.c_str(), static_cast<long>(stalled.steps), stalled.message.c_str());
+  EXPECT_TRUE(std::isfinite(stalled.t_final));
+}
+
+// A run that does not stall is the same to the bit with the check on (it only reads t).
+TEST(Recoverable, TheStallCheckLeavesARunThatProgressesUnchanged) {
+  auto run = [](long stall_steps, std::vector<double>& y_end) {
+    System s = landing(1.02 * max_compression());
+    Assembler a(s);
+    testing::State st(a);
+    IdaOptions o;
+    o.t_end = 2e-3;
+    o.rtol = 1e-8;
+    o.atol = 1e-12;
+    o.stall_steps = stall_steps;
+    o.stall_advance = stall_steps > 0 ? 1e-14 : 0.0;  // IDA starts at steps of ~1e-12 s: never fires
+    const RunSummary sum = IdaIntegrator(o).run(a, st.y, st.yp);
+    y_end.assign(st.y.begin(), st.y.end());
+    return sum;
+  };
+  std::vector<double> y0, y1;
+  const RunSummary off = run(0, y0), on = run(3, y1);
+  ASSERT_TRUE(off.ok()) << off.report();
+  ASSERT_TRUE(on.ok()) << on.report();
+  EXPECT_GT(off.steps, 3 * 3);  // the check ran a few times
+  EXPECT_EQ(off.steps, on.steps);
+  EXPECT_EQ(off.residual_evaluations, on.residual_evaluations);
+  EXPECT_EQ(y0, y1);
+}
+
+TEST(Recoverable, TheStallOptionsValidate) {
+  IdaOptions o;
+  std::string why;
+  o.stall_steps = -1;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("stall_steps"), std::string::npos) << why;
+  o.stall_steps = 100;
+  o.stall_advance = 0.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("stall_advance must be > 0"), std::string::npos) << why;
+  o.stall_advance = std::nan("");
+  EXPECT_FALSE(o.IsValid(&why));
+  o.stall_advance = 1e-3;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  o.stall_steps = 0;
+  o.stall_advance = 0.0;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
 }
 
 }  // namespace

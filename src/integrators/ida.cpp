@@ -112,6 +112,11 @@ bool IdaOptions::IsValid(std::string* error) const {
   if (!(min_step >= 0.0) || !finite(min_step)) return fail("min_step (" + std::to_string(min_step) + ") must be >= 0 (0 = none)");
   if (max_step > 0.0 && min_step > max_step) return fail("min_step (" + std::to_string(min_step) + ") must be <= max_step (" + std::to_string(max_step) + ")");
   if (max_steps < 1) return fail("max_steps (" + std::to_string(max_steps) + ") must be >= 1");
+  if (stall_steps < 0) return fail("stall_steps (" + std::to_string(stall_steps) + ") must be >= 0 (0 = off)");
+  if (!(stall_advance >= 0.0) || !finite(stall_advance))
+    return fail("stall_advance (" + std::to_string(stall_advance) + ") must be >= 0");
+  if (stall_steps > 0 && !(stall_advance > 0.0))
+    return fail("stall_advance must be > 0 when stall_steps (" + std::to_string(stall_steps) + ") is set");
   return true;
 }
 
@@ -252,6 +257,7 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
   }
 
   double t = t0;
+  double t_block = t0;  // t at the start of the current block of stall_steps steps
   TerminationReason reason = TerminationReason::completed;
   int fail_flag = 0;
   std::string fail_msg;
@@ -294,6 +300,18 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
     const bool switched = a.take_restart_request();
     if (stop) { reason = TerminationReason::stopped_by_observer; break; }
     if (flag == IDA_TSTOP_RETURN || tret >= options_.t_end - eps_t) break;
+    if (options_.stall_steps > 0 && sum.steps % options_.stall_steps == 0) {
+      if (tret - t_block < options_.stall_advance) {
+        reason = TerminationReason::solver_failure;
+        std::ostringstream msg;
+        msg << "stalled: steps " << sum.steps - options_.stall_steps + 1 << "-" << sum.steps << " advanced t by "
+            << tret - t_block << " s (from " << t_block << " to " << tret << "), less than stall_advance ("
+            << options_.stall_advance << " s); last step " << sum.last_step << " s";
+        fail_msg = msg.str();
+        break;
+      }
+      t_block = tret;
+    }
     if (switched) {
       ++sum.restarts;
       add_counters(m, sum);

@@ -20,6 +20,7 @@ void read_linear_solver(const MapReader& o, LinearSolverKind& kind) {
 const std::vector<std::string>& ida_section_keys() {
   static const std::vector<std::string> keys = {"rtol", "atol", "max_order", "max_step",
                                                 "initial_step", "min_step", "max_steps",
+                                                "stall_steps", "stall_advance",
                                                 "event_location", "restart_at_events", "error_test",
                                                 "linear_solver"};
   return keys;
@@ -42,6 +43,8 @@ bool read_ida_section(const MapReader& parent, IdaOptions& ida, KeyLocations* wr
   o.number_into("initial_step", ida.initial_step, Bound::non_negative);
   o.number_into("min_step", ida.min_step, Bound::non_negative);
   o.integer_into("max_steps", ida.max_steps, 1, kMaxSteps);
+  o.integer_into("stall_steps", ida.stall_steps, 0, kMaxSteps);
+  o.number_into("stall_advance", ida.stall_advance, Bound::non_negative);
   o.boolean_into("event_location", ida.event_location);
   o.boolean_into("restart_at_events", ida.restart_at_events);
   if (o.has("error_test")) {

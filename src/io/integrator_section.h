@@ -4,7 +4,8 @@
 // options"): every key optional, a key not written keeps the value the caller set (each
 // file kind has its own defaults, e.g. a shake-table study's max_steps 400000).
 //   ida:     rtol > 0, atol > 0, max_order 1..5, max_step >= 0, initial_step >= 0,
-//            min_step >= 0, max_steps >= 1, event_location, restart_at_events (booleans),
+//            min_step >= 0, max_steps >= 1, stall_steps >= 0, stall_advance >= 0 (both or
+//            neither non-zero: IsValid), event_location, restart_at_events (booleans),
 //            error_test all | displacements_only, linear_solver klu | dense
 //   newmark: step > 0, beta, gamma (both or neither), hht_alpha, force_tolerance > 0,
 //            displacement_tolerance >= 0, max_iterations >= 1, modified_newton (boolean),

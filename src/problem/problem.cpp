@@ -324,6 +324,8 @@ void set_option(IntegratorOptions& o, const std::string& name, double v) {
           if (name == "initial_step") return x.initial_step = v, true;
           if (name == "min_step") return x.min_step = v, true;
           if (name == "max_steps") return x.max_steps = integer(1, 2'000'000'000), true;
+          if (name == "stall_steps") return x.stall_steps = integer(0, 2'000'000'000), true;
+          if (name == "stall_advance") return x.stall_advance = v, true;
           if (name == "event_location") return x.event_location = boolean(), true;
           if (name == "restart_at_events") return x.restart_at_events = boolean(), true;
         } else {

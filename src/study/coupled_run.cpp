@@ -23,6 +23,14 @@ CoupledRunOptions::CoupledRunOptions() {
   // 150 000 has a wheel chattering in a non-smooth contact state (the step falls to 1e-8 s)
   // and is better run with Newmark (study/pga_limit.h runs it again so).
   ida.max_steps = 150'000;
+  // A stall ends such a run sooner: 20 000 steps that advance t by less than 0.02 s (a mean
+  // step under 1e-6 s, where a normal run's is about 4e-4 s). In the full-line fragility
+  // study (studies/results/fragility, 736 runs) every IDA run that succeeded took at most
+  // 17 693 steps, so a check first made at step 20 000 changes none of them; the six that
+  // failed spent their 150 000 steps creeping at steps down to 4e-16 s, 147 s of IDA before
+  // the Newmark retry in one of them (benchmarks/README "Stalled runs").
+  ida.stall_steps = 20'000;
+  ida.stall_advance = 0.02;
   ida.output_interval = 0.01;
   newmark.step = 2e-4;
   newmark.output_interval = 0.01;
@@ -123,7 +131,8 @@ class CoupledObserver final : public Observer {
     for (std::size_t k = 0; k < h_.cars.size(); ++k) {
       if (!c_.watch.empty() && !c_.watch[k]) continue;
       if (!verdicts_[k].derailed) return true;
-      if (c_.watch_deviation && !verdicts_[k].deviated) return true;
+      const bool deviation = c_.watch_deviation && (c_.watch_deviation_cars.empty() || c_.watch_deviation_cars[k]);
+      if (deviation && !verdicts_[k].deviated) return true;
     }
     settled_ = true;
     return false;
@@ -158,6 +167,9 @@ void check_case(const CoupledCase& c, const CoupledRunOptions& o) {
   if (!c.watch.empty() && static_cast<int>(c.watch.size()) != o.cars)
     throw std::invalid_argument("coupled run: watch has " + std::to_string(c.watch.size()) + " entries for " +
                                 std::to_string(o.cars) + " cars");
+  if (!c.watch_deviation_cars.empty() && static_cast<int>(c.watch_deviation_cars.size()) != o.cars)
+    throw std::invalid_argument("coupled run: watch_deviation_cars has " + std::to_string(c.watch_deviation_cars.size()) +
+                                " entries for " + std::to_string(o.cars) + " cars");
   if (!std::isfinite(c.dominance_time) || !std::isfinite(c.x_front_at_dominance))
     throw std::invalid_argument("coupled run: dominance time and train position must be finite");
 }

@@ -156,12 +156,15 @@ class SubCaseSearch {
     cc.dominance_time = t_d_;
     cc.x_front_at_dominance = sc_.x_front_at_dominance;
     cc.watch.assign(static_cast<std::size_t>(run_.cars), false);
+    cc.watch_deviation_cars.assign(static_cast<std::size_t>(run_.cars), false);
     for (int j = 0; j < n_; ++j) {
       const auto J = static_cast<std::size_t>(j);
       const UnitLimit& u = out_.units[J];
       if (u.failed) continue;
-      const bool need = der_[J].contains(m) || (!u.deviation_failed && dev_[J].contains(m));
-      if (need) cc.watch[static_cast<std::size_t>(car_of_[J])] = true;
+      const bool deviation = !u.deviation_failed && dev_[J].contains(m);
+      const auto car = static_cast<std::size_t>(car_of_[J]);
+      if (der_[J].contains(m) || deviation) cc.watch[car] = true;
+      if (deviation) cc.watch_deviation_cars[car] = true;
     }
     cc.watch_deviation = search_.deviation;
     cc.stop_when_settled = true;

@@ -40,6 +40,14 @@ struct IdaOptions {
   // keeps rejecting). 0 = none.
   double min_step = 0.0;
   long max_steps = 1'000'000;     // over the whole run
+  // A stall: the run fails (solver_failure, "stalled") when a block of stall_steps accepted
+  // steps (steps stall_steps k + 1 .. stall_steps (k + 1)) advanced t by less than
+  // stall_advance: IDA creeping with ever shorter steps towards a state that a component
+  // keeps rejecting or a contact chattering, which max_steps alone lets run for minutes.
+  // The check runs at step counts that are multiples of stall_steps only, so a run of fewer
+  // steps is never affected. 0 = off.
+  long stall_steps = 0;
+  double stall_advance = 0.0;     // s, > 0 when stall_steps > 0
   // Off by default, chosen by benchmark (benchmarks/bench_train.cpp, 8-car train, 10 s of
   // shaking at rtol 1e-4): with event location 13.7 s of CPU, without 1.12 s, the maximum
   // wheel lateral displacement equal to 0.1 %. A train has hundreds of root functions (contacts,

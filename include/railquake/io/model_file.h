@@ -75,8 +75,8 @@
 //     method?: ida | newmark             # (ida) the command line may override it
 //     t_end: <number>                    # required
 //     output_interval?: 1e-3
-//     ida?: {rtol, atol, max_order, max_step, initial_step, min_step, max_steps, event_location,
-//            restart_at_events,
+//     ida?: {rtol, atol, max_order, max_step, initial_step, min_step, max_steps, stall_steps,
+//            stall_advance, event_location, restart_at_events,
 //            error_test: all | displacements_only, linear_solver: klu | dense}
 //     newmark?: {step, beta, gamma, hht_alpha, force_tolerance, displacement_tolerance,
 //                max_iterations, modified_newton, max_halvings, linear_solver: klu | dense}

@@ -27,7 +27,10 @@
 // evaluation unit it covers at t_d.
 //
 // Early stop: with stop_when_settled, the run stops as soon as every car in `watch` has
-// derailed and (when deviation is watched) deviated: nothing later can change them.
+// derailed and (when deviation is watched for it) deviated: nothing later can change them.
+// Deviation is watched for a car when watch_deviation is set and, if watch_deviation_cars
+// is not empty, its entry is true (a PGA search whose unit already knows its deviation
+// bracket at this level needs only the car's derailment: the run need not go on after it).
 #pragma once
 
 #include <memory>
@@ -90,6 +93,7 @@ struct CoupledCase {
   double x_front_at_dominance = 0.0;     // first car's centre at t_d
   std::vector<bool> watch;               // per car: verdict still needed (empty = all)
   bool watch_deviation = true;
+  std::vector<bool> watch_deviation_cars;  // per car (empty = every watched car)
   bool stop_when_settled = false;
   // Optional time series (studies.md "time series", paper Fig. 8): every output step, the
   // car `series_car`'s body y and roll, and per wheelset of it the deck and wheel lateral

@@ -28,7 +28,9 @@
 // Both assume that a unit that derails at some PGA derails at every higher one; where a
 // run contradicts a bracket (non-monotone response), bracketing keeps the bracket and the
 // two searches can then differ (tests/pga_limit_test.cpp compares them). Runs stop early
-// once the verdicts of every watched unit are settled (CoupledCase::stop_when_settled).
+// once the verdicts of every watched unit are settled (CoupledCase::stop_when_settled): a
+// unit is watched for the verdicts whose brackets contain the run's level, so a unit whose
+// deviation bracket does not contain it is settled by its derailment alone.
 #pragma once
 
 #include <cmath>

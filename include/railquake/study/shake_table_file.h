@@ -10,7 +10,8 @@
 //   input?: {cycles: 10, ramp_cycles: 2, settle_time: 1.0}
 //   search?: {amplitude_min: 0, amplitude_max: 0.3, resolution: 0.001,   [m]
 //             sweep_points: 8}            # integer 2..1000: the sweep before the bisection
-//   ida?: {rtol, atol, max_order, max_step, min_step, max_steps, event_location,
+//   ida?: {rtol, atol, max_order, max_step, min_step, max_steps, stall_steps, stall_advance,
+//          event_location,
 //          error_test: all | displacements_only}
 //   monitor?: {lateral_limit: 0.070, rise_limit: 0.030, mode_window: 1.0,
 //              quotient_min_load: 5600, unloaded_load: 564, overturning_time: 1.0,
