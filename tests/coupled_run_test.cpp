@@ -71,6 +71,27 @@ TEST(CoupledRun, TrainAtSpeedOnAStillViaductStaysInEquilibrium) {
   }
 }
 
+// A standing car on a stiff 3-block viaduct under a 2 Hz, 800 gal burst of 6 cycles (the
+// case of the next two tests). Holds the line and the ground that the case points to.
+struct BurstDerailment {
+  Line line = testing::uniform_line(3, false, 1.5, 0.3);
+  GroundMotion ground = burst(8.0, 2.0, 6.0, 0.5, 8.0);
+  CoupledCase c;
+  CoupledRunOptions o = small_options(1);
+  BurstDerailment() {
+    c.line = &line;
+    c.ground = &ground;
+    c.dominance_time = 2.0;
+    c.x_front_at_dominance = line.blocks[1].x_centre();
+    o.speed = 0.0;
+    o.lead_time = 1.5;
+    o.tail_time = 3.0;
+    o.vehicle = limit_free_car();
+  }
+  BurstDerailment(const BurstDerailment&) = delete;
+  BurstDerailment& operator=(const BurstDerailment&) = delete;
+};
+
 TEST(CoupledRun, ADerailedWheelSwitchesAndTheGuideDecidesDeviation) {
   // A strong 2 Hz burst on a stiff viaduct derails a standing car (the shake-table limit at
   // 2 Hz is near 580 gal; here 800 gal, 6 cycles). Its wheels switch to the post-derailment
@@ -79,22 +100,11 @@ TEST(CoupledRun, ADerailedWheelSwitchesAndTheGuideDecidesDeviation) {
   // machine): derailment at 2.236 s; with the guide 229 mm at most, wheel-surface impact
   // 762 kN, wheel-guide 1427 kN; without it deviation at 2.346 s. (At 1200 gal the car
   // is thrown over the guide: the guide holds only up to some severity, as in the paper.)
-  const Line line = testing::uniform_line(3, false, 1.5, 0.3);
-  const GroundMotion g = burst(8.0, 2.0, 6.0, 0.5, 8.0);
   CoupledRunResult r[2];
   for (int k = 0; k < 2; ++k) {
-    CoupledCase c;
-    c.line = &line;
-    c.ground = &g;
-    c.dominance_time = 2.0;
-    c.x_front_at_dominance = line.blocks[1].x_centre();
-    CoupledRunOptions o = small_options(1);
-    o.speed = 0.0;
-    o.lead_time = 1.5;
-    o.tail_time = 3.0;
-    o.post.guide = k == 0 ? GuideDevice::external : GuideDevice::none;
-    o.vehicle = limit_free_car();
-    r[k] = run_coupled(c, o);
+    BurstDerailment b;
+    b.o.post.guide = k == 0 ? GuideDevice::external : GuideDevice::none;
+    r[k] = run_coupled(b.c, b.o);
     ASSERT_TRUE(r[k].summary.ok()) << r[k].summary.report();
     const CarVerdict& v = r[k].cars[0];
     std::printf("guide %s: derailed %d at %.3f s, switched %d, deviated %d at %.3f s, max lateral %.0f mm, "
@@ -115,25 +125,14 @@ TEST(CoupledRun, AWatchedCarStopsTheRunOnceWhatItIsWatchedForIsSettled) {
   // The case above with the guide (derailment at 2.24 s, no deviation): with
   // stop_when_settled, a car watched for its derailment only ends the run right after it
   // derails; watched for deviation too, the run must go on to the end (it never deviates).
-  const Line line = testing::uniform_line(3, false, 1.5, 0.3);
-  const GroundMotion g = burst(8.0, 2.0, 6.0, 0.5, 8.0);
   CoupledRunResult r[2];
   for (int k = 0; k < 2; ++k) {
-    CoupledCase c;
-    c.line = &line;
-    c.ground = &g;
-    c.dominance_time = 2.0;
-    c.x_front_at_dominance = line.blocks[1].x_centre();
-    c.stop_when_settled = true;
-    c.watch = {true};
-    c.watch_deviation = true;
-    c.watch_deviation_cars = {k == 1};
-    CoupledRunOptions o = small_options(1);
-    o.speed = 0.0;
-    o.lead_time = 1.5;
-    o.tail_time = 3.0;
-    o.vehicle = limit_free_car();
-    r[k] = run_coupled(c, o);
+    BurstDerailment b;
+    b.c.stop_when_settled = true;
+    b.c.watch = {true};
+    b.c.watch_deviation = true;
+    b.c.watch_deviation_cars = {k == 1};
+    r[k] = run_coupled(b.c, b.o);
     ASSERT_TRUE(r[k].summary.ok()) << r[k].summary.report();
     ASSERT_TRUE(r[k].cars[0].derailed);
     EXPECT_FALSE(r[k].cars[0].deviated);
@@ -146,15 +145,9 @@ TEST(CoupledRun, AWatchedCarStopsTheRunOnceWhatItIsWatchedForIsSettled) {
   // The same derailment in both (the runs are the same up to the stop).
   EXPECT_EQ(r[0].cars[0].derailed_at, r[1].cars[0].derailed_at);
 
-  CoupledCase c;
-  c.line = &line;
-  c.ground = &g;
-  c.dominance_time = 2.0;
-  c.x_front_at_dominance = line.blocks[1].x_centre();
-  c.watch_deviation_cars = {true, false};
-  CoupledRunOptions o = small_options(1);
-  o.speed = 0.0;
-  EXPECT_THROW(run_coupled(c, o), std::invalid_argument);
+  BurstDerailment b;
+  b.c.watch_deviation_cars = {true, false};  // two entries for one car
+  EXPECT_THROW(run_coupled(b.c, b.o), std::invalid_argument);
 }
 
 TEST(CoupledRun, StartingEarlierDoesNotChangeTheVerdicts) {

@@ -32,6 +32,16 @@ System landing(double limit) {
   return s;
 }
 
+// IDA on the landing with the spring's limit at `limit`; the final state in y_end.
+RunSummary ida_landing(double limit, const IdaOptions& o, std::vector<double>* y_end = nullptr) {
+  System s = landing(limit);
+  Assembler a(s);
+  testing::State st(a);
+  const RunSummary sum = IdaIntegrator(o).run(a, st.y, st.yp);
+  if (y_end) *y_end = st.y;
+  return sum;
+}
+
 struct Peak final : Observer {
   double min_q = 0.0;
   bool on_output(double, std::span<const double> y, std::span<const double>) override {
@@ -117,20 +127,14 @@ TEST(Recoverable, AStallEndsACreepingRun) {
   IdaOptions o;
   o.t_end = 2e-3;
   o.max_steps = 200'000;
-  System s = landing(limit);
-  Assembler a(s);
-  testing::State st(a);
-  const RunSummary creep = IdaIntegrator(o).run(a, st.y, st.yp);
+  const RunSummary creep = ida_landing(limit, o);
   ASSERT_EQ(creep.reason, TerminationReason::solver_failure) << creep.report();
   // The creep itself: far more steps than the stall block below before IDA gives up.
   ASSERT_GT(creep.steps, 2000) << creep.report();
 
   o.stall_steps = 500;
   o.stall_advance = 1e-5;  // the impact takes ~1 ms: 500 steps that advance < 10 us are a crawl
-  System s2 = landing(limit);
-  Assembler a2(s2);
-  testing::State st2(a2);
-  const RunSummary stalled = IdaIntegrator(o).run(a2, st2.y, st2.yp);
+  const RunSummary stalled = ida_landing(limit, o);
   ASSERT_EQ(stalled.reason, TerminationReason::solver_failure) << stalled.report();
   EXPECT_NE(stalled.message.find("stalled"), std::string::npos) << stalled.message;
   EXPECT_EQ(stalled.steps % o.stall_steps, 0) << stalled.report();
@@ -143,18 +147,13 @@ TEST(Recoverable, AStallEndsACreepingRun) {
 // A run that does not stall is the same to the bit with the check on (it only reads t).
 TEST(Recoverable, TheStallCheckLeavesARunThatProgressesUnchanged) {
   auto run = [](long stall_steps, std::vector<double>& y_end) {
-    System s = landing(1.02 * max_compression());
-    Assembler a(s);
-    testing::State st(a);
     IdaOptions o;
     o.t_end = 2e-3;
     o.rtol = 1e-8;
     o.atol = 1e-12;
     o.stall_steps = stall_steps;
     o.stall_advance = stall_steps > 0 ? 1e-14 : 0.0;  // IDA starts at steps of ~1e-12 s: never fires
-    const RunSummary sum = IdaIntegrator(o).run(a, st.y, st.yp);
-    y_end.assign(st.y.begin(), st.y.end());
-    return sum;
+    return ida_landing(1.02 * max_compression(), o, &y_end);
   };
   std::vector<double> y0, y1;
   const RunSummary off = run(0, y0), on = run(3, y1);

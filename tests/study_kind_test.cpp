@@ -167,6 +167,44 @@ TEST(StudyEngine, AToyKindResumesWhatAKillLeftAndRerunsOnlyStaleOrRetriedCases) 
   EXPECT_EQ(changed.calls, 8);
 }
 
+// The cases are handed out longest first by the walls of their earlier runs: a stale study
+// (another code or other inputs) runs its long cases first, so that no worker is left with a
+// long one at the end; a case without an earlier wall (missing, interrupted) counts as the
+// median of the known ones; ties and a store without walls keep the plan order. The results
+// are those of the plan order (the store is the same as a fresh run's).
+TEST(StudyEngine, PendingCasesRunLongestFirstByTheWallsOfTheirEarlierRuns) {
+  Dir d;
+  ToyKind v1(7);
+  CaseStore s(d.store("s.sqlite"));
+  open_study(v1, s);
+  const auto plan = v1.plan();
+  auto names = [](const std::vector<PlannedCase>& cases) {
+    std::string out;
+    for (const PlannedCase& c : cases) out += c.key.substr(4) + " ";
+    return out;
+  };
+  EXPECT_EQ(names(pending_cases(v1, s, false)), "0 1 2 3 4 5 6 ");  // nothing known: plan order
+  // Earlier walls [s]: toy/0 1, toy/1 5, toy/2 3, toy/4 5 (a tie with toy/1), toy/6 2;
+  // toy/5 interrupted (no wall), toy/3 never run. Known: 1 2 3 5 5, median 3.
+  const double wall[] = {1.0, 5.0, 3.0, -1.0, 5.0, -1.0, 2.0};
+  for (int i : {0, 1, 2, 4, 6}) {
+    CaseOutcome o = run_guarded_case(v1, plan[i], {});
+    o.wall_seconds = wall[i];
+    commit_case(v1, s, plan[i], o, "thread 0");
+  }
+  mark_case_running(v1, s, plan[5], "thread 0");
+  EXPECT_EQ(names(pending_cases(v1, s, false)), "3 5 ");  // the done ones are not pending
+  ToyKind v2(7, "2");  // every row stale
+  EXPECT_EQ(names(pending_cases(v2, s, false)), "1 4 2 3 5 6 0 ");
+  v2.calls = 0;
+  EXPECT_EQ(run_study(v2, s, jobs(2)).computed, 7);
+  EXPECT_EQ(v2.calls, 7);
+  ToyKind fresh(7, "2");
+  CaseStore f(d.store("fresh.sqlite"));
+  run_study(fresh, f, jobs(1));
+  EXPECT_EQ(dump(s), dump(f));
+}
+
 // A study of another kind in the same store is refused, not mixed in.
 class OtherKind final : public StudyKind {
  public:

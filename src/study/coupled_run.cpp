@@ -28,7 +28,7 @@ CoupledRunOptions::CoupledRunOptions() {
   // study (studies/results/fragility, 736 runs) every IDA run that succeeded took at most
   // 17 693 steps, so a check first made at step 20 000 changes none of them; the six that
   // failed spent their 150 000 steps creeping at steps down to 4e-16 s, 147 s of IDA before
-  // the Newmark retry in one of them (benchmarks/README "Stalled runs").
+  // the Newmark retry in one of them (benchmarks/README "The study's cost").
   ida.stall_steps = 20'000;
   ida.stall_advance = 0.02;
   ida.output_interval = 0.01;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <map>
 #include <mutex>
@@ -59,9 +60,32 @@ std::vector<CaseRow> case_rows(const StudyKind& kind, const CaseStore& store) {
 }
 
 std::vector<PlannedCase> pending_cases(const StudyKind& kind, const CaseStore& store, bool retry_failed) {
+  struct Pending {
+    PlannedCase planned;
+    double cost = -1.0;  // the wall an earlier run of the case took; < 0: not known
+  };
+  std::vector<Pending> pending;
+  std::vector<double> known;
+  for (const CaseRow& r : case_rows(kind, store)) {
+    if (!needs_run(r.state, retry_failed)) continue;
+    Pending p{r.planned, -1.0};
+    if (r.stored && r.stored->status != CaseStatus::running && r.stored->wall_seconds > 0.0 &&
+        std::isfinite(r.stored->wall_seconds)) {
+      p.cost = r.stored->wall_seconds;
+      known.push_back(p.cost);
+    }
+    pending.push_back(std::move(p));
+  }
+  if (!known.empty()) {
+    std::sort(known.begin(), known.end());
+    const double median = known[known.size() / 2];
+    for (Pending& p : pending)
+      if (p.cost < 0.0) p.cost = median;
+    std::stable_sort(pending.begin(), pending.end(), [](const Pending& a, const Pending& b) { return a.cost > b.cost; });
+  }
   std::vector<PlannedCase> out;
-  for (const CaseRow& r : case_rows(kind, store))
-    if (needs_run(r.state, retry_failed)) out.push_back(r.planned);
+  out.reserve(pending.size());
+  for (Pending& p : pending) out.push_back(std::move(p.planned));
   return out;
 }
 

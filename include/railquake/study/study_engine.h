@@ -36,7 +36,13 @@ struct CaseRow {
   std::optional<CaseRecord> stored;
 };
 std::vector<CaseRow> case_rows(const StudyKind& kind, const CaseStore& store);
-// The planned cases to run (missing, running, stale; failed with retry_failed).
+// The planned cases to run (missing, running, stale; failed with retry_failed), in the order
+// the workers take them: longest first by the wall time that an earlier run of the same case
+// took (a stale row: the code or the inputs changed since, the cost mostly did not; a failed
+// row), a case without one (missing, interrupted) at the median of those known; ties, and a
+// store with no known cost, in plan order. Whole cases are handed out, so the longest cases
+// last would keep the other workers idle at the end (benchmarks/README "Scaling with
+// workers"); the order changes only which worker runs a case and when, never a result.
 std::vector<PlannedCase> pending_cases(const StudyKind& kind, const CaseStore& store, bool retry_failed);
 // The index of `key` in `plan`; std::out_of_range when it is not planned.
 std::size_t plan_index(const std::vector<PlannedCase>& plan, const std::string& key);
