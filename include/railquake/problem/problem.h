@@ -76,8 +76,9 @@ struct ProblemSolution {
 
 // How to run the built-in integrators: the method, its options by name (IdaOptions and
 // NewmarkOptions fields: rtol, atol, max_order, max_step, initial_step, min_step,
-// max_steps, stall_steps, stall_advance, event_location, step, beta, gamma, hht_alpha, modified_newton, max_halvings,
-// max_iterations, force_tolerance, displacement_tolerance, t_end, output_interval).
+// max_steps, stall_steps, stall_advance, event_location, step, beta, gamma, hht_alpha,
+// modified_newton, max_halvings, max_iterations, force_tolerance, displacement_tolerance,
+// t_end, output_interval).
 // "hht" is Newmark with hht_alpha = -0.05 unless set. A name that is no option, or one of
 // the other method's, is a ProblemError (bad_argument).
 struct SolveRequest {
