@@ -59,6 +59,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.h"
 #include "bench_model.h"
 #include "railquake/contact/wheel_rail_contact.h"
 #include "railquake/elements/point_mass.h"
@@ -503,50 +504,21 @@ int main(int argc, char** argv) {
   std::string problem = "all", csv_path = "benchmarks/results/integrators.csv", scaling_path;
   int repeats = 3;
   bool quick = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "bench_integrators: " << a << " needs a value\n";
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    // A number option: the whole text must be a number in range, else one message and exit 2.
-    auto number = [&](double lo) {
-      const std::string text = value();
-      std::size_t used = 0;
-      double v = 0.0;
-      try {
-        v = std::stod(text, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != text.size() || !(v >= lo) || !std::isfinite(v)) {
-        std::cerr << "bench_integrators: " << a << " " << text << ": expected a number >= " << lo << "\n";
-        std::exit(2);
-      }
-      return v;
-    };
+  bench::Args args("bench_integrators", argc, argv);
+  while (args.next()) {
+    const std::string& a = args.option();
     if (a == "--problem") {
-      problem = value();
-      if (problem != "all" && problem != "car" && problem != "block" && problem != "coupled") {
-        std::cerr << "bench_integrators: --problem " << problem << ": expected car, block, coupled or all\n";
-        return 2;
-      }
+      problem = args.value();
+      if (problem != "all" && problem != "car" && problem != "block" && problem != "coupled")
+        args.fail(problem + ": expected car, block, coupled or all");
     } else if (a == "--repeats") {
-      const double r = number(1.0);
-      if (r != std::floor(r) || r > 1000) {
-        std::cerr << "bench_integrators: --repeats " << r << ": expected a whole number in 1..1000\n";
-        return 2;
-      }
-      repeats = static_cast<int>(r);
+      repeats = static_cast<int>(args.whole(1, 1000));
     }
-    else if (a == "--pga") g_pga_gal = number(1.0);
-    else if (a == "--csv") csv_path = value();
-    else if (a == "--scaling") scaling_path = value();
+    else if (a == "--pga") g_pga_gal = args.number(1.0);
+    else if (a == "--csv") csv_path = args.value();
+    else if (a == "--scaling") scaling_path = args.value();
     else if (a == "--quick") quick = true;
-    else if (a == "--only") g_only = value();
+    else if (a == "--only") g_only = args.value();
     else if (a == "--no-check") g_check = false;
     else {
       std::cerr << "usage: bench_integrators [--problem car|block|coupled|all] [--repeats N] [--pga GAL] [--csv PATH]"

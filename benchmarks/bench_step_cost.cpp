@@ -27,6 +27,7 @@
 // Usage: bench_step_cost [--repeats N] [--csv PATH] [--pga GAL] [--profile residual|jacobian N]
 //   --profile: only N residuals or N Jacobians at the state at t_d, nothing else (for perf).
 // CSV (one row per quantity): quantity,value,unit.
+#include "bench_args.h"
 #include "bench_model.h"
 
 #include <algorithm>
@@ -84,25 +85,16 @@ int main(int argc, char** argv) {
   int repeats = 3;
   std::string csv, profile;
   long profile_calls = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "bench_step_cost: " << a << " needs a value\n";
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--repeats") repeats = std::max(1, std::stoi(value()));
-    else if (a == "--csv") csv = value();
-    else if (a == "--pga") g_pga_gal = std::stod(value());
+  bench::Args args("bench_step_cost", argc, argv);
+  while (args.next()) {
+    const std::string& a = args.option();
+    if (a == "--repeats") repeats = static_cast<int>(args.whole(1, 1000));
+    else if (a == "--csv") csv = args.value();
+    else if (a == "--pga") g_pga_gal = args.number(1.0);
     else if (a == "--profile") {
-      profile = value();
-      profile_calls = std::stol(value());
-      if (profile != "residual" && profile != "jacobian") {
-        std::cerr << "bench_step_cost: --profile residual|jacobian N\n";
-        return 2;
-      }
+      profile = args.value();
+      if (profile != "residual" && profile != "jacobian") args.fail(profile + ": expected residual or jacobian, then N");
+      profile_calls = args.whole(1, 1'000'000'000);
     }
     else {
       std::cerr << "usage: bench_step_cost [--repeats N] [--csv PATH] [--pga GAL] [--profile residual|jacobian N]\n";
