@@ -1062,5 +1062,193 @@ TEST(RailTrack, WinklerKinkMatchesTheClosedFormOfItsRampedDeck) {
   }
 }
 
+
+// ---------------------------------------------------------------------------------------
+// 8. A moving window of rail (RailWindowOptions)
+
+RailTrackOptions window_options() {
+  RailTrackOptions o;
+  o.x_start = 0.0;
+  o.x_end = 40.0;
+  o.window.length = 10.0;  // 17 slots of 0.625 m
+  o.window.block = 2.5;    // 4 spacings
+  o.window.lower = 2.0;    // snapped down to the node at 1.875 m
+  o.window.velocity = 20.0;
+  o.window.t0 = 0.0;
+  return o;
+}
+
+TEST(RailWindow, SlotsHoldTheNodesOfTheWindowAndItsSeamIsTheOnlyDisabledElement) {
+  System s;
+  const DofId deck_y = s.add_dof("deck.y");
+  RailTrackOptions o = window_options();
+  RailTrack track(s, "t", o, [&](double x, int, TrackDirection d) {
+    return d == kLat ? DeckPoint{{{deck_y, 1.0 + 0.01 * x}}} : DeckPoint{};
+  });
+  ASSERT_TRUE(track.windowed());
+  const int N = track.num_nodes();
+  EXPECT_EQ(N, 17);
+  EXPECT_EQ(s.num_dofs(), 1 + 4 * 17 * 2);
+  EXPECT_EQ(track.window_lower(), 1.875);
+  EXPECT_THROW(track.line(0, kLat), std::logic_error);
+  // At t0 slot j holds physical node p0 + ((j - p0) mod N), p0 = 3: slot 3 is the back.
+  EXPECT_EQ(track.node_x(3), 1.875);
+  EXPECT_EQ(track.node_x(2), 1.875 + 16 * 0.625);
+  EXPECT_EQ(track.node_x(0), 1.875 + 14 * 0.625);
+  auto disabled = [&](const std::string& line) {
+    std::vector<std::string> off;
+    for (const auto& c : s.components())
+      if (c->type_name() == "beam_element" && c->name().rfind(line, 0) == 0 &&
+          !static_cast<const BeamElement&>(*c).enabled())
+        off.push_back(c->name());
+    return off;
+  };
+  // The seam: the element from the front node's slot (2) to the back's (3).
+  EXPECT_EQ(disabled("t.L.y."), std::vector<std::string>{"t.L.y.e2"});
+  EXPECT_EQ(disabled("t.R.z."), std::vector<std::string>{"t.R.z.e2"});
+  // A point's element DOFs are the slots of its physical nodes.
+  const RailTrack::RailSample a = track.sample(0, kLat, 8.0);  // element 12 (7.5 .. 8.125)
+  EXPECT_EQ(a.element, 12);
+  EXPECT_EQ(a.x_left, 7.5);
+  EXPECT_EQ(a.dofs[0], track.deflection_dof(0, kLat, 12));
+  EXPECT_EQ(a.dofs[3], track.rotation_dof(0, kLat, 13));
+  EXPECT_THROW(track.sample(0, kLat, 1.8), std::out_of_range);            // behind the window
+  EXPECT_THROW(track.sample(0, kLat, 1.875 + 16.1 * 0.625), std::out_of_range);  // ahead
+  // reset_to_time at 0.3 s (6 m of travel: two blocks): the window moves without a state.
+  Assembler asm_(s);
+  asm_.reset_to_time(0.3);
+  EXPECT_EQ(track.window_lower(), 1.875 + 5.0);
+  EXPECT_EQ(track.window_steps(), 1);
+  EXPECT_EQ(track.node_x(3), 1.875 + 17 * 0.625);  // slot 3 went to the front ...
+  EXPECT_EQ(track.node_x(11), 1.875 + 8 * 0.625);  // ... slot 11 is the new back
+  EXPECT_EQ(disabled("t.L.y."), std::vector<std::string>{"t.L.y.e10"});
+  EXPECT_EQ(track.sample(0, kLat, 8.0).dofs, a.dofs);  // nodes in both windows keep their DOFs
+  // The fastener of a re-seated slot holds it to the deck at its new x.
+  const Fastener* f = nullptr;
+  for (const auto& c : s.components())
+    if (c->name() == "t.L.y.f3") f = static_cast<const Fastener*>(c.get());
+  ASSERT_NE(f, nullptr);
+  std::vector<double> y(static_cast<std::size_t>(asm_.size()), 0.0), yp = y, F = y;
+  y[static_cast<std::size_t>(asm_.q_index(deck_y))] = 1.0;  // deck at 1 + 0.01 x
+  ASSERT_EQ(asm_.residual(0.3, y, yp, F), EvalStatus::ok);
+  const double x3 = track.node_x(3);
+  EXPECT_NEAR(F[static_cast<std::size_t>(asm_.v_index(f->rail_dof()))],
+              -o.fastener_lateral_stiffness * (1.0 + 0.01 * x3), 1e-6);
+  // Clamped to the track at the far end.
+  asm_.reset_to_time(100.0);
+  EXPECT_EQ(track.window_lower(), 40.0 - 16 * 0.625);
+}
+
+TEST(RailWindow, RefusesBadWindowsByName) {
+  auto refused = [](auto change) {
+    RailTrackOptions o = window_options();
+    change(o);
+    std::string why;
+    return o.IsValid(&why) ? std::string() : why;
+  };
+  EXPECT_NE(refused([](RailTrackOptions& o) { o.window.length = -1.0; }).find("window.length"), std::string::npos);
+  EXPECT_NE(refused([](RailTrackOptions& o) { o.window.block = 0.1; }).find("window.block"), std::string::npos);
+  EXPECT_NE(refused([](RailTrackOptions& o) { o.window.block = 9.5; }).find("window.block"), std::string::npos);
+  EXPECT_NE(refused([](RailTrackOptions& o) { o.window.length = 50.0; }).find("track's length"), std::string::npos);
+  EXPECT_NE(refused([](RailTrackOptions& o) { o.window.velocity = std::nan(""); }).find("finite"), std::string::npos);
+  EXPECT_NE(refused([](RailTrackOptions& o) { o.support = RailSupport::winkler; }).find("discrete"), std::string::npos);
+  EXPECT_EQ(refused([](RailTrackOptions&) {}), "");
+}
+
+TEST(RailWindow, AMovingWindowFollowsTheWholeTrackOnAShakenDeck) {
+  // The deck of RailFollowsSlowDeckMotionUnderIda (sway, yaw and heave of one block, 2-3 Hz)
+  // under a 40 m track, once whole and once as a 10 m window moving at 20 m/s in 2.5 m
+  // steps (10 steps in 1.25 s, each a restart). At every output, the window's rail at
+  // points of the region it holds (1, 3.7 and 6.5 m ahead of r(t) = 2 + 20 t: at least
+  // 0.125 m from its back and 0.67 m from its front, even between the step that passes a
+  // block and the accept that moves it) against the whole track's at the same x and time.
+  struct Run {
+    std::vector<double> times;
+    std::vector<std::array<double, 12>> u;  // 3 points x 2 rails x 2 directions
+    RunSummary summary;
+    int steps = 0;
+  };
+  auto run = [](bool windowed) {
+    System s;
+    const DofId y = s.add_dof("deck.y"), psi = s.add_dof("deck.psi"), z = s.add_dof("deck.z");
+    auto block = [&](DofId d, double mass, double amplitude, double hz) {
+      const double w = 2.0 * std::numbers::pi * 20.0, k = mass * w * w;
+      s.add<PointMass>(d, mass);
+      s.add<SpringDamper>(EndPoint::at(d), EndPoint::moving(make_ramped_harmonic(amplitude, hz, 6.0, 1.5)),
+                          k, 2.0 * 0.2 * std::sqrt(k * mass));
+    };
+    // Blocks 1e4 times heavier than that test's: the rail's reaction on them (40 m of rail
+    // whole, 10 m in the window) then moves them by under 1e-9 of their motion, so that
+    // only the window's own error is compared. (That the window's idle rail does not load
+    // the structure is the other difference; the coupled comparison has both.)
+    block(y, 2e9, 10e-3, 2.0);
+    block(psi, 2e10, 1e-4, 3.0);  // +-2 mm at the track ends
+    block(z, 2e9, 5e-3, 2.5);
+    RailTrackOptions o = window_options();
+    if (!windowed) o.window = RailWindowOptions{};
+    RailTrack track(s, "track", o, [&](double x, int, TrackDirection d) {
+      return d == kLat ? DeckPoint{{{y, 1.0}, {psi, x - 20.0}}} : DeckPoint{{{z, 1.0}}};
+    });
+    Assembler a(s);
+    testing::State st(a);
+    struct Probe final : Observer {
+      const RailTrack* track = nullptr;
+      const Assembler* a = nullptr;
+      Run* out = nullptr;
+      bool on_output(double t, std::span<const double> yy, std::span<const double>) override {
+        std::vector<double> q(yy.begin(), yy.begin() + a->num_dofs());
+        std::array<double, 12> u{};
+        int k = 0;
+        for (double ahead : {1.0, 3.7, 6.5})
+          for (int rail : {0, 1})
+            for (TrackDirection d : {kLat, kVert}) u[static_cast<std::size_t>(k++)] = track->displacement(q, rail, d, 2.0 + 20.0 * t + ahead);
+        out->times.push_back(t);
+        out->u.push_back(u);
+        return true;
+      }
+    };
+    Run r;
+    Probe probe;
+    probe.track = &track;
+    probe.a = &a;
+    probe.out = &r;
+    IdaOptions io;
+    io.t_end = 1.24;
+    io.output_interval = 2e-3;
+    io.rtol = 1e-6;
+    io.atol = 1e-10;
+    r.summary = IdaIntegrator(io).run(a, st.y, st.yp, &probe);
+    r.steps = track.window_steps();
+    return r;
+  };
+  const Run whole = run(false), win = run(true);
+  ASSERT_TRUE(whole.summary.ok()) << whole.summary.report();
+  ASSERT_TRUE(win.summary.ok()) << win.summary.report();
+  EXPECT_EQ(win.steps, 9);  // floor(24.8 m / 2.5 m)
+  EXPECT_EQ(win.summary.restarts, 9);
+  ASSERT_EQ(whole.times.size(), win.times.size());
+  double err[3][2] = {}, amp[2] = {0.0, 0.0};  // per point (1, 3.7, 6.5 m ahead), per direction
+  for (std::size_t i = 0; i < whole.times.size(); ++i)
+    for (std::size_t k = 0; k < 12; ++k) {
+      double& e = err[k / 4][k % 2];
+      e = std::max(e, std::abs(win.u[i][k] - whole.u[i][k]));
+      amp[k % 2] = std::max(amp[k % 2], std::abs(whole.u[i][k]));
+    }
+  // The rail lags its deck by (f / f_n)^2 of its motion (RailFollowsSlowDeckMotionUnderIda:
+  // 4.3e-6 m laterally, 7.8e-7 m vertically here). A re-seated node starts on the deck,
+  // without that lag: a disturbance of at most the lag, at the front, that decays along the
+  // rail (1 / beta = 0.54 m laterally, 0.72 m vertically) and in time (zeta 0.15 at
+  // 141-200 Hz: 5-7.5 ms). Measured: lateral 2.2e-7, 4.7e-8, 1.9e-7 m at the three points,
+  // vertical 4.5e-8, 5.0e-8, 1.3e-7 m (0.05 and 0.16 of the lag at most). Bound: a fifth
+  // of the lag at every point. A node re-seated wrongly (at its old x, without the deck's
+  // velocity, or left where it was) gives errors of the deck's own motion (mm).
+  EXPECT_GT(amp[0], 9e-3);
+  EXPECT_GT(amp[1], 4e-3);
+  for (int p = 0; p < 3; ++p) {
+    EXPECT_LT(err[p][0], 0.2 * 4.3e-6) << "point " << p;
+    EXPECT_LT(err[p][1], 0.2 * 7.8e-7) << "point " << p;
+  }
+}
+
 }  // namespace
 }  // namespace railquake

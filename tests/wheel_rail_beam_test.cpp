@@ -270,8 +270,12 @@ TEST(WheelRailBeam, WheelsetRunsAcrossElementsOnTheStaticDeflection) {
   io.output_interval = 1e-3;
   const RunSummary r = IdaIntegrator(io).run(a, y, yp, nullptr);
   ASSERT_TRUE(r.ok()) << r.report();
-  EXPECT_GT(r.pattern_rebuilds, 10);
+  // It crossed the 19 elements (each a coupling change); the pattern, which reserves the
+  // next kTrackElementsAhead elements at each rebuild, was rebuilt about every fourth.
+  EXPECT_GE(r.coupling_changes, 19);
+  EXPECT_LE(r.pattern_rebuilds, r.coupling_changes / WheelRailContact::kTrackElementsAhead + 1);
   RecordProperty("pattern_rebuilds", std::to_string(r.pattern_rebuilds));
+  RecordProperty("coupling_changes", std::to_string(r.coupling_changes));
   EXPECT_NEAR(y[static_cast<std::size_t>(a.q_index(w.z))] / z_static, 1.0, 2e-2);
   EXPECT_EQ(left.dofs().size(), 12u);
 }

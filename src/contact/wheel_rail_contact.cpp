@@ -119,12 +119,11 @@ WheelRailContact::WheelRailContact(WheelsetDofs w, int side, WheelPath path,
 
 WheelRailContact::RailElement WheelRailContact::find_element(TrackDirection d, double x) const {
   const RailTrack::RailSample smp = track_->sample(track_rail_, d, x);
-  const BeamLine& line = track_->line(track_rail_, d);
   RailElement e;
   e.element = smp.element;
   e.dofs = smp.dofs;
-  e.length = line.element_length();
-  e.x_left = line.x_start() + smp.element * e.length;
+  e.length = smp.length;
+  e.x_left = smp.x_left;
   for (DofId k : e.dofs)
     if (k < 0) throw std::invalid_argument("wheel/rail contact on a track: held rail DOFs are not supported");
   return e;
@@ -178,6 +177,20 @@ void WheelRailContact::reset_to_time(double t) {
 
 void WheelRailContact::anticipated_dofs(std::vector<DofId>& out) const {
   if (deck_.active() && !derailed_) deck_.ahead(kDeckPiecesAhead, path_.heading, out);
+  if (track_ && lat_.element >= 0) {
+    // The rail elements the wheel enters next (kTrackElementsAhead ahead in its direction
+    // of travel), so that crossing a rail node needs no pattern rebuild.
+    const double x = lat_.x_left + 0.5 * lat_.length;
+    for (int k = 1; k <= kTrackElementsAhead; ++k)
+      for (TrackDirection d : {TrackDirection::lateral, TrackDirection::vertical}) {
+        try {
+          const RailTrack::RailSample smp = track_->sample(track_rail_, d, x + path_.heading * k * lat_.length);
+          out.insert(out.end(), smp.dofs.begin(), smp.dofs.end());
+        } catch (const std::out_of_range&) {
+          // past the modelled rail's end: nothing to reserve there
+        }
+      }
+  }
 }
 
 void WheelRailContact::update_deck(double t) {

@@ -52,6 +52,9 @@ bool CoupledRunOptions::IsValid(std::string* error) const {
     return fail("lead_time and tail_time must be >= 0 with a positive sum");
   if (!(section_margin >= 0.0) || !std::isfinite(section_margin)) return fail("section_margin must be >= 0");
   if (!(run_length > 0.0) || !std::isfinite(run_length)) return fail("run_length must be > 0");
+  if (!(rail_window_margin >= 0.0) || !std::isfinite(rail_window_margin))
+    return fail("rail_window_margin must be >= 0 (0: rail beams over the whole section)");
+  if (!(rail_window_block > 0.0) || !std::isfinite(rail_window_block)) return fail("rail_window_block must be > 0");
   if (!vehicle.IsValid(&why)) return fail("vehicle: " + why);
   if (!deck.IsValid(&why)) return fail("deck: " + why);
   if (!viaduct.IsValid(&why)) return fail("viaduct: " + why);
@@ -281,6 +284,20 @@ void build_coupled_model(CoupledModel& m, const Line& section, const CoupledRunO
     to.x_start = section.x_start();
     const double n = std::floor((section.x_end() - section.x_start()) / sp);
     to.x_end = to.x_start + n * sp;
+    if (o.rail_window_margin > 0.0) {
+      // The wheels' extent at t0, and the window that holds it plus the margins while the
+      // train moves (RailWindowOptions: length = extent + block, lower one block down when
+      // running in -x; one spacing more for the snap of lower to a node).
+      const VehicleParameters& p = o.vehicle;
+      const double h = spec.heading, reach = p.truck_half_distance + p.half_wheelbase;
+      const double a = spec.x_front + h * reach, b = spec.x_front - h * ((spec.cars - 1) * p.car_length + reach);
+      const double lo = std::min(a, b) - o.rail_window_margin, hi = std::max(a, b) + o.rail_window_margin;
+      to.window.block = o.rail_window_block;
+      to.window.length = (hi - lo) + o.rail_window_block + sp;
+      to.window.velocity = h * spec.speed;
+      to.window.lower = spec.heading > 0 ? lo : lo - o.rail_window_block;
+      to.window.t0 = spec.t0;
+    }
     m.track = std::make_unique<RailTrack>(m.system, "rail", to, [&v](double x, int, TrackDirection d) {
       return d == TrackDirection::lateral ? v.deck_lateral(x) : DeckPoint{};
     });
@@ -355,10 +372,10 @@ void place_on_deck(const CoupledModel& m, const Assembler& a, const Line& sectio
   };
   if (m.track) {
     for (int r = 0; r < 2; ++r) {
-      const BeamLine& bl = m.track->line(r, TrackDirection::lateral);
-      for (int k = 0; k < bl.num_nodes(); ++k) {
-        const double x = bl.x_start() + k * bl.element_length();
-        const DofId w = bl.deflection_dof(k), th = bl.rotation_dof(k);
+      for (int k = 0; k < m.track->num_nodes(); ++k) {
+        const double x = m.track->node_x(k);
+        const DofId w = m.track->deflection_dof(r, TrackDirection::lateral, k);
+        const DofId th = m.track->rotation_dof(r, TrackDirection::lateral, k);
         if (w >= 0) {
           y[a.q_index(w)] = rail_at(q, x);
           y[a.v_index(w)] = rail_at(qv, x);

@@ -1,6 +1,7 @@
 #include "railquake/system/assembler.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace railquake {
@@ -299,8 +300,28 @@ bool Assembler::accept_step(double t, std::span<const double> y, std::span<const
     }
     c.accept_step(gather(s, t, y, yp));
     if (c.take_restart_request()) restart_requested_ = true;
+    for (const Component::StateReset& r : c.take_state_resets()) {
+      if (r.dof < 0 || r.dof >= num_dofs_)
+        throw std::logic_error(std::string(c.type_name()) + " '" + c.name() + "' resets DOF " +
+                               std::to_string(r.dof) + ", which does not exist");
+      if (!std::isfinite(r.q) || !std::isfinite(r.v))
+        throw std::logic_error(std::string(c.type_name()) + " '" + c.name() + "' resets DOF " +
+                               std::to_string(r.dof) + " to a non-finite state");
+      state_resets_.push_back(r);
+    }
   }
   return update_coupling();
+}
+
+int Assembler::apply_state_resets(std::span<double> y, std::span<double> yp) {
+  const int n = static_cast<int>(state_resets_.size());
+  for (const Component::StateReset& r : state_resets_) {
+    y[static_cast<std::size_t>(q_index(r.dof))] = r.q;
+    y[static_cast<std::size_t>(v_index(r.dof))] = r.v;
+    yp[static_cast<std::size_t>(q_index(r.dof))] = r.v;
+  }
+  state_resets_.clear();
+  return n;
 }
 
 bool Assembler::reset_to_time(double t) {

@@ -59,6 +59,7 @@ Eigen::Vector4d BeamElement::shape_dx(double xi, double L) {
 }
 
 EvalStatus BeamElement::DoResidual(const LocalState& s, LocalVector r) const {
+  if (!enabled_) return EvalStatus::ok;  // r is zeroed by the caller
   Eigen::Vector4d q = Eigen::Vector4d::Zero(), v = q, a = q;
   for (int i = 0; i < 4; ++i)
     if (local_[i] >= 0) {
@@ -73,6 +74,7 @@ EvalStatus BeamElement::DoResidual(const LocalState& s, LocalVector r) const {
 }
 
 EvalStatus BeamElement::DoJacobian(const LocalState&, double cj, LocalMatrix J) const {
+  if (!enabled_) return EvalStatus::ok;  // J is zeroed by the caller
   const int nd = num_dofs();
   for (int i = 0; i < 4; ++i) {
     if (local_[i] < 0) continue;

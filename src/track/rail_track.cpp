@@ -61,6 +61,12 @@ Fastener::Fastener(DofId rail, DeckPoint deck, double stiffness, double damping)
   set_dofs(std::move(l.dofs));
 }
 
+void Fastener::relocate(const DeckPoint& deck) {
+  FastenerLayout l = layout(rail_dof(), deck);
+  coefficients_ = std::move(l.coefficients);
+  set_dofs(std::move(l.dofs));
+}
+
 std::vector<std::pair<int, int>> Fastener::jacobian_structure() const {
   // Rows: every local DOF; columns: q where k != 0, v where c != 0 (the outer product of the
   // coefficients is dense among the fastener's own DOFs).
@@ -238,8 +244,66 @@ bool RailTrackOptions::IsValid(std::string* error) const {
   if (support != RailSupport::discrete && support != RailSupport::winkler)
     return fail("support (" + std::to_string(static_cast<int>(support)) +
                 ") must be discrete (0) or winkler (1)");
+  const RailWindowOptions& w = window;
+  if (!std::isfinite(w.length) || w.length < 0.0)
+    return fail("window.length (" + str(w.length) + ") must be >= 0 (0: no window)");
+  if (w.length > 0.0) {
+    if (!std::isfinite(w.block) || !std::isfinite(w.lower) || !std::isfinite(w.velocity) ||
+        !std::isfinite(w.t0))
+      return fail("window.block (" + str(w.block) + "), lower (" + str(w.lower) + "), velocity (" +
+                  str(w.velocity) + ") and t0 (" + str(w.t0) + ") must be finite");
+    const double nodes = std::ceil(w.length / fastener_spacing - 1e-9) + 1.0;
+    const double block_nodes = std::round(w.block / fastener_spacing);
+    if (!(block_nodes >= 1.0) || block_nodes > nodes - 3.0)
+      return fail("window.block (" + str(w.block) + ") must be at least one fastener_spacing (" +
+                  str(fastener_spacing) + ") and at most window.length (" + str(w.length) +
+                  ") minus two of them");
+    if (nodes - 1.0 > n)
+      return fail("window.length (" + str(w.length) + ") must be at most the track's length (" +
+                  str(length) + ")");
+    if (support != RailSupport::discrete)
+      return fail("a rail window needs support discrete (winkler pieces are not relocated)");
+  }
   return true;
 }
+
+// The window's own component: it steps the window on accepted steps. Its DOFs are the deck
+// DOFs (to read the deck's state for the re-seated nodes); it contributes nothing.
+class RailWindowComponent final : public Component {
+ public:
+  RailWindowComponent(RailTrack& track, std::vector<DofId> deck_dofs)
+      : Component(std::move(deck_dofs), 0), track_(track) {
+    DofId top = 0;
+    for (DofId d : dofs()) top = std::max(top, d + 1);
+    q_.assign(static_cast<std::size_t>(top), 0.0);
+    v_.assign(q_.size(), 0.0);
+  }
+  std::string_view type_name() const override { return "rail_window"; }
+  std::vector<std::pair<int, int>> jacobian_structure() const override { return {}; }
+  bool keeps_step_history() const override { return true; }
+  void accept_step(const LocalState& s) override {
+    const int p0 = track_.window_p0_at(s.t);
+    if (p0 == track_.window_p0_) return;
+    for (int i = 0; i < num_dofs(); ++i) {
+      q_[static_cast<std::size_t>(dofs()[i])] = s.q[i];
+      v_[static_cast<std::size_t>(dofs()[i])] = s.v[i];
+    }
+    track_.move_window(p0, this, &q_, &v_);
+  }
+  void reset_to_time(double t) override {
+    const int p0 = track_.window_p0_at(t);
+    if (p0 != track_.window_p0_) track_.move_window(p0, nullptr, nullptr, nullptr);
+  }
+  using Component::request_state_reset;
+
+ private:
+  EvalStatus DoResidual(const LocalState&, LocalVector) const override { return EvalStatus::ok; }
+  EvalStatus DoJacobian(const LocalState&, double, LocalMatrix) const override {
+    return EvalStatus::ok;
+  }
+  RailTrack& track_;
+  std::vector<double> q_, v_;  // by DofId (deck DOFs only)
+};
 
 RailTrack::RailTrack(System& system, const std::string& name, const RailTrackOptions& options,
                      const DeckMap& deck)
@@ -249,6 +313,10 @@ RailTrack::RailTrack(System& system, const std::string& name, const RailTrackOpt
   if (!deck) throw std::invalid_argument("rail track '" + name + "': no deck map");
   const RailTrackOptions& o = options_;
   num_elements_ = static_cast<int>(std::round((o.x_end - o.x_start) / o.fastener_spacing));
+  if (o.window.length > 0.0) {
+    build_window(system, name, deck);
+    return;
+  }
   lines_.reserve(4);
   for (int rail = 0; rail < 2; ++rail)
     for (TrackDirection dir : {TrackDirection::lateral, TrackDirection::vertical}) {
@@ -283,33 +351,168 @@ RailTrack::RailTrack(System& system, const std::string& name, const RailTrackOpt
     }
 }
 
+void RailTrack::build_window(System& system, const std::string& name, const DeckMap& deck) {
+  const RailTrackOptions& o = options_;
+  const double sp = o.fastener_spacing;
+  deck_ = deck;
+  window_slots_ = static_cast<int>(std::ceil(o.window.length / sp - 1e-9)) + 1;
+  window_block_nodes_ = static_cast<int>(std::round(o.window.block / sp));
+  window_p_start_ = static_cast<int>(std::floor((o.window.lower - o.x_start) / sp + 1e-9));
+  window_p0_ = window_p0_at(o.window.t0);
+  window_p_start_ = window_p0_;  // the snapped and clamped start (k = 0 at t0)
+  const int N = window_slots_;
+  std::vector<DofId> deck_dofs;
+  auto note_deck = [&](const DeckPoint& p) {
+    for (const auto& [d, c] : p.terms)
+      if (std::find(deck_dofs.begin(), deck_dofs.end(), d) == deck_dofs.end()) deck_dofs.push_back(d);
+  };
+  rings_.reserve(4);
+  for (int rail = 0; rail < 2; ++rail)
+    for (TrackDirection dir : {TrackDirection::lateral, TrackDirection::vertical}) {
+      const bool lat = dir == TrackDirection::lateral;
+      const std::string line_name = name + (rail == 0 ? ".L" : ".R") + (lat ? ".y" : ".z");
+      const BeamSection section{o.young_modulus * (lat ? o.inertia_lateral : o.inertia_vertical),
+                                o.mass_per_length, 0.0, o.stiffness_damping};
+      Ring& g = rings_.emplace_back();
+      g.rail = rail;
+      g.direction = dir;
+      for (int j = 0; j < N; ++j) {
+        g.w.push_back(system.add_dof(line_name + ".w" + std::to_string(j)));
+        g.r.push_back(system.add_dof(line_name + ".r" + std::to_string(j)));
+      }
+      for (int j = 0; j < N; ++j) {
+        const int k = (j + 1) % N;
+        auto& e = system.add<BeamElement>(std::array<DofId, 4>{g.w[j], g.r[j], g.w[k], g.r[k]}, sp,
+                                          section);
+        e.set_name(line_name + ".e" + std::to_string(j));
+        g.elements.push_back(&e);
+      }
+      const double k = lat ? o.fastener_lateral_stiffness : o.fastener_vertical_stiffness;
+      const double c = lat ? o.fastener_lateral_damping : o.fastener_vertical_damping;
+      for (int j = 0; j < N; ++j) {
+        auto& f = system.add<Fastener>(g.w[j], deck(node_x(j), rail, dir), k, c);
+        f.set_name(line_name + ".f" + std::to_string(j));
+        g.fasteners.push_back(&f);
+      }
+      // Every deck DOF a re-seated node may need, over the whole track.
+      for (int p = 0; p <= num_elements_; ++p) note_deck(deck(o.x_start + p * sp, rail, dir));
+      g.elements[static_cast<std::size_t>(slot_of(window_p0_ + N - 1))]->set_enabled(false);
+    }
+  std::sort(deck_dofs.begin(), deck_dofs.end());
+  auto& wc = system.add<RailWindowComponent>(*this, std::move(deck_dofs));
+  wc.set_name(name + ".window");
+}
+
+int RailTrack::window_p0_at(double t) const {
+  const RailWindowOptions& w = options_.window;
+  const double travel = std::abs(w.velocity) * (t - w.t0);
+  const double block = window_block_nodes_ * options_.fastener_spacing;
+  const int k = travel > 0.0 ? static_cast<int>(std::floor(travel / block + 1e-12)) : 0;
+  const int p = window_p_start_ + (w.velocity >= 0.0 ? k : -k) * window_block_nodes_;
+  return std::clamp(p, 0, num_elements_ + 1 - window_slots_);
+}
+
+void RailTrack::move_window(int p0, Component* requester, const std::vector<double>* deck_q,
+                            const std::vector<double>* deck_v) {
+  const int N = window_slots_, old = window_p0_;
+  const double sp = options_.fastener_spacing, x0 = options_.x_start;
+  const double x_lo = x0, x_hi = x0 + num_elements_ * sp, h = 1e-3;
+  auto value = [](const DeckPoint& p, const std::vector<double>& u) {
+    double s = 0.0;
+    for (const auto& [d, c] : p.terms) s += c * u[static_cast<std::size_t>(d)];
+    return s;
+  };
+  auto* wc = static_cast<RailWindowComponent*>(requester);
+  for (Ring& g : rings_) {
+    g.elements[static_cast<std::size_t>(slot_of(old + N - 1))]->set_enabled(true);
+    for (int p = p0; p < p0 + N; ++p) {
+      if (p >= old && p < old + N) continue;  // stays: same slot, same node
+      const std::size_t j = static_cast<std::size_t>(slot_of(p));
+      const double x = x0 + p * sp;
+      g.fasteners[j]->relocate(deck_(x, g.rail, g.direction));
+      if (!wc) continue;
+      const DeckPoint a = deck_(std::max(x_lo, x - h), g.rail, g.direction);
+      const DeckPoint b = deck_(std::min(x_hi, x + h), g.rail, g.direction);
+      const DeckPoint at = deck_(x, g.rail, g.direction);
+      const double dx = std::min(x_hi, x + h) - std::max(x_lo, x - h);
+      wc->request_state_reset(g.w[j], value(at, *deck_q), value(at, *deck_v));
+      wc->request_state_reset(g.r[j], (value(b, *deck_q) - value(a, *deck_q)) / dx,
+                              (value(b, *deck_v) - value(a, *deck_v)) / dx);
+    }
+    g.elements[static_cast<std::size_t>(slot_of(p0 + N - 1))]->set_enabled(false);
+  }
+  window_p0_ = p0;
+  ++window_steps_;
+}
+
+double RailTrack::window_lower() const {
+  return windowed() ? options_.x_start + window_p0_ * options_.fastener_spacing : options_.x_start;
+}
+
 const BeamLine& RailTrack::line(int rail, TrackDirection direction) const {
   if (rail != 0 && rail != 1) throw std::out_of_range("rail must be 0 (left) or 1 (right)");
+  if (windowed())
+    throw std::logic_error("a rail window's lines are rings: use deflection_dof / rotation_dof");
   return lines_.at(static_cast<std::size_t>(2 * rail + static_cast<int>(direction)));
 }
 
-int RailTrack::num_nodes() const { return num_elements_ + 1; }
+int RailTrack::num_nodes() const { return windowed() ? window_slots_ : num_elements_ + 1; }
 
 double RailTrack::node_x(int node) const {
-  if (node < 0 || node > num_elements_) throw std::out_of_range("rail node out of range");
-  return options_.x_start + node * options_.fastener_spacing;
+  if (node < 0 || node >= num_nodes()) throw std::out_of_range("rail node out of range");
+  if (!windowed()) return options_.x_start + node * options_.fastener_spacing;
+  // The physical node p in [p0, p0 + N) with p mod N == node.
+  const int p = window_p0_ + slot_of(node - window_p0_);
+  return options_.x_start + p * options_.fastener_spacing;
+}
+
+DofId RailTrack::deflection_dof(int rail, TrackDirection d, int node) const {
+  if (rail != 0 && rail != 1) throw std::out_of_range("rail must be 0 (left) or 1 (right)");
+  if (node < 0 || node >= num_nodes()) throw std::out_of_range("rail node out of range");
+  if (windowed())
+    return rings_[static_cast<std::size_t>(2 * rail + static_cast<int>(d))].w[static_cast<std::size_t>(node)];
+  return line(rail, d).deflection_dof(node);
+}
+
+DofId RailTrack::rotation_dof(int rail, TrackDirection d, int node) const {
+  if (rail != 0 && rail != 1) throw std::out_of_range("rail must be 0 (left) or 1 (right)");
+  if (node < 0 || node >= num_nodes()) throw std::out_of_range("rail node out of range");
+  if (windowed())
+    return rings_[static_cast<std::size_t>(2 * rail + static_cast<int>(d))].r[static_cast<std::size_t>(node)];
+  return line(rail, d).rotation_dof(node);
 }
 
 RailTrack::RailSample RailTrack::sample(int rail, TrackDirection d, double x) const {
-  const BeamLine& l = line(rail, d);
-  const double x0 = l.x_start(), x1 = l.x_end(), slack = 1e-9 * (x1 - x0);
+  if (rail != 0 && rail != 1) throw std::out_of_range("rail must be 0 (left) or 1 (right)");
+  const double sp = options_.fastener_spacing;
+  const double x0 = windowed() ? window_lower() : options_.x_start;
+  const double x1 = x0 + (windowed() ? window_slots_ - 1 : num_elements_) * sp;
+  const double slack = 1e-9 * (options_.x_end - options_.x_start);
   if (!(x >= x0 - slack && x <= x1 + slack))
     throw std::out_of_range("x = " + std::to_string(x) + " is off the rail (" +
-                            std::to_string(x0) + " .. " + std::to_string(x1) + ")");
+                            std::to_string(x0) + " .. " + std::to_string(x1) + ")" +
+                            (windowed() ? " (its window now)" : ""));
   x = std::clamp(x, x0, x1);
   RailSample s;
-  s.element = l.element_at(x);
-  double xi = std::clamp(l.local_coordinate(s.element, x), 0.0, 1.0);
+  const int first = static_cast<int>(std::round((x0 - options_.x_start) / sp));
+  const int span = static_cast<int>(std::round((x1 - x0) / sp));
+  // Element of the grid from x0 (at an interior node the one that starts there, at x1 the last).
+  const int local = std::min(static_cast<int>(std::floor((x - x0) / sp)), span - 1);
+  s.element = first + local;
+  s.length = sp;
+  s.x_left = options_.x_start + s.element * sp;
+  double xi = std::clamp((x - options_.x_start) / sp - s.element, 0.0, 1.0);
   if (xi < 1e-12) xi = 0.0;  // at a node: n = (1, 0, 0, 0) or (0, 0, 1, 0) exactly
   if (xi > 1.0 - 1e-12) xi = 1.0;
-  const double L = l.element_length();
+  const double L = sp;
   const Eigen::Vector4d n = BeamElement::shape(xi, L), dn = BeamElement::shape_dx(xi, L);
-  s.dofs = l.element_dofs(s.element);
+  if (windowed()) {
+    const Ring& g = rings_[static_cast<std::size_t>(2 * rail + static_cast<int>(d))];
+    const std::size_t a = static_cast<std::size_t>(slot_of(s.element)), b = static_cast<std::size_t>(slot_of(s.element + 1));
+    s.dofs = {g.w[a], g.r[a], g.w[b], g.r[b]};
+  } else {
+    s.dofs = line(rail, d).element_dofs(s.element);
+  }
   for (int k = 0; k < 4; ++k) {
     s.n[static_cast<std::size_t>(k)] = n[k];
     s.dn[static_cast<std::size_t>(k)] = dn[k];

@@ -55,5 +55,45 @@ TEST(CoupledRails, TrainAtSpeedOnRailBeamsStaysInEquilibrium) {
   }
 }
 
+
+TEST(CoupledRails, AMovingRailWindowGivesTheWholeRailsResult) {
+  // The 2-car train on rail beams under a 3 m/s2, 1.5 Hz burst (lateral motion of
+  // centimetres), the rails once over the whole section and once in a window that moves
+  // with the train (15 m of rail beyond the end wheels, 10 m steps: CoupledRunOptions::
+  // rail_window_margin / rail_window_block). What the window leaves out: the rail beyond
+  // its ends (its own motion, and its mass and fastener forces on the structure there).
+  const Line line = testing::uniform_line(10, true);
+  const GroundMotion g = burst(3.0, 1.5, 4.0, 0.2, 4.0);
+  CoupledCase c;
+  c.line = &line;
+  c.ground = &g;
+  c.dominance_time = 1.5;
+  c.x_front_at_dominance = 150.0;
+  CoupledRunOptions o = options(RailModel::beam);
+  o.lead_time = 0.5;
+  o.tail_time = 0.5;
+  o.vehicle.air_spring_stops = false;  // the cars move freely: no stop engages on the way
+  const CoupledRunResult whole = run_coupled(c, o);
+  o.rail_window_margin = 15.0;
+  o.rail_window_block = 10.0;
+  const CoupledRunResult win = run_coupled(c, o);
+  ASSERT_TRUE(whole.summary.ok()) << whole.summary.report();
+  ASSERT_TRUE(win.summary.ok()) << win.summary.report();
+  std::printf("whole rails %d DOFs, %ld steps; window %d DOFs, %ld steps, %ld restarts\n", whole.dofs,
+              static_cast<long>(whole.summary.steps), win.dofs, static_cast<long>(win.summary.steps),
+              static_cast<long>(win.summary.restarts));
+  EXPECT_LT(win.dofs, whole.dofs / 2);
+  EXPECT_GE(win.summary.restarts, 6);  // 75 m of travel in 10 m steps
+  for (std::size_t k = 0; k < whole.cars.size(); ++k) {
+    const CarVerdict &a = whole.cars[k], &b = win.cars[k];
+    std::printf("car %zu: max lateral %.4f / %.4f mm, max rise %.4f / %.4f mm\n", k + 1,
+                1e3 * a.max_lateral_displacement, 1e3 * b.max_lateral_displacement, 1e3 * a.max_rise,
+                1e3 * b.max_rise);
+    EXPECT_GT(a.max_lateral_displacement, 2e-3);  // the burst moved the wheels on their rails
+    EXPECT_NEAR(b.max_lateral_displacement, a.max_lateral_displacement, 0.1e-3);
+    EXPECT_NEAR(b.max_rise, a.max_rise, 0.1e-3);
+  }
+}
+
 }  // namespace
 }  // namespace railquake

@@ -214,6 +214,9 @@ class WheelRailContact final : public Component {
   // anticipated_dofs). Measured on the coupled sub case (benchmarks/README.md, "Speed toward
   // the limit"): 704 pattern rebuilds in 10 s without it.
   static constexpr int kDeckPiecesAhead = 4;
+  // On rail beams, the DOFs of the next kTrackElementsAhead rail elements (2.5 m on the
+  // default 0.625 m spacing): a pattern rebuild every fourth node instead of every node.
+  static constexpr int kTrackElementsAhead = 4;
   void anticipated_dofs(std::vector<DofId>& out) const override;
 
  protected:

@@ -17,7 +17,8 @@
 // The section: the line rows that the train passes over during the run, plus
 // section_margin each side, then a pre-run and a post-run (extract_section). Rails:
 // RailModel::deck (default: rails follow the deck, track/deck_rails.h) or RailModel::beam
-// (rail beams on fasteners over the whole section, track/rail_track.h; costly).
+// (rail beams on fasteners over the whole section, track/rail_track.h; costly; or, with
+// rail_window_margin > 0, over a window that moves with the train).
 //
 // Verdicts per car (model.md section 7): derailment when a wheel's lateral displacement
 // relative to its rail first exceeds the limit (70 mm), with the mode; deviation when one of
@@ -64,7 +65,13 @@ struct CoupledRunOptions {
   int heading = 1;      // +1 runs in +x
   RailModel rails = RailModel::deck;
   DeckRailOptions deck;
-  RailTrackOptions track;  // x_start/x_end are set from the section
+  RailTrackOptions track;  // x_start/x_end (and window, below) are set from the section
+  // Rail beams in a moving window (RailWindowOptions, track/rail_track.h): > 0 models the
+  // rail only from rail_window_margin behind the last wheel to rail_window_margin ahead of
+  // the first, stepping by rail_window_block along with the train; 0 (the default): rail
+  // beams over the whole section. RailModel::beam only.
+  double rail_window_margin = 0.0;  // m
+  double rail_window_block = 10.0;  // m
   ViaductOptions viaduct;
   bool post_derailment = true;
   PostDerailmentParameters post;

@@ -31,6 +31,13 @@ class BeamElement final : public Component {
   static Eigen::Vector4d shape(double xi, double length);
   static Eigen::Vector4d shape_dx(double xi, double length);
 
+  // A disabled element contributes nothing (residual and Jacobian zero; its pattern entries
+  // stay, as explicit zeros): the seam of a moving rail window (rail_track.h), where the
+  // front node's slot meets the back's. Enabled by default. Change it only outside a
+  // residual (accept_step of the component that owns the window).
+  void set_enabled(bool enabled) { enabled_ = enabled; }
+  bool enabled() const { return enabled_; }
+
  protected:
   EvalStatus DoResidual(const LocalState& s, LocalVector r) const override;
   EvalStatus DoJacobian(const LocalState& s, double cj, LocalMatrix J) const override;
@@ -39,6 +46,7 @@ class BeamElement final : public Component {
   // Rows/cols of the 4x4 element matrices that are free, and their local DOF index.
   std::array<int, 4> local_;  // -1 where held
   Eigen::Matrix4d K_, M_, C_;
+  bool enabled_ = true;
 };
 
 }  // namespace railquake

@@ -30,6 +30,7 @@
 #include "railquake/structure/deck_point.h"
 #include "railquake/system/component.h"
 #include "railquake/system/system.h"
+#include "railquake/track/beam_element.h"
 #include "railquake/track/beam_line.h"
 
 namespace railquake {
@@ -47,6 +48,11 @@ class Fastener final : public Component {
   Fastener(DofId rail, DeckPoint deck, double stiffness, double damping);
   std::string_view type_name() const override { return "fastener"; }
   std::vector<std::pair<int, int>> jacobian_structure() const override;
+  // Holds the same rail DOF to another deck point (a rail node of a moving window, recycled
+  // to another x): the same rules as the constructor; bumps coupling_version(). Outside a
+  // residual only.
+  void relocate(const DeckPoint& deck);
+  DofId rail_dof() const { return dofs().front(); }
 
  private:
   EvalStatus DoResidual(const LocalState& s, LocalVector r) const override;
@@ -96,6 +102,39 @@ class WinklerFoundation final : public Component {
 // How the rails are held to the deck (see the file comment): discrete is the default.
 enum class RailSupport { discrete = 0, winkler = 1 };
 
+// A window of rail that moves with the train, instead of rail over the whole track
+// (issue 19's "moving active window"). Only `length` of rail is modelled, as num_nodes()
+// slots per line, over the physical nodes [p0, p0 + N - 1] of the track's grid
+// (x_start + p * fastener_spacing). The slot of node p is p mod N, so a node keeps its DOFs
+// while it is in the window, and a wheel's element DOFs never change because the window
+// moved. The lines are rings of N elements (slot j to slot j + 1 mod N) of which one, the
+// seam between the front node's slot and the back's, is disabled.
+//
+// The window steps by `block` (rounded to whole spacings) as a point moving at `velocity`
+// along x from t0 would need: with k(t) = floor(|velocity| (t - t0) / block), its lower end
+// is lower + k block for velocity > 0 and lower - k block for velocity < 0 (snapped down to
+// a node; clamped to the track). So a region [r0, r0 + W] moving at the velocity stays
+// inside it for length >= W + block when lower = r0 (velocity >= 0) or lower = r0 - block
+// (velocity < 0).
+//
+// At a step, on an accepted step (the window's own component, "<name>.window"), the nodes
+// that left behind are re-seated ahead: their fasteners relocated to the deck at the new x,
+// their state reset (Component::request_state_reset) to the unloaded rail there: laterally
+// the deck's displacement and velocity, the rotation the deck's slope (a central difference
+// of the deck map over +-1 mm) and its rate; vertically zero (the deck map's vertical points
+// are the ground here; the rail carries no self-weight in this model). The integrator then
+// restarts (IDA: IDAReInit with consistent y'). The error against the whole rail is the
+// rail's own motion ahead of the window's front and behind its back; keep a margin of many
+// decay lengths (1 / beta = 0.5-0.7 m for the JIS 60 rail) between the wheels and the
+// window's ends (tests/rail_track_test.cpp measures it). Off when length == 0.
+struct RailWindowOptions {
+  double length = 0.0;    // m of rail modelled; 0: the whole track (no window)
+  double block = 10.0;    // m the window steps by (>= one spacing, < length - one spacing)
+  double lower = 0.0;     // m, the window's lower end at t0 (snapped down to a node)
+  double velocity = 0.0;  // m/s along x (signed): the motion of the region it must hold
+  double t0 = 0.0;        // s
+};
+
 struct RailTrackOptions {
   double x_start = 0.0, x_end = 0.0;  // m; nodes every fastener_spacing from x_start
   double fastener_spacing = 0.625;    // m (parameters.md [E])
@@ -111,11 +150,15 @@ struct RailTrackOptions {
   // discrete (default): one Fastener per rail node; winkler: the fasteners smeared into a
   // WinklerFoundation per rail element (k / spacing, c / spacing).
   RailSupport support = RailSupport::discrete;
+  RailWindowOptions window;  // off by default (length 0)
   // Ceres style: false with a message naming the option, its value and the rule. x_end -
   // x_start must be a whole number n >= 1 of fastener_spacing within 1e-9 relative (of the
   // length); EI terms, mass and gauge > 0; fastener stiffnesses > 0 (a zero one leaves the
   // rail floating); dampings and stiffness_damping >= 0; everything finite; support one of
-  // the enumerators.
+  // the enumerators. A window (length > 0): length and block finite, block at least one
+  // spacing and at most length minus two spacings (after rounding to whole spacings),
+  // length at most the track's, lower, velocity and t0 finite, support discrete (a smeared
+  // foundation's pieces are not relocated).
   bool IsValid(std::string* error) const;
 };
 
@@ -131,14 +174,33 @@ class RailTrack {
   // deck(node_x(i), rail, direction) is called once per node and direction.
   // std::invalid_argument when the options are invalid (the IsValid message), when deck is
   // empty, or from Fastener / WinklerFoundation.
+  //
+  // With a window (RailTrackOptions::window), the four lines are rings of num_nodes()
+  // slots ("<line>.w<j>", "<line>.r<j>", elements "<line>.e<j>", fasteners "<line>.f<j>"),
+  // placed at t0, plus the window's component "<name>.window" (its DOFs: every deck DOF the
+  // deck map gives over the track; it evaluates nothing). deck is kept and called again for
+  // the nodes re-seated at each step of the window.
   RailTrack(System& system, const std::string& name, const RailTrackOptions& options,
             const DeckMap& deck);
+  RailTrack(const RailTrack&) = delete;  // its window component points to it
+  RailTrack& operator=(const RailTrack&) = delete;
   const RailTrackOptions& options() const { return options_; }
-  // rail 0 (left) or 1 (right); std::out_of_range otherwise.
+  bool windowed() const { return window_slots_ > 0; }
+  // rail 0 (left) or 1 (right); std::out_of_range otherwise. Without a window only
+  // (std::logic_error with one: its lines are rings, see deflection_dof).
   const BeamLine& line(int rail, TrackDirection direction) const;
+  // The nodes modelled: the whole track's, or the window's slots.
   int num_nodes() const;
-  // x_start + node * fastener_spacing; std::out_of_range off 0 .. num_nodes()-1.
+  // Where node `node` is now: x_start + node * fastener_spacing, or, with a window, the x of
+  // the physical node that slot holds now; std::out_of_range off 0 .. num_nodes()-1.
   double node_x(int node) const;
+  // The DOFs of node `node` (a slot with a window) of one rail line.
+  DofId deflection_dof(int rail, TrackDirection d, int node) const;
+  DofId rotation_dof(int rail, TrackDirection d, int node) const;
+  // The window's lower end now (x of its back node for velocity >= 0); x_start without one.
+  double window_lower() const;
+  // Window steps taken so far (each one an integrator restart).
+  int window_steps() const { return window_steps_; }
   // ---- The rail at a point: the interface of the wheel/rail contact (issue 6) ----------
   //
   // One rail in one direction at x: the element holding x (BeamLine::element_at: at an
@@ -175,11 +237,14 @@ class RailTrack {
   //    under the point and at least one ahead) and returns EvalStatus::recoverable when the
   //    point is outside it, so that the step is retried shorter.
   struct RailSample {
-    int element = -1;
+    int element = -1;      // the element of the track's grid (from x_start), window or not
+    double x_left = 0.0;   // m, where that element starts
+    double length = 0.0;   // m, its length (the fastener spacing)
     std::array<DofId, 4> dofs{-1, -1, -1, -1};  // [w_i, theta_i, w_j, theta_j]; -1: held
     std::array<double, 4> n{};   // Hermite shape functions at x: u(x) = sum n_k q_k
     std::array<double, 4> dn{};  // their x-derivatives [1/m]: u'(x) = sum dn_k q_k
   };
+  // With a window, x must lie in the window now (std::out_of_range otherwise).
   RailSample sample(int rail, TrackDirection d, double x) const;
 
   // The rail's displacement, slope (du/dx, the rotation DOF at a node) and velocity at the
@@ -193,9 +258,32 @@ class RailTrack {
   double velocity(const std::vector<double>& v, int rail, TrackDirection d, double x) const;
 
  private:
+  friend class RailWindowComponent;
+  void build_window(System& system, const std::string& name, const DeckMap& deck);
+  // The lower physical node the window needs at t (clamped to the track).
+  int window_p0_at(double t) const;
+  // Moves the window to lower node p0: relocates the fasteners of the slots that change
+  // node and moves the seam; with `state` (the deck DOFs' q and v by DofId, from the
+  // window's component) also asks `requester` to reset those nodes' state.
+  void move_window(int p0, Component* requester, const std::vector<double>* deck_q,
+                   const std::vector<double>* deck_v);
+  int slot_of(int p) const { return ((p % window_slots_) + window_slots_) % window_slots_; }
+
   RailTrackOptions options_;
   int num_elements_ = 0;
-  std::vector<BeamLine> lines_;  // L.y, L.z, R.y, R.z
+  std::vector<BeamLine> lines_;  // L.y, L.z, R.y, R.z (without a window)
+  // With a window: per line (L.y, L.z, R.y, R.z) the slot DOFs, elements and fasteners.
+  struct Ring {
+    std::vector<DofId> w, r;
+    std::vector<BeamElement*> elements;
+    std::vector<Fastener*> fasteners;
+    int rail = 0;
+    TrackDirection direction = TrackDirection::lateral;
+  };
+  std::vector<Ring> rings_;
+  DeckMap deck_;
+  int window_slots_ = 0, window_block_nodes_ = 0, window_p0_ = 0, window_p_start_ = 0;
+  int window_steps_ = 0;
 };
 
 }  // namespace railquake
