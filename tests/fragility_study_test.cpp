@@ -269,6 +269,18 @@ TEST(FragilityStudyFile, ReadsEverySection) {
   EXPECT_EQ(st.sub_cases, (std::vector<int>{0, 31}));
   EXPECT_EQ(st.bootstrap_samples, 20);
   EXPECT_EQ(st.seed, 9u);
+  EXPECT_EQ(st.run.rail_window_margin, 0.0);  // rail beams, if chosen, over the whole section
+}
+
+TEST(FragilityStudyFile, ReadsTheRailWindow) {
+  TempDir t;
+  // post_derailment follows the deck: off with rail beams (CoupledRunOptions::IsValid).
+  std::string text = study_text("rails: {model: beam, window_margin_m: 25, window_block_m: 7.5}\n");
+  text.replace(text.find("post_derailment: {"), std::string("post_derailment: {").size(), "post_derailment: {enabled: false, ");
+  const FragilityStudy st = load_fragility_study(t.write("window.yaml", text));
+  EXPECT_EQ(st.run.rails, RailModel::beam);
+  EXPECT_EQ(st.run.rail_window_margin, 25.0);
+  EXPECT_EQ(st.run.rail_window_block, 7.5);
 }
 
 TEST(FragilityStudyFile, BadInputGivesOneLocatedError) {
@@ -278,6 +290,9 @@ TEST(FragilityStudyFile, BadInputGivesOneLocatedError) {
       {"colour: red\n", "unknown-key", 8},
       {"run: {lead_s: -1}\n", "non-negative", 8},
       {"rails: {model: ballast}\n", "enum", 8},
+      {"rails: {model: deck, window_margin_m: 20}\n", "rule", 8},
+      {"rails: {model: beam, window_margin_m: -1}\n", "non-negative", 8},
+      {"rails: {model: beam, window_block_m: 0}\n", "positive", 8},
       // Located at the item since issue 16 (it was the whole file, 1:1).
       {"sub_cases: [40]\n", "range", 8},
       {"sub_cases: [3, 3]\n", "duplicate", 8},

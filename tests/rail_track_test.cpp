@@ -1114,28 +1114,55 @@ TEST(RailWindow, SlotsHoldTheNodesOfTheWindowAndItsSeamIsTheOnlyDisabledElement)
   EXPECT_EQ(a.dofs[3], track.rotation_dof(0, kLat, 13));
   EXPECT_THROW(track.sample(0, kLat, 1.8), std::out_of_range);            // behind the window
   EXPECT_THROW(track.sample(0, kLat, 1.875 + 16.1 * 0.625), std::out_of_range);  // ahead
-  // reset_to_time at 0.3 s (6 m of travel: two blocks): the window moves without a state.
+  // An accepted step at 0.3 s (6 m of travel: two blocks) moves the window; the deck DOF at
+  // 1 (the deck at 1 + 0.01 x), the rail slots at 0.
   Assembler asm_(s);
-  asm_.reset_to_time(0.3);
+  std::vector<double> y(static_cast<std::size_t>(asm_.size()), 0.0), yp = y, F = y;
+  y[static_cast<std::size_t>(asm_.q_index(deck_y))] = 1.0;
+  y[static_cast<std::size_t>(asm_.v_index(deck_y))] = 0.5;  // deck velocity 0.5 (1 + 0.01 x)
+  EXPECT_THROW(asm_.reset_to_time(0.3), std::logic_error);  // no jump without the state
+  asm_.accept_step(0.3, y, yp);
   EXPECT_EQ(track.window_lower(), 1.875 + 5.0);
   EXPECT_EQ(track.window_steps(), 1);
   EXPECT_EQ(track.node_x(3), 1.875 + 17 * 0.625);  // slot 3 went to the front ...
   EXPECT_EQ(track.node_x(11), 1.875 + 8 * 0.625);  // ... slot 11 is the new back
   EXPECT_EQ(disabled("t.L.y."), std::vector<std::string>{"t.L.y.e10"});
   EXPECT_EQ(track.sample(0, kLat, 8.0).dofs, a.dofs);  // nodes in both windows keep their DOFs
-  // The fastener of a re-seated slot holds it to the deck at its new x.
+  // A re-seated node sits on the deck at its new x, by its offsets (its DOFs stay at 0):
+  // its fastener carries no force, and the rail there is the deck's position and velocity
+  // (slope: the deck's, 0.01); a node that stayed has no offset.
+  const double x3 = track.node_x(3);
+  const std::vector<double> q(y.begin(), y.begin() + s.num_dofs()), v(y.begin() + s.num_dofs(), y.begin() + 2 * s.num_dofs());
+  EXPECT_NEAR(track.displacement(q, 0, kLat, x3, 0.3), 1.0 + 0.01 * x3, 1e-15);
+  EXPECT_NEAR(track.velocity(v, 0, kLat, x3, 0.3), 0.5 * (1.0 + 0.01 * x3), 1e-15);
+  EXPECT_NEAR(track.slope(q, 0, kLat, x3, 0.3), 0.01, 1e-9);  // central difference of a line
+  EXPECT_NEAR(track.displacement(q, 0, kLat, x3, 0.5), (1.0 + 0.01 * x3) * (1.0 + 0.5 * 0.2), 1e-15);
+  EXPECT_EQ(track.displacement(q, 0, kLat, 8.0, 0.3), 0.0);
+  EXPECT_EQ(track.displacement(q, 0, kVert, x3, 0.3), 0.0);  // vertically on the ground
+  EXPECT_THROW(track.displacement(q, 0, kLat, x3), std::logic_error);  // the time is needed
   const Fastener* f = nullptr;
   for (const auto& c : s.components())
     if (c->name() == "t.L.y.f3") f = static_cast<const Fastener*>(c.get());
   ASSERT_NE(f, nullptr);
-  std::vector<double> y(static_cast<std::size_t>(asm_.size()), 0.0), yp = y, F = y;
-  y[static_cast<std::size_t>(asm_.q_index(deck_y))] = 1.0;  // deck at 1 + 0.01 x
+  Eigen::VectorXd rf(f->num_rows());
+  ASSERT_EQ(f->residual(asm_.local_state(*f, 0.3, y, yp), rf), EvalStatus::ok);
+  EXPECT_NEAR(rf[0], 0.0, 1e-6);  // N, against k u ~ 3e7 N
+  // The element between two re-seated nodes (slots 3 and 4) sees them on the deck too: a
+  // rail on a straight deck line is unbent, and moves with the deck as a rigid body.
+  const Component* e3 = nullptr;
+  for (const auto& c : s.components())
+    if (c->name() == "t.L.y.e3") e3 = c.get();
+  ASSERT_NE(e3, nullptr);
+  Eigen::VectorXd re(e3->num_rows());
+  ASSERT_EQ(e3->residual(asm_.local_state(*e3, 0.3, y, yp), re), EvalStatus::ok);
+  // K times a rigid line is zero to round-off (K ~ 1e7 N/m, values ~1): 1e-6 N; the damping
+  // (beta K) of the rigid velocity likewise. A node not re-seated (at 0, its deck at ~1) is
+  // loaded: its fastener pulls with k u.
+  EXPECT_LT(re.cwiseAbs().maxCoeff(), 1e-6);
   ASSERT_EQ(asm_.residual(0.3, y, yp, F), EvalStatus::ok);
-  const double x3 = track.node_x(3);
-  EXPECT_NEAR(F[static_cast<std::size_t>(asm_.v_index(f->rail_dof()))],
-              -o.fastener_lateral_stiffness * (1.0 + 0.01 * x3), 1e-6);
+  EXPECT_GT(std::abs(F[static_cast<std::size_t>(asm_.v_index(track.deflection_dof(0, kLat, 12)))]), 1e7);
   // Clamped to the track at the far end.
-  asm_.reset_to_time(100.0);
+  asm_.accept_step(100.0, y, yp);
   EXPECT_EQ(track.window_lower(), 40.0 - 16 * 0.625);
 }
 
@@ -1158,7 +1185,7 @@ TEST(RailWindow, RefusesBadWindowsByName) {
 TEST(RailWindow, AMovingWindowFollowsTheWholeTrackOnAShakenDeck) {
   // The deck of RailFollowsSlowDeckMotionUnderIda (sway, yaw and heave of one block, 2-3 Hz)
   // under a 40 m track, once whole and once as a 10 m window moving at 20 m/s in 2.5 m
-  // steps (10 steps in 1.25 s, each a restart). At every output, the window's rail at
+  // steps (9 steps in 1.24 s, none a restart: the re-seated nodes carry offsets). At every output, the window's rail at
   // points of the region it holds (1, 3.7 and 6.5 m ahead of r(t) = 2 + 20 t: at least
   // 0.125 m from its back and 0.67 m from its front, even between the step that passes a
   // block and the accept that moves it) against the whole track's at the same x and time.
@@ -1201,7 +1228,7 @@ TEST(RailWindow, AMovingWindowFollowsTheWholeTrackOnAShakenDeck) {
         int k = 0;
         for (double ahead : {1.0, 3.7, 6.5})
           for (int rail : {0, 1})
-            for (TrackDirection d : {kLat, kVert}) u[static_cast<std::size_t>(k++)] = track->displacement(q, rail, d, 2.0 + 20.0 * t + ahead);
+            for (TrackDirection d : {kLat, kVert}) u[static_cast<std::size_t>(k++)] = track->displacement(q, rail, d, 2.0 + 20.0 * t + ahead, t);
         out->times.push_back(t);
         out->u.push_back(u);
         return true;
@@ -1225,7 +1252,7 @@ TEST(RailWindow, AMovingWindowFollowsTheWholeTrackOnAShakenDeck) {
   ASSERT_TRUE(whole.summary.ok()) << whole.summary.report();
   ASSERT_TRUE(win.summary.ok()) << win.summary.report();
   EXPECT_EQ(win.steps, 9);  // floor(24.8 m / 2.5 m)
-  EXPECT_EQ(win.summary.restarts, 9);
+  EXPECT_EQ(win.summary.restarts, 0);
   ASSERT_EQ(whole.times.size(), win.times.size());
   double err[3][2] = {}, amp[2] = {0.0, 0.0};  // per point (1, 3.7, 6.5 m ahead), per direction
   for (std::size_t i = 0; i < whole.times.size(); ++i)

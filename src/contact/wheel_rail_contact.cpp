@@ -124,6 +124,10 @@ WheelRailContact::RailElement WheelRailContact::find_element(TrackDirection d, d
   e.dofs = smp.dofs;
   e.length = smp.length;
   e.x_left = smp.x_left;
+  e.offset_a = smp.offset_a;
+  e.offset_b = smp.offset_b;
+  e.offset_t = smp.offset_t;
+  for (std::size_t k = 0; k < 4; ++k) e.offset = e.offset || smp.offset_a[k] != 0.0 || smp.offset_b[k] != 0.0;
   for (DofId k : e.dofs)
     if (k < 0) throw std::invalid_argument("wheel/rail contact on a track: held rail DOFs are not supported");
   return e;
@@ -143,8 +147,13 @@ bool WheelRailContact::update_elements(double t) {
     return false;
   }
   if (lat.element == lat_.element && vert.element == vert_.element &&
-      lat.dofs == lat_.dofs && vert.dofs == vert_.dofs)
+      lat.dofs == lat_.dofs && vert.dofs == vert_.dofs) {
+    // Same element: a window's offsets of its nodes cannot have changed (a node is
+    // re-seated only behind the window's back, never under a wheel), but keep them current.
+    lat_ = lat;
+    vert_ = vert;
     return false;
+  }
   lat_ = lat;
   vert_ = vert;
   std::vector<DofId> d = {dofs()[0], dofs()[1], dofs()[2], dofs()[3]};
@@ -235,6 +244,12 @@ EvalStatus WheelRailContact::evaluate(double t, const T* q, const T* v, std::arr
         u += sign * n[k] * q[first + k];
         du += sign * (n[k] * v[first + k] + dxdt * dn[k] * q[first + k]);
       }
+      if (e.offset)  // a moving window's re-seated nodes (RailTrack::RailSample)
+        for (std::size_t k = 0; k < 4; ++k) {
+          const double c = e.offset_a[k] + e.offset_b[k] * (t - e.offset_t[k]);
+          u += sign * n[static_cast<Eigen::Index>(k)] * c;
+          du += sign * (n[static_cast<Eigen::Index>(k)] * e.offset_b[k] + dxdt * dn[static_cast<Eigen::Index>(k)] * c);
+        }
     };
     add_beam(lat_, 4, path_.heading, rm.y, rm.vy);  // line y -> vehicle y: times heading
     add_beam(vert_, 8, 1.0, rm.z, rm.vz);

@@ -261,7 +261,6 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
   TerminationReason reason = TerminationReason::completed;
   int fail_flag = 0;
   std::string fail_msg;
-  bool restore_init_step = false;  // IDASetInitStep was set for one restart (below)
   while (true) {
     double tret = t;
     flag = IDASolve(m, options_.t_end, &tret, y.get(), yp.get(), IDA_ONE_STEP);
@@ -274,10 +273,6 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
     }
     ++sum.steps;
     IDAGetLastStep(m, &sum.last_step);
-    if (restore_init_step) {
-      IDASetInitStep(m, options_.initial_step > 0.0 ? options_.initial_step : 0.0);
-      restore_init_step = false;
-    }
     bool stop = false;
     if (observer) {
       while (next_output() <= tret + eps_t && next_output() <= options_.t_end + eps_t) {
@@ -320,16 +315,6 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
     if (switched) {
       ++sum.restarts;
       add_counters(m, sum);
-      // Components that re-seat DOFs (Component::request_state_reset) have their new
-      // state written now; IDACalcIC then makes y' consistent with it.
-      if (a.apply_state_resets(data(y.get()), data(yp.get())) > 0) {
-        newton.request_setup();
-        // Re-seated DOFs (a rail window's step) change no law where the solution is
-        // resolved: start again from the step in use instead of IDA's cautious first step
-        // (measured on the 8-car sub case on a rail window: about 300 steps a restart
-        // without this). Back to the user's setting after the next step.
-        if (sum.last_step > 0.0 && IDASetInitStep(m, sum.last_step) == IDA_SUCCESS) restore_init_step = true;
-      }
       flag = restart_after_switch(tret);
       if (flag != IDA_SUCCESS) {
         reason = TerminationReason::solver_failure;

@@ -334,7 +334,6 @@ RunSummary NewmarkIntegrator::run(Assembler& a, std::span<double> y_io, std::spa
       // A law switched (Component::request_restart): the stored acceleration belongs to the
       // old law; the predictor needs the new one, as at t_start.
       ++sum.restarts;
-      a.apply_state_resets(yn, ypn);  // re-seated DOFs (Component::request_state_reset)
       StepResult r = driver.initial_derivative(t, yn, ypn);
       if (r == StepResult::converged && !all_finite(yn, ypn)) r = StepResult::nonfinite;
       if (r != StepResult::converged) {

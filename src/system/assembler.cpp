@@ -1,7 +1,6 @@
 #include "railquake/system/assembler.h"
 
 #include <algorithm>
-#include <cmath>
 #include <stdexcept>
 
 namespace railquake {
@@ -46,11 +45,13 @@ void Assembler::build_slot(int c) {
     s.gather[2 * nd + k] = z_index(c, k);
     s.rows[nd + k] = z_index(c, k);
   }
-  s.structure = comp.jacobian_structure();
+  // A component that does not evaluate has no entries (whatever its jacobian_structure).
+  s.structure = comp.evaluates() ? comp.jacobian_structure() : std::vector<std::pair<int, int>>{};
   s.y_loc.resize(comp.num_cols());
   s.yp_loc.resize(comp.num_cols());
-  s.r_loc.resize(comp.num_rows());
-  s.j_loc.resize(comp.num_rows(), comp.num_cols());
+  s.evaluates = comp.evaluates();
+  s.r_loc.resize(s.evaluates ? comp.num_rows() : 0);
+  s.j_loc.resize(s.evaluates ? comp.num_rows() : 0, s.evaluates ? comp.num_cols() : 0);
   s.version = comp.coupling_version();
 }
 
@@ -226,6 +227,7 @@ EvalStatus Assembler::residual(double t, std::span<const double> y, std::span<co
   EvalStatus status = EvalStatus::ok;
   last_rejecting_ = -1;
   for (Slot& s : slots_) {
+    if (!s.evaluates) continue;
     const LocalState st = gather(s, t, y, yp);
     const EvalStatus own = s.component->residual(st, s.r_loc);
     if (own != EvalStatus::ok && last_rejecting_ < 0) last_rejecting_ = static_cast<int>(&s - slots_.data());
@@ -253,6 +255,7 @@ EvalStatus Assembler::jacobian(double t, std::span<const double> y, std::span<co
   }
   EvalStatus status = EvalStatus::ok;
   for (Slot& s : slots_) {
+    if (!s.evaluates) continue;
     const LocalState st = gather(s, t, y, yp);
     status = worst(status, s.component->jacobian(st, cj, s.j_loc));
     if (status == EvalStatus::fatal) return status;
@@ -300,28 +303,8 @@ bool Assembler::accept_step(double t, std::span<const double> y, std::span<const
     }
     c.accept_step(gather(s, t, y, yp));
     if (c.take_restart_request()) restart_requested_ = true;
-    for (const Component::StateReset& r : c.take_state_resets()) {
-      if (r.dof < 0 || r.dof >= num_dofs_)
-        throw std::logic_error(std::string(c.type_name()) + " '" + c.name() + "' resets DOF " +
-                               std::to_string(r.dof) + ", which does not exist");
-      if (!std::isfinite(r.q) || !std::isfinite(r.v))
-        throw std::logic_error(std::string(c.type_name()) + " '" + c.name() + "' resets DOF " +
-                               std::to_string(r.dof) + " to a non-finite state");
-      state_resets_.push_back(r);
-    }
   }
   return update_coupling();
-}
-
-int Assembler::apply_state_resets(std::span<double> y, std::span<double> yp) {
-  const int n = static_cast<int>(state_resets_.size());
-  for (const Component::StateReset& r : state_resets_) {
-    y[static_cast<std::size_t>(q_index(r.dof))] = r.q;
-    y[static_cast<std::size_t>(v_index(r.dof))] = r.v;
-    yp[static_cast<std::size_t>(q_index(r.dof))] = r.v;
-  }
-  state_resets_.clear();
-  return n;
 }
 
 bool Assembler::reset_to_time(double t) {

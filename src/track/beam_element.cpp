@@ -67,6 +67,10 @@ EvalStatus BeamElement::DoResidual(const LocalState& s, LocalVector r) const {
       v[i] = s.v[local_[i]];
       a[i] = s.vp[local_[i]];
     }
+  if (offset_) {
+    q += a_ + b_ * (s.t - t_a_);
+    v += b_;
+  }
   const Eigen::Vector4d f = M_ * a + C_ * v + K_ * q;
   for (int i = 0; i < 4; ++i)
     if (local_[i] >= 0) r[local_[i]] = f[i];

@@ -88,6 +88,10 @@ EvalStatus Fastener::DoResidual(const LocalState& s, LocalVector r) const {
     d += coefficients_[i] * s.q[i];
     dv += coefficients_[i] * s.v[i];
   }
+  if (a_ != 0.0 || b_ != 0.0) {
+    d += a_ + b_ * (s.t - t_a_);
+    dv += b_;
+  }
   const double f = k_ * d + c_ * dv;  // on the rail row; -c_j f on deck row j
   for (int i = 0; i < nd; ++i) r[i] = coefficients_[i] * f;
   return EvalStatus::ok;
@@ -268,17 +272,17 @@ bool RailTrackOptions::IsValid(std::string* error) const {
 }
 
 // The window's own component: it steps the window on accepted steps. Its DOFs are the deck
-// DOFs (to read the deck's state for the re-seated nodes); it contributes nothing.
+// DOFs and every slot's (to read the state of the nodes it re-seats); it evaluates nothing.
 class RailWindowComponent final : public Component {
  public:
-  RailWindowComponent(RailTrack& track, std::vector<DofId> deck_dofs)
-      : Component(std::move(deck_dofs), 0), track_(track) {
+  RailWindowComponent(RailTrack& track, std::vector<DofId> dofs) : Component(std::move(dofs), 0), track_(track) {
     DofId top = 0;
-    for (DofId d : dofs()) top = std::max(top, d + 1);
+    for (DofId d : this->dofs()) top = std::max(top, d + 1);
     q_.assign(static_cast<std::size_t>(top), 0.0);
     v_.assign(q_.size(), 0.0);
   }
   std::string_view type_name() const override { return "rail_window"; }
+  bool evaluates() const override { return false; }
   std::vector<std::pair<int, int>> jacobian_structure() const override { return {}; }
   bool keeps_step_history() const override { return true; }
   void accept_step(const LocalState& s) override {
@@ -288,21 +292,19 @@ class RailWindowComponent final : public Component {
       q_[static_cast<std::size_t>(dofs()[i])] = s.q[i];
       v_[static_cast<std::size_t>(dofs()[i])] = s.v[i];
     }
-    track_.move_window(p0, this, &q_, &v_);
+    track_.move_window(p0, s.t, q_, v_);
   }
   void reset_to_time(double t) override {
-    const int p0 = track_.window_p0_at(t);
-    if (p0 != track_.window_p0_) track_.move_window(p0, nullptr, nullptr, nullptr);
+    if (track_.window_p0_at(t) != track_.window_p0_)
+      throw std::logic_error("rail window '" + name() + "': the window cannot jump to t = " + std::to_string(t) +
+                             " without the state (it moves on accepted steps only)");
   }
-  using Component::request_state_reset;
 
  private:
   EvalStatus DoResidual(const LocalState&, LocalVector) const override { return EvalStatus::ok; }
-  EvalStatus DoJacobian(const LocalState&, double, LocalMatrix) const override {
-    return EvalStatus::ok;
-  }
+  EvalStatus DoJacobian(const LocalState&, double, LocalMatrix) const override { return EvalStatus::ok; }
   RailTrack& track_;
-  std::vector<double> q_, v_;  // by DofId (deck DOFs only)
+  std::vector<double> q_, v_;  // by DofId
 };
 
 RailTrack::RailTrack(System& system, const std::string& name, const RailTrackOptions& options,
@@ -376,6 +378,7 @@ void RailTrack::build_window(System& system, const std::string& name, const Deck
       Ring& g = rings_.emplace_back();
       g.rail = rail;
       g.direction = dir;
+      g.offset.assign(static_cast<std::size_t>(N), NodeOffset{});
       for (int j = 0; j < N; ++j) {
         g.w.push_back(system.add_dof(line_name + ".w" + std::to_string(j)));
         g.r.push_back(system.add_dof(line_name + ".r" + std::to_string(j)));
@@ -398,6 +401,10 @@ void RailTrack::build_window(System& system, const std::string& name, const Deck
       for (int p = 0; p <= num_elements_; ++p) note_deck(deck(o.x_start + p * sp, rail, dir));
       g.elements[static_cast<std::size_t>(slot_of(window_p0_ + N - 1))]->set_enabled(false);
     }
+  for (const Ring& g : rings_) {
+    deck_dofs.insert(deck_dofs.end(), g.w.begin(), g.w.end());
+    deck_dofs.insert(deck_dofs.end(), g.r.begin(), g.r.end());
+  }
   std::sort(deck_dofs.begin(), deck_dofs.end());
   auto& wc = system.add<RailWindowComponent>(*this, std::move(deck_dofs));
   wc.set_name(name + ".window");
@@ -412,8 +419,7 @@ int RailTrack::window_p0_at(double t) const {
   return std::clamp(p, 0, num_elements_ + 1 - window_slots_);
 }
 
-void RailTrack::move_window(int p0, Component* requester, const std::vector<double>* deck_q,
-                            const std::vector<double>* deck_v) {
+void RailTrack::move_window(int p0, double t, const std::vector<double>& q, const std::vector<double>& v) {
   const int N = window_slots_, old = window_p0_;
   const double sp = options_.fastener_spacing, x0 = options_.x_start;
   const double x_lo = x0, x_hi = x0 + num_elements_ * sp, h = 1e-3;
@@ -422,22 +428,37 @@ void RailTrack::move_window(int p0, Component* requester, const std::vector<doub
     for (const auto& [d, c] : p.terms) s += c * u[static_cast<std::size_t>(d)];
     return s;
   };
-  auto* wc = static_cast<RailWindowComponent*>(requester);
   for (Ring& g : rings_) {
     g.elements[static_cast<std::size_t>(slot_of(old + N - 1))]->set_enabled(true);
     for (int p = p0; p < p0 + N; ++p) {
       if (p >= old && p < old + N) continue;  // stays: same slot, same node
       const std::size_t j = static_cast<std::size_t>(slot_of(p));
       const double x = x0 + p * sp;
-      g.fasteners[j]->relocate(deck_(x, g.rail, g.direction));
-      if (!wc) continue;
-      const DeckPoint a = deck_(std::max(x_lo, x - h), g.rail, g.direction);
-      const DeckPoint b = deck_(std::min(x_hi, x + h), g.rail, g.direction);
       const DeckPoint at = deck_(x, g.rail, g.direction);
-      const double dx = std::min(x_hi, x + h) - std::max(x_lo, x - h);
-      wc->request_state_reset(g.w[j], value(at, *deck_q), value(at, *deck_v));
-      wc->request_state_reset(g.r[j], (value(b, *deck_q) - value(a, *deck_q)) / dx,
-                              (value(b, *deck_v) - value(a, *deck_v)) / dx);
+      const double xa = std::max(x_lo, x - h), xb = std::min(x_hi, x + h);
+      const DeckPoint a = deck_(xa, g.rail, g.direction), b = deck_(xb, g.rail, g.direction);
+      // The unloaded rail on the deck at x, as offsets on the slot's own (continuous) state.
+      const std::size_t w = static_cast<std::size_t>(g.w[j]), r = static_cast<std::size_t>(g.r[j]);
+      NodeOffset& o = g.offset[j];
+      o.t = t;
+      o.aw = value(at, q) - q[w];
+      o.bw = value(at, v) - v[w];
+      o.ar = (value(b, q) - value(a, q)) / (xb - xa) - q[r];
+      o.br = (value(b, v) - value(a, v)) / (xb - xa) - v[r];
+      g.fasteners[j]->relocate(at);
+      g.fasteners[j]->set_rail_offset(o.aw, o.bw, o.t);
+    }
+    // The elements at a re-seated node (slot j: elements j - 1 and j) take its offsets.
+    for (int p = p0; p < p0 + N; ++p) {
+      if (p >= old && p < old + N) continue;
+      for (int e : {slot_of(p - 1), slot_of(p)}) {
+        const NodeOffset &l = g.offset[static_cast<std::size_t>(e)], &rr = g.offset[static_cast<std::size_t>(slot_of(e + 1))];
+        // One time origin per element: the later one, each node's a carried to it.
+        const double ta = std::max(l.t, rr.t);
+        const Eigen::Vector4d av{l.aw + l.bw * (ta - l.t), l.ar + l.br * (ta - l.t), rr.aw + rr.bw * (ta - rr.t),
+                                 rr.ar + rr.br * (ta - rr.t)};
+        g.elements[static_cast<std::size_t>(e)]->set_offsets(av, Eigen::Vector4d{l.bw, l.br, rr.bw, rr.br}, ta);
+      }
     }
     g.elements[static_cast<std::size_t>(slot_of(p0 + N - 1))]->set_enabled(false);
   }
@@ -510,6 +531,10 @@ RailTrack::RailSample RailTrack::sample(int rail, TrackDirection d, double x) co
     const Ring& g = rings_[static_cast<std::size_t>(2 * rail + static_cast<int>(d))];
     const std::size_t a = static_cast<std::size_t>(slot_of(s.element)), b = static_cast<std::size_t>(slot_of(s.element + 1));
     s.dofs = {g.w[a], g.r[a], g.w[b], g.r[b]};
+    const NodeOffset &oa = g.offset[a], &ob = g.offset[b];
+    s.offset_a = {oa.aw, oa.ar, ob.aw, ob.ar};
+    s.offset_b = {oa.bw, oa.br, ob.bw, ob.br};
+    s.offset_t = {oa.t, oa.t, ob.t, ob.t};
   } else {
     s.dofs = line(rail, d).element_dofs(s.element);
   }
@@ -534,22 +559,56 @@ double combine(const std::vector<double>& y, const std::array<DofId, 4>& dofs,
 
 }  // namespace
 
-double RailTrack::displacement(const std::vector<double>& q, int rail, TrackDirection d,
-                               double x) const {
-  const RailSample s = sample(rail, d, x);
-  return combine(q, s.dofs, s.n);
+namespace {
+
+double offset_at(const RailTrack::RailSample& s, std::size_t k, double t) {
+  return s.offset_a[k] + s.offset_b[k] * (t - s.offset_t[k]);
 }
 
-double RailTrack::slope(const std::vector<double>& q, int rail, TrackDirection d,
-                        double x) const {
-  const RailSample s = sample(rail, d, x);
-  return combine(q, s.dofs, s.dn);
+double combine_at(const std::vector<double>& y, const RailTrack::RailSample& s, const std::array<double, 4>& c,
+                  bool rate, double t) {
+  double u = combine(y, s.dofs, c);
+  for (std::size_t k = 0; k < 4; ++k)
+    if (c[k] != 0.0) u += c[k] * (rate ? s.offset_b[k] : offset_at(s, k, t));
+  return u;
 }
 
-double RailTrack::velocity(const std::vector<double>& v, int rail, TrackDirection d,
-                           double x) const {
+void needs_time(const RailTrack& track) {
+  if (track.windowed() && track.window_steps() > 0)
+    throw std::logic_error("a rail window's re-seated nodes carry time-dependent offsets: give the time");
+}
+
+}  // namespace
+
+double RailTrack::displacement(const std::vector<double>& q, int rail, TrackDirection d, double x) const {
+  needs_time(*this);
+  return displacement(q, rail, d, x, 0.0);
+}
+
+double RailTrack::slope(const std::vector<double>& q, int rail, TrackDirection d, double x) const {
+  needs_time(*this);
+  return slope(q, rail, d, x, 0.0);
+}
+
+double RailTrack::velocity(const std::vector<double>& v, int rail, TrackDirection d, double x) const {
+  needs_time(*this);
+  return velocity(v, rail, d, x, 0.0);
+}
+
+double RailTrack::displacement(const std::vector<double>& q, int rail, TrackDirection d, double x,
+                               double t) const {
   const RailSample s = sample(rail, d, x);
-  return combine(v, s.dofs, s.n);
+  return windowed() ? combine_at(q, s, s.n, false, t) : combine(q, s.dofs, s.n);
+}
+
+double RailTrack::slope(const std::vector<double>& q, int rail, TrackDirection d, double x, double t) const {
+  const RailSample s = sample(rail, d, x);
+  return windowed() ? combine_at(q, s, s.dn, false, t) : combine(q, s.dofs, s.dn);
+}
+
+double RailTrack::velocity(const std::vector<double>& v, int rail, TrackDirection d, double x, double t) const {
+  const RailSample s = sample(rail, d, x);
+  return windowed() ? combine_at(v, s, s.n, true, t) : combine(v, s.dofs, s.n);
 }
 
 }  // namespace railquake

@@ -237,6 +237,9 @@ class WheelRailContact final : public Component {
     int element = -1;
     std::array<DofId, 4> dofs{-1, -1, -1, -1};
     double x_left = 0.0, length = 0.0;
+    // A moving window's node offsets (RailTrack::RailSample::offset_*), zero otherwise.
+    std::array<double, 4> offset_a{}, offset_b{}, offset_t{};
+    bool offset = false;
   };
   RailElement find_element(TrackDirection d, double x) const;
   bool update_elements(double t);  // true if the DOFs changed (set_dofs called)

@@ -73,14 +73,6 @@ class Assembler {
     restart_requested_ = false;
     return r;
   }
-  // The state resets the components asked for in the last accept_steps
-  // (Component::request_state_reset; each also requested a restart): writes q and v into
-  // y and q' = v into y' at each DOF, in request order, and clears them. The integrator
-  // calls it before it restarts (v' is then made consistent by the restart). Returns the
-  // number of DOFs written. std::logic_error for a DOF that does not exist or a non-finite
-  // value (a component's bug: no run goes on from a NaN state).
-  int apply_state_resets(std::span<double> y, std::span<double> yp);
-  int pending_state_resets() const { return static_cast<int>(state_resets_.size()); }
   // Rebuilds the maps of components whose coupling changed; true when the pattern changed.
   bool update_coupling();
 
@@ -103,7 +95,6 @@ class Assembler {
 
  private:
   bool restart_requested_ = false;
-  std::vector<Component::StateReset> state_resets_;
   struct Slot {
     Component* component = nullptr;
     std::uint64_t version = 0;
@@ -115,6 +106,7 @@ class Assembler {
     Eigen::MatrixXd j_loc;
     int root_offset = 0;
     bool step_contract_checked = false;  // the default accept_step ran once (component.h)
+    bool evaluates = true;               // Component::evaluates()
   };
 
   void build_slot(int c);

@@ -114,14 +114,11 @@ class Component {
     restart_requested_ = false;
     return r;
   }
-  // A new state for one DOF, asked for in accept_step (request_state_reset below): the
-  // assembler writes q and v there (and q' = v) before the integrator restarts.
-  struct StateReset {
-    DofId dof = -1;
-    double q = 0.0, v = 0.0;
-  };
-  // The resets asked for since the last call (read and cleared by assembly).
-  std::vector<StateReset> take_state_resets() { return std::exchange(state_resets_, {}); }
+  // False for a component that only keeps history from accepted steps and contributes no
+  // residual rows, Jacobian entries or roots (a moving rail window's own component, which
+  // reads many DOFs): assembly then never evaluates it and allocates no local matrix for
+  // it; it still gets accept_step and reset_to_time. Default: true.
+  virtual bool evaluates() const { return true; }
 
  protected:
   Component(std::vector<DofId> dofs, int num_internal)
@@ -137,22 +134,12 @@ class Component {
   // model), so a multistep integrator must restart there (IdaIntegrator re-initialises with
   // consistent y'; a one-step method needs nothing).
   void request_restart() { restart_requested_ = true; }
-  // From accept_step only: DOF `dof` (of the system, not necessarily one of this
-  // component's: a moving rail window re-seats rail nodes it does not evaluate) jumps to
-  // displacement q and velocity v, e.g. a rail node recycled from behind a moving window to
-  // its front. Implies request_restart(): a multistep integrator's history of that DOF is
-  // void. The assembler applies the resets in request order (Assembler::apply_state_resets).
-  void request_state_reset(DofId dof, double q, double v) {
-    state_resets_.push_back({dof, q, v});
-    restart_requested_ = true;
-  }
 
   virtual EvalStatus DoResidual(const LocalState& s, LocalVector r) const = 0;
   virtual EvalStatus DoJacobian(const LocalState& s, double cj, LocalMatrix J) const = 0;
 
  private:
   bool restart_requested_ = false;
-  std::vector<StateReset> state_resets_;
   bool default_accept_step_ran_ = false;
   std::vector<DofId> dofs_;
   int num_internal_ = 0;

@@ -37,6 +37,17 @@ class BeamElement final : public Component {
   // residual (accept_step of the component that owns the window).
   void set_enabled(bool enabled) { enabled_ = enabled; }
   bool enabled() const { return enabled_; }
+  // Node offsets (a rail node of a moving window, re-seated at another x, rail_track.h):
+  // the element's nodal values are q + a + b (t - t_a) and their rates v + b, per local node
+  // DOF [w1, r1, w2, r2]; the residual is M v' + C (v + b) + K (q + a + b (t - t_a)), the
+  // Jacobian unchanged. Zero by default (then bit for bit the plain element). Outside a
+  // residual only.
+  void set_offsets(const Eigen::Vector4d& a, const Eigen::Vector4d& b, double t_a) {
+    a_ = a;
+    b_ = b;
+    t_a_ = t_a;
+    offset_ = !(a.isZero(0.0) && b.isZero(0.0));
+  }
 
  protected:
   EvalStatus DoResidual(const LocalState& s, LocalVector r) const override;
@@ -47,6 +58,9 @@ class BeamElement final : public Component {
   std::array<int, 4> local_;  // -1 where held
   Eigen::Matrix4d K_, M_, C_;
   bool enabled_ = true;
+  bool offset_ = false;
+  Eigen::Vector4d a_ = Eigen::Vector4d::Zero(), b_ = Eigen::Vector4d::Zero();
+  double t_a_ = 0.0;
 };
 
 }  // namespace railquake

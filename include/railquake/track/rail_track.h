@@ -53,12 +53,20 @@ class Fastener final : public Component {
   // residual only.
   void relocate(const DeckPoint& deck);
   DofId rail_dof() const { return dofs().front(); }
+  // The rail DOF's offset (a re-seated node of a moving window, see BeamElement::
+  // set_offsets): the rail is at q + a + b (t - t_a) with rate v + b. Zero by default.
+  void set_rail_offset(double a, double b, double t_a) {
+    a_ = a;
+    b_ = b;
+    t_a_ = t_a;
+  }
 
  private:
   EvalStatus DoResidual(const LocalState& s, LocalVector r) const override;
   EvalStatus DoJacobian(const LocalState& s, double cj, LocalMatrix J) const override;
   std::vector<double> coefficients_;  // local: [1 (rail), -c_1, -c_2, ...]
   double k_, c_;
+  double a_ = 0.0, b_ = 0.0, t_a_ = 0.0;
 };
 
 // One rail element on a continuous elastic foundation (the smeared fasteners): a distributed
@@ -119,14 +127,20 @@ enum class RailSupport { discrete = 0, winkler = 1 };
 //
 // At a step, on an accepted step (the window's own component, "<name>.window"), the nodes
 // that left behind are re-seated ahead: their fasteners relocated to the deck at the new x,
-// their state reset (Component::request_state_reset) to the unloaded rail there: laterally
-// the deck's displacement and velocity, the rotation the deck's slope (a central difference
-// of the deck map over +-1 mm) and its rate; vertically zero (the deck map's vertical points
-// are the ground here; the rail carries no self-weight in this model). The integrator then
-// restarts (IDA: IDAReInit with consistent y'). The error against the whole rail is the
-// rail's own motion ahead of the window's front and behind its back; keep a margin of many
-// decay lengths (1 / beta = 0.5-0.7 m for the JIS 60 rail) between the wheels and the
-// window's ends (tests/rail_track_test.cpp measures it). Off when length == 0.
+// and the node put on the unloaded rail there (laterally the deck's displacement and
+// velocity, the rotation the deck's slope, a central difference of the deck map over
+// +-1 mm, and its rate; vertically zero: the deck map's vertical points are the ground here
+// and the rail carries no self-weight in this model). Not by changing the state (a jump
+// would void a multistep integrator's history and cost a restart: measured about 300 IDA
+// steps each on the 8-car sub case) but by offsets: the slot's DOFs keep their continuous
+// values and the node is at w + a + b (t - t_seat), rate v + b, with a and b set at the
+// step (BeamElement::set_offsets, Fastener::set_rail_offset, RailSample::offset_*). Only
+// the node's acceleration jumps, as at any change of load. The error against the whole
+// rail is the rail's own motion ahead of the window's front and behind its back, and the
+// idle rail's mass and fastener forces on the structure; keep a margin of many decay
+// lengths (1 / beta = 0.5-0.7 m for the JIS 60 rail) between the wheels and the window's
+// ends (tests/rail_track_test.cpp and tests/slow/coupled_rails_test.cpp measure it).
+// Off when length == 0.
 struct RailWindowOptions {
   double length = 0.0;    // m of rail modelled; 0: the whole track (no window)
   double block = 10.0;    // m the window steps by (>= one spacing, < length - one spacing)
@@ -243,6 +257,11 @@ class RailTrack {
     std::array<DofId, 4> dofs{-1, -1, -1, -1};  // [w_i, theta_i, w_j, theta_j]; -1: held
     std::array<double, 4> n{};   // Hermite shape functions at x: u(x) = sum n_k q_k
     std::array<double, 4> dn{};  // their x-derivatives [1/m]: u'(x) = sum dn_k q_k
+    // A moving window's re-seated nodes carry offsets (RailWindowOptions): DOF k's value is
+    // q_k + offset_a[k] + offset_b[k] (t - offset_t[k]) and its rate v_k + offset_b[k], so
+    //   u(x, t) = sum n_k (q_k + c_k(t)),  u'(x, t) = sum dn_k (q_k + c_k(t)).
+    // All zero without a window and for nodes not re-seated yet.
+    std::array<double, 4> offset_a{}, offset_b{}, offset_t{};
   };
   // With a window, x must lie in the window now (std::out_of_range otherwise).
   RailSample sample(int rail, TrackDirection d, double x) const;
@@ -253,28 +272,37 @@ class RailTrack {
   // is the displacement of the velocity vector (the rate at fixed x): a point moving along
   // the rail at speed V sees the material rate velocity(v, ..) + V * slope(q, ..), and the
   // contact adds that V term itself. Here for the contact, tests and output.
+  // With a window, the time t of the state is needed (a re-seated node's offsets depend on
+  // it): the overloads without t throw std::logic_error there once a node was re-seated.
   double displacement(const std::vector<double>& q, int rail, TrackDirection d, double x) const;
   double slope(const std::vector<double>& q, int rail, TrackDirection d, double x) const;
   double velocity(const std::vector<double>& v, int rail, TrackDirection d, double x) const;
+  double displacement(const std::vector<double>& q, int rail, TrackDirection d, double x, double t) const;
+  double slope(const std::vector<double>& q, int rail, TrackDirection d, double x, double t) const;
+  double velocity(const std::vector<double>& v, int rail, TrackDirection d, double x, double t) const;
 
  private:
   friend class RailWindowComponent;
   void build_window(System& system, const std::string& name, const DeckMap& deck);
   // The lower physical node the window needs at t (clamped to the track).
   int window_p0_at(double t) const;
-  // Moves the window to lower node p0: relocates the fasteners of the slots that change
-  // node and moves the seam; with `state` (the deck DOFs' q and v by DofId, from the
-  // window's component) also asks `requester` to reset those nodes' state.
-  void move_window(int p0, Component* requester, const std::vector<double>* deck_q,
-                   const std::vector<double>* deck_v);
+  // Moves the window to lower node p0 at time t, q and v the state by DofId (the deck's and
+  // the slots'): the slots that change node get their fasteners relocated and the offsets
+  // that put them on the deck there; the seam moves.
+  void move_window(int p0, double t, const std::vector<double>& q, const std::vector<double>& v);
   int slot_of(int p) const { return ((p % window_slots_) + window_slots_) % window_slots_; }
 
   RailTrackOptions options_;
   int num_elements_ = 0;
   std::vector<BeamLine> lines_;  // L.y, L.z, R.y, R.z (without a window)
   // With a window: per line (L.y, L.z, R.y, R.z) the slot DOFs, elements and fasteners.
+  // A re-seated node's offsets: it is at w + aw + bw (t' - t), r + ar + br (t' - t).
+  struct NodeOffset {
+    double aw = 0.0, bw = 0.0, ar = 0.0, br = 0.0, t = 0.0;
+  };
   struct Ring {
     std::vector<DofId> w, r;
+    std::vector<NodeOffset> offset;  // per slot
     std::vector<BeamElement*> elements;
     std::vector<Fastener*> fasteners;
     int rail = 0;
