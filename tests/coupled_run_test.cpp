@@ -191,6 +191,16 @@ TEST(CoupledRun, RejectsBadOptionsAndCases) {
   o.rails = RailModel::beam;
   o.post_derailment = true;
   EXPECT_FALSE(o.IsValid(&why));
+  o = CoupledRunOptions{};
+  o.rail_window_margin = 20.0;  // a window of deck rails
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("rail_window_margin"), std::string::npos);
+  o.rails = RailModel::beam;
+  o.post_derailment = false;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  o.rail_window_block = 0.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("rail_window_block"), std::string::npos);
   const Line line = testing::uniform_line(3, false);
   const GroundMotion g = burst(1.0, 1.0, 2.0);
   CoupledCase c;

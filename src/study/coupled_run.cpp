@@ -55,6 +55,8 @@ bool CoupledRunOptions::IsValid(std::string* error) const {
   if (!(rail_window_margin >= 0.0) || !std::isfinite(rail_window_margin))
     return fail("rail_window_margin must be >= 0 (0: rail beams over the whole section)");
   if (!(rail_window_block > 0.0) || !std::isfinite(rail_window_block)) return fail("rail_window_block must be > 0");
+  if (rail_window_margin > 0.0 && rails != RailModel::beam)
+    return fail("rail_window_margin > 0 needs rails = beam (deck rails have no rail DOFs to window)");
   if (!vehicle.IsValid(&why)) return fail("vehicle: " + why);
   if (!deck.IsValid(&why)) return fail("deck: " + why);
   if (!viaduct.IsValid(&why)) return fail("viaduct: " + why);
