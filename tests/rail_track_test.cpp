@@ -385,6 +385,16 @@ TEST(RailTrack, KinkBetweenBlocksIsSmoothedOverOneOverBeta) {
 // ---------------------------------------------------------------------------------------
 // 4. Dynamics: the rail follows a slowly oscillating deck
 
+// One deck block DOF: a mass (kg, or kg m^2 for a rotation) on a spring-damper (about 20 Hz,
+// 20 % damping) to a ground moving as a harmonic of `amplitude` at `hz`, 6 cycles with 1.5
+// of ramp.
+void add_shaken_block(System& s, DofId d, double mass, double amplitude, double hz) {
+  const double w = 2.0 * std::numbers::pi * 20.0, k = mass * w * w;
+  s.add<PointMass>(d, mass);
+  s.add<SpringDamper>(EndPoint::at(d), EndPoint::moving(make_ramped_harmonic(amplitude, hz, 6.0, 1.5)), k,
+                      2.0 * 0.2 * std::sqrt(k * mass));
+}
+
 TEST(RailTrack, RailFollowsSlowDeckMotionUnderIda) {
   // A 10 m track on one deck block with sway y, yaw psi and heave z: the deck under
   // fastener x is y + (x - 5) psi laterally (negative coefficients on the left half) and z
@@ -394,12 +404,7 @@ TEST(RailTrack, RailFollowsSlowDeckMotionUnderIda) {
   // vertically.
   System s;
   const DofId y = s.add_dof("deck.y"), psi = s.add_dof("deck.psi"), z = s.add_dof("deck.z");
-  auto block = [&](DofId d, double mass, double amplitude, double hz) {
-    const double w = 2.0 * std::numbers::pi * 20.0, k = mass * w * w;
-    s.add<PointMass>(d, mass);
-    s.add<SpringDamper>(EndPoint::at(d), EndPoint::moving(make_ramped_harmonic(amplitude, hz, 6.0, 1.5)),
-                        k, 2.0 * 0.2 * std::sqrt(k * mass));
-  };
+  auto block = [&](DofId d, double mass, double amplitude, double hz) { add_shaken_block(s, d, mass, amplitude, hz); };
   block(y, 2e5, 10e-3, 2.0);     // kg, m
   block(psi, 2e6, 1e-3, 3.0);    // kg m^2, rad: +-5 mm at the track ends
   block(z, 2e5, 5e-3, 2.5);
@@ -1198,12 +1203,7 @@ TEST(RailWindow, AMovingWindowFollowsTheWholeTrackOnAShakenDeck) {
   auto run = [](bool windowed) {
     System s;
     const DofId y = s.add_dof("deck.y"), psi = s.add_dof("deck.psi"), z = s.add_dof("deck.z");
-    auto block = [&](DofId d, double mass, double amplitude, double hz) {
-      const double w = 2.0 * std::numbers::pi * 20.0, k = mass * w * w;
-      s.add<PointMass>(d, mass);
-      s.add<SpringDamper>(EndPoint::at(d), EndPoint::moving(make_ramped_harmonic(amplitude, hz, 6.0, 1.5)),
-                          k, 2.0 * 0.2 * std::sqrt(k * mass));
-    };
+    auto block = [&](DofId d, double mass, double amplitude, double hz) { add_shaken_block(s, d, mass, amplitude, hz); };
     // Blocks 1e4 times heavier than that test's: the rail's reaction on them (40 m of rail
     // whole, 10 m in the window) then moves them by under 1e-9 of their motion, so that
     // only the window's own error is compared. (That the window's idle rail does not load

@@ -359,10 +359,11 @@ void RailTrack::build_window(System& system, const std::string& name, const Deck
   deck_ = deck;
   window_slots_ = static_cast<int>(std::ceil(o.window.length / sp - 1e-9)) + 1;
   window_block_nodes_ = static_cast<int>(std::round(o.window.block / sp));
-  window_p_start_ = static_cast<int>(std::floor((o.window.lower - o.x_start) / sp + 1e-9));
-  window_p0_ = window_p0_at(o.window.t0);
-  window_p_start_ = window_p0_;  // the snapped and clamped start (k = 0 at t0)
   const int N = window_slots_;
+  // The start node: lower snapped down to a node and clamped to the track (k = 0 at t0).
+  window_p_start_ = std::clamp(static_cast<int>(std::floor((o.window.lower - o.x_start) / sp + 1e-9)), 0,
+                               num_elements_ + 1 - N);
+  window_p0_ = window_p_start_;
   std::vector<DofId> deck_dofs;
   auto note_deck = [&](const DeckPoint& p) {
     for (const auto& [d, c] : p.terms)
@@ -428,10 +429,13 @@ void RailTrack::move_window(int p0, double t, const std::vector<double>& q, cons
     for (const auto& [d, c] : p.terms) s += c * u[static_cast<std::size_t>(d)];
     return s;
   };
+  // The nodes that enter the window (and leave it on the other side): one contiguous range
+  // of physical nodes, the whole window when it moved by N or more.
+  const int first = p0 > old ? std::max(p0, old + N) : p0;
+  const int last = p0 > old ? p0 + N - 1 : std::min(p0 + N - 1, old - 1);
   for (Ring& g : rings_) {
     g.elements[static_cast<std::size_t>(slot_of(old + N - 1))]->set_enabled(true);
-    for (int p = p0; p < p0 + N; ++p) {
-      if (p >= old && p < old + N) continue;  // stays: same slot, same node
+    for (int p = first; p <= last; ++p) {
       const std::size_t j = static_cast<std::size_t>(slot_of(p));
       const double x = x0 + p * sp;
       const DeckPoint at = deck_(x, g.rail, g.direction);
@@ -448,17 +452,16 @@ void RailTrack::move_window(int p0, double t, const std::vector<double>& q, cons
       g.fasteners[j]->relocate(at);
       g.fasteners[j]->set_rail_offset(o.aw, o.bw, o.t);
     }
-    // The elements at a re-seated node (slot j: elements j - 1 and j) take its offsets.
-    for (int p = p0; p < p0 + N; ++p) {
-      if (p >= old && p < old + N) continue;
-      for (int e : {slot_of(p - 1), slot_of(p)}) {
-        const NodeOffset &l = g.offset[static_cast<std::size_t>(e)], &rr = g.offset[static_cast<std::size_t>(slot_of(e + 1))];
-        // One time origin per element: the later one, each node's a carried to it.
-        const double ta = std::max(l.t, rr.t);
-        const Eigen::Vector4d av{l.aw + l.bw * (ta - l.t), l.ar + l.br * (ta - l.t), rr.aw + rr.bw * (ta - rr.t),
-                                 rr.ar + rr.br * (ta - rr.t)};
-        g.elements[static_cast<std::size_t>(e)]->set_offsets(av, Eigen::Vector4d{l.bw, l.br, rr.bw, rr.br}, ta);
-      }
+    // The elements with a re-seated node (physical elements first - 1 .. last) take the
+    // offsets of both their nodes.
+    for (int pe = first - 1; pe <= last; ++pe) {
+      const int e = slot_of(pe);
+      const NodeOffset &l = g.offset[static_cast<std::size_t>(e)], &rr = g.offset[static_cast<std::size_t>(slot_of(e + 1))];
+      // One time origin per element: the later one, each node's a carried to it.
+      const double ta = std::max(l.t, rr.t);
+      const Eigen::Vector4d av{l.aw + l.bw * (ta - l.t), l.ar + l.br * (ta - l.t), rr.aw + rr.bw * (ta - rr.t),
+                               rr.ar + rr.br * (ta - rr.t)};
+      g.elements[static_cast<std::size_t>(e)]->set_offsets(av, Eigen::Vector4d{l.bw, l.br, rr.bw, rr.br}, ta);
     }
     g.elements[static_cast<std::size_t>(slot_of(p0 + N - 1))]->set_enabled(false);
   }
@@ -487,21 +490,21 @@ double RailTrack::node_x(int node) const {
   return options_.x_start + p * options_.fastener_spacing;
 }
 
-DofId RailTrack::deflection_dof(int rail, TrackDirection d, int node) const {
+const RailTrack::Ring& RailTrack::ring(int rail, TrackDirection d) const {
   if (rail != 0 && rail != 1) throw std::out_of_range("rail must be 0 (left) or 1 (right)");
-  if (node < 0 || node >= num_nodes()) throw std::out_of_range("rail node out of range");
-  if (windowed())
-    return rings_[static_cast<std::size_t>(2 * rail + static_cast<int>(d))].w[static_cast<std::size_t>(node)];
-  return line(rail, d).deflection_dof(node);
+  return rings_.at(static_cast<std::size_t>(2 * rail + static_cast<int>(d)));
 }
 
-DofId RailTrack::rotation_dof(int rail, TrackDirection d, int node) const {
+DofId RailTrack::node_dof(int rail, TrackDirection d, int node, bool rotation) const {
   if (rail != 0 && rail != 1) throw std::out_of_range("rail must be 0 (left) or 1 (right)");
   if (node < 0 || node >= num_nodes()) throw std::out_of_range("rail node out of range");
-  if (windowed())
-    return rings_[static_cast<std::size_t>(2 * rail + static_cast<int>(d))].r[static_cast<std::size_t>(node)];
-  return line(rail, d).rotation_dof(node);
+  if (windowed()) return (rotation ? ring(rail, d).r : ring(rail, d).w)[static_cast<std::size_t>(node)];
+  return rotation ? line(rail, d).rotation_dof(node) : line(rail, d).deflection_dof(node);
 }
+
+DofId RailTrack::deflection_dof(int rail, TrackDirection d, int node) const { return node_dof(rail, d, node, false); }
+
+DofId RailTrack::rotation_dof(int rail, TrackDirection d, int node) const { return node_dof(rail, d, node, true); }
 
 RailTrack::RailSample RailTrack::sample(int rail, TrackDirection d, double x) const {
   if (rail != 0 && rail != 1) throw std::out_of_range("rail must be 0 (left) or 1 (right)");
@@ -528,7 +531,7 @@ RailTrack::RailSample RailTrack::sample(int rail, TrackDirection d, double x) co
   const double L = sp;
   const Eigen::Vector4d n = BeamElement::shape(xi, L), dn = BeamElement::shape_dx(xi, L);
   if (windowed()) {
-    const Ring& g = rings_[static_cast<std::size_t>(2 * rail + static_cast<int>(d))];
+    const Ring& g = ring(rail, d);
     const std::size_t a = static_cast<std::size_t>(slot_of(s.element)), b = static_cast<std::size_t>(slot_of(s.element + 1));
     s.dofs = {g.w[a], g.r[a], g.w[b], g.r[b]};
     const NodeOffset &oa = g.offset[a], &ob = g.offset[b];
@@ -598,17 +601,17 @@ double RailTrack::velocity(const std::vector<double>& v, int rail, TrackDirectio
 double RailTrack::displacement(const std::vector<double>& q, int rail, TrackDirection d, double x,
                                double t) const {
   const RailSample s = sample(rail, d, x);
-  return windowed() ? combine_at(q, s, s.n, false, t) : combine(q, s.dofs, s.n);
+  return combine_at(q, s, s.n, false, t);
 }
 
 double RailTrack::slope(const std::vector<double>& q, int rail, TrackDirection d, double x, double t) const {
   const RailSample s = sample(rail, d, x);
-  return windowed() ? combine_at(q, s, s.dn, false, t) : combine(q, s.dofs, s.dn);
+  return combine_at(q, s, s.dn, false, t);
 }
 
 double RailTrack::velocity(const std::vector<double>& v, int rail, TrackDirection d, double x, double t) const {
   const RailSample s = sample(rail, d, x);
-  return windowed() ? combine_at(v, s, s.n, true, t) : combine(v, s.dofs, s.n);
+  return combine_at(v, s, s.n, true, t);
 }
 
 }  // namespace railquake

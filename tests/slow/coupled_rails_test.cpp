@@ -18,8 +18,20 @@ namespace {
 
 using testing::burst;
 
+// The train's front at 150 m at the dominance time t_d: a 1 s run from t_d - 0.5 s (options).
+CoupledCase front_at_150m(const Line& line, const GroundMotion& ground, double t_d) {
+  CoupledCase c;
+  c.line = &line;
+  c.ground = &ground;
+  c.dominance_time = t_d;
+  c.x_front_at_dominance = 150.0;
+  return c;
+}
+
 CoupledRunOptions options(RailModel rails) {
   CoupledRunOptions o;
+  o.lead_time = 0.5;
+  o.tail_time = 0.5;
   o.cars = 2;
   o.section_margin = 10.0;
   o.run_length = 50.0;
@@ -38,14 +50,8 @@ TEST(CoupledRails, TrainAtSpeedOnRailBeamsStaysInEquilibrium) {
   const Line line = testing::uniform_line(10, true);
   const GroundMotion still = burst(0.0, 1.0, 1.0, 1.0, 4.0);
   const double d0 = WheelRailParameters{}.hertz_G * std::pow(VehicleParameters{}.static_wheel_load(), 2.0 / 3.0);
-  CoupledCase c;
-  c.line = &line;
-  c.ground = &still;
-  c.dominance_time = 1.0;
-  c.x_front_at_dominance = 150.0;
+  const CoupledCase c = front_at_150m(line, still, 1.0);
   CoupledRunOptions o = options(RailModel::beam);
-  o.lead_time = 0.5;
-  o.tail_time = 0.5;
   const CoupledRunResult r = run_coupled(c, o);
   ASSERT_TRUE(r.summary.ok()) << r.summary.report();
   for (const CarVerdict& v : r.cars) {
@@ -65,14 +71,8 @@ TEST(CoupledRails, AMovingRailWindowGivesTheWholeRailsResult) {
   // its ends (its own motion, and its mass and fastener forces on the structure there).
   const Line line = testing::uniform_line(10, true);
   const GroundMotion g = burst(3.0, 1.5, 4.0, 0.2, 4.0);
-  CoupledCase c;
-  c.line = &line;
-  c.ground = &g;
-  c.dominance_time = 1.5;
-  c.x_front_at_dominance = 150.0;
+  const CoupledCase c = front_at_150m(line, g, 1.5);
   CoupledRunOptions o = options(RailModel::beam);
-  o.lead_time = 0.5;
-  o.tail_time = 0.5;
   o.vehicle.air_spring_stops = false;  // the cars move freely: no stop engages on the way
   const CoupledRunResult whole = run_coupled(c, o);
   o.rail_window_margin = 15.0;

@@ -143,7 +143,7 @@ enum class RailSupport { discrete = 0, winkler = 1 };
 // Off when length == 0.
 struct RailWindowOptions {
   double length = 0.0;    // m of rail modelled; 0: the whole track (no window)
-  double block = 10.0;    // m the window steps by (>= one spacing, < length - one spacing)
+  double block = 10.0;    // m the window steps by (>= one spacing, <= length - two spacings)
   double lower = 0.0;     // m, the window's lower end at t0 (snapped down to a node)
   double velocity = 0.0;  // m/s along x (signed): the motion of the region it must hold
   double t0 = 0.0;        // s
@@ -191,8 +191,9 @@ class RailTrack {
   //
   // With a window (RailTrackOptions::window), the four lines are rings of num_nodes()
   // slots ("<line>.w<j>", "<line>.r<j>", elements "<line>.e<j>", fasteners "<line>.f<j>"),
-  // placed at t0, plus the window's component "<name>.window" (its DOFs: every deck DOF the
-  // deck map gives over the track; it evaluates nothing). deck is kept and called again for
+  // placed at t0, plus the window's component "<name>.window" (its DOFs: every slot's and
+  // every deck DOF the deck map gives over the track, read on the accepted steps where the
+  // window moves; it evaluates nothing). deck is kept and called again for
   // the nodes re-seated at each step of the window.
   RailTrack(System& system, const std::string& name, const RailTrackOptions& options,
             const DeckMap& deck);
@@ -213,7 +214,7 @@ class RailTrack {
   DofId rotation_dof(int rail, TrackDirection d, int node) const;
   // The window's lower end now (x of its back node for velocity >= 0); x_start without one.
   double window_lower() const;
-  // Window steps taken so far (each one an integrator restart).
+  // Window steps taken so far.
   int window_steps() const { return window_steps_; }
   // ---- The rail at a point: the interface of the wheel/rail contact (issue 6) ----------
   //
@@ -291,6 +292,9 @@ class RailTrack {
   // that put them on the deck there; the seam moves.
   void move_window(int p0, double t, const std::vector<double>& q, const std::vector<double>& v);
   int slot_of(int p) const { return ((p % window_slots_) + window_slots_) % window_slots_; }
+  struct Ring;
+  const Ring& ring(int rail, TrackDirection d) const;  // with a window; rail checked
+  DofId node_dof(int rail, TrackDirection d, int node, bool rotation) const;
 
   RailTrackOptions options_;
   int num_elements_ = 0;
