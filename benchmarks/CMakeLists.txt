@@ -21,4 +21,6 @@ target_compile_definitions(bench_integrators PRIVATE RAILQUAKE_SOURCE_DIR="${PRO
 add_executable(bench_step_cost bench_step_cost.cpp)
 target_link_libraries(bench_step_cost PRIVATE railquake SUNDIALS::sunlinsolklu_shared SUNDIALS::nvecserial_shared)
 target_compile_options(bench_step_cost PRIVATE -Wall -Wextra -Wpedantic)
+# The reduced Newton system's solver is internal to the library (src/integrators/reduced_klu.h).
+target_include_directories(bench_step_cost PRIVATE ${PROJECT_SOURCE_DIR}/src/integrators)
 target_compile_definitions(bench_step_cost PRIVATE RAILQUAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

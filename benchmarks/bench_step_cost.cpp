@@ -15,8 +15,10 @@
 //            Jacobian assembly, one KLU refactorisation and one KLU solve, each timed over
 //            many calls (SUNDIALS' own KLU linear solver, as IDA calls it: the first setup
 //            does the symbolic analysis and is left out; AMD ordering, as the integrators
-//            use it, and the three prices again under each of KLU's orderings). The floor of an implicit step is
-//            one Jacobian + one refactor + one solve + one residual; the run's cost per
+//            use it, and the three prices again under each of KLU's orderings), then the
+//            refactorisation and solve of the reduced Newton system the integrators use
+//            (reduced_*, src/integrators/reduced_klu.h). The floor of an implicit step is
+//            one Jacobian + one reduced refactor + one reduced solve + one residual; the run's cost per
 //            step divided by that floor is the headroom left in the step count and the
 //            per-step overheads (error test, interpolation, accepted-step hooks,
 //            coupling changes, failed Newton iterations). IDA reuses its Jacobian over
@@ -40,6 +42,8 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_klu.h>
+
+#include "reduced_klu.h"  // src/integrators (internal): its prices against SUNDIALS' KLU
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "railquake/base/cpu_time.h"
@@ -196,6 +200,19 @@ int main(int argc, char** argv) {
     SUNLinSolSetup(ls, J);
   });
   SUNLinSolFree(ls);
+  // The same prices with the kinematic rows eliminated (IdaOptions::reduced_newton_system,
+  // the integrators' default: src/integrators/reduced_klu.h): KLU on num_dofs + internal
+  // unknowns; its setup includes forming the reduced matrix, its solve the right-hand side's
+  // J[:, v] b_q term and the back-substitution of dv.
+  double t_red_refactor = 0.0, t_red_solve = 0.0, red_size = 0.0;
+  {
+    detail::ReducedKlu red(a, ctx);
+    red.set_cj(cj);
+    SUNLinSolSetup(red.get(), J);  // analysis and first factorisation: not timed
+    t_red_refactor = per_call(repeats, calls, [&] { SUNLinSolSetup(red.get(), J); });
+    t_red_solve = per_call(repeats, calls, [&] { SUNLinSolSolve(red.get(), J, x, b, 0.0); });
+    red_size = static_cast<double>(a.size() - a.num_dofs());
+  }
   // The same three prices under KLU's other fill-reducing orderings (SUNDIALS' default is
   // COLAMD, 1): 0 AMD, 1 COLAMD, 2 natural.
   double order_refactor[3], order_solve[3], order_analyse[3];
@@ -217,7 +234,8 @@ int main(int argc, char** argv) {
   SUNMatDestroy(J);
   SUNContext_Free(&ctx);
 
-  const double floor = t_res + t_jac + t_refactor + t_solve;
+  // The floor at the prices the integrator pays: the reduced system's (its default).
+  const double floor = t_res + t_jac + t_red_refactor + t_red_solve;
   rows.push_back({"ida_size", static_cast<double>(n), "1"});
   rows.push_back({"nnz", static_cast<double>(nnz), "1"});
   rows.push_back({"residual_us", 1e6 * t_res, "us"});
@@ -225,6 +243,9 @@ int main(int argc, char** argv) {
   rows.push_back({"klu_refactor_us", 1e6 * t_refactor, "us"});
   rows.push_back({"klu_solve_us", 1e6 * t_solve, "us"});
   rows.push_back({"klu_analyse_factor_us", 1e6 * t_analyse, "us"});
+  rows.push_back({"reduced_size", red_size, "1"});
+  rows.push_back({"reduced_refactor_us", 1e6 * t_red_refactor, "us"});
+  rows.push_back({"reduced_solve_us", 1e6 * t_red_solve, "us"});
   const char* order_name[3] = {"amd", "colamd", "natural"};
   for (int k = 0; k < 3; ++k) {
     rows.push_back({std::string("klu_refactor_us_") + order_name[k], 1e6 * order_refactor[k], "us"});
@@ -236,8 +257,8 @@ int main(int argc, char** argv) {
   // What the run's counters cost at the measured unit prices, against its CPU.
   const double priced = static_cast<double>(s.residual_evaluations) * t_res +
                         static_cast<double>(s.jacobian_evaluations) * (t_jac) +
-                        static_cast<double>(s.linear_setups) * t_refactor +
-                        static_cast<double>(s.nonlinear_iterations) * t_solve +
+                        static_cast<double>(s.linear_setups) * t_red_refactor +
+                        static_cast<double>(s.nonlinear_iterations) * t_red_solve +
                         static_cast<double>(s.pattern_rebuilds) * t_analyse;
   rows.push_back({"priced_counters_s", priced, "s"});
   rows.push_back({"priced_share", priced / best_cpu, "1"});

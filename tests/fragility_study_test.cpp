@@ -281,6 +281,10 @@ TEST(FragilityStudyFile, ReadsTheRailWindow) {
   EXPECT_EQ(st.run.rails, RailModel::beam);
   EXPECT_EQ(st.run.rail_window_margin, 25.0);
   EXPECT_EQ(st.run.rail_window_block, 7.5);
+  EXPECT_FALSE(st.run.rail_error_test);  // the default: the rail DOFs out of IDA's error test
+  text.replace(text.find("window_block_m: 7.5"), std::string("window_block_m: 7.5").size(),
+               "window_block_m: 7.5, error_test: true");
+  EXPECT_TRUE(load_fragility_study(t.write("tested.yaml", text)).run.rail_error_test);
 }
 
 TEST(FragilityStudyFile, BadInputGivesOneLocatedError) {
@@ -293,6 +297,8 @@ TEST(FragilityStudyFile, BadInputGivesOneLocatedError) {
       {"rails: {model: deck, window_margin_m: 20}\n", "rule", 8},
       {"rails: {model: beam, window_margin_m: -1}\n", "non-negative", 8},
       {"rails: {model: beam, window_block_m: 0}\n", "positive", 8},
+      {"rails: {model: deck, error_test: true}\n", "rule", 8},
+      {"rails: {model: beam, error_test: maybe}\n", "type", 8},
       // Located at the item since issue 16 (it was the whole file, 1:1).
       {"sub_cases: [40]\n", "range", 8},
       {"sub_cases: [3, 3]\n", "duplicate", 8},

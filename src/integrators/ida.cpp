@@ -14,6 +14,7 @@
 #include "railquake/base/cpu_time.h"
 
 #include "forced_setup_newton.h"
+#include "reduced_klu.h"
 #include "sundials_support.h"
 
 namespace railquake {
@@ -27,6 +28,7 @@ struct IdaUserData {
   Assembler* assembler = nullptr;
   LinearSolverKind kind = LinearSolverKind::klu;
   SUNLinearSolver solver = nullptr;
+  detail::ReducedKlu* reduced = nullptr;  // IdaOptions::reduced_newton_system
   std::uint64_t factor_generation = 0;  // pattern the KLU symbolic analysis was made for
   std::vector<double> values;           // dense path: CSC values before the copy
   std::string last_error;
@@ -48,7 +50,9 @@ int jacobian_body(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp, SUNMat
     // pattern changed since KLU's symbolic analysis, reallocate and redo the analysis at
     // the setup that follows this call (SUNLinSol_KLUReInit, partial).
     detail::write_pattern(J, a.col_ptr(), a.row_index());
-    if (u->factor_generation != a.pattern_generation()) {
+    if (u->reduced) {
+      u->reduced->set_cj(cj);  // it redoes its analysis itself after a pattern change
+    } else if (u->factor_generation != a.pattern_generation()) {
       SUNLinSol_KLUReInit(u->solver, J, a.nnz(), SUNKLU_REINIT_PARTIAL);
       u->factor_generation = a.pattern_generation();
     }
@@ -149,6 +153,7 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
   auto y = detail::make_vector(y_io, ctx), yp = detail::make_vector(yp_io, ctx);
   // Declared before the IDA memory, so that it outlives it.
   detail::ForcedSetupNewton newton(y.get(), ctx);
+  detail::ReducedKlu reduced(a, ctx);
   std::unique_ptr<void, IdaMemDeleter> mem(IDACreate(ctx));
   IdaUserData user;
   user.assembler = &a;
@@ -178,17 +183,24 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
 
   detail::MatrixPtr A;
   detail::SolverPtr LS;
+  SUNLinearSolver ls = nullptr;
   if (options_.linear_solver == LinearSolverKind::klu) {
     A.reset(SUNSparseMatrix(a.size(), a.size(), a.nnz(), CSC_MAT, ctx));
-    LS.reset(detail::make_klu(y.get(), A.get(), ctx));
+    if (options_.reduced_newton_system) {
+      ls = reduced.get();
+      user.reduced = &reduced;
+    } else {
+      LS.reset(detail::make_klu(y.get(), A.get(), ctx));
+    }
   } else {
     A.reset(SUNDenseMatrix(a.size(), a.size(), ctx));
     LS.reset(SUNLinSol_Dense(y.get(), A.get(), ctx));
   }
-  if (!A || !LS) return finish(TerminationReason::solver_failure, 0, "could not create the linear solver");
-  user.solver = LS.get();
+  if (!ls) ls = LS.get();
+  if (!A || !ls) return finish(TerminationReason::solver_failure, 0, "could not create the linear solver");
+  user.solver = ls;
   user.factor_generation = a.pattern_generation();
-  flag = IDASetLinearSolver(m, LS.get(), A.get());
+  flag = IDASetLinearSolver(m, ls, A.get());
   if (flag != IDA_SUCCESS) return finish(TerminationReason::solver_failure, flag, "IDASetLinearSolver failed");
   set(IDASetJacFn(m, jacobian_fn), "IDASetJacFn");
 
@@ -211,11 +223,20 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
       return finish(TerminationReason::solver_failure, flag,
                     "IDAGetConsistentIC: " + detail::take_flag_name(IDAGetReturnFlagName(flag)));
   }
-  // q and differential z in the local error test: v counts as "algebraic" for the test.
+  // The local error test's components: with displacements_only, q and the differential z
+  // (v counts as "algebraic" for the test); without the DOFs the system took out of it
+  // (System::exclude_from_error_test), q and v.
   std::vector<double> error_mask = id_values;
-  for (DofId d = 0; d < a.num_dofs(); ++d) error_mask[a.v_index(d)] = 0.0;
+  bool masked = options_.error_test == ErrorTestScope::displacements_only;
+  if (masked)
+    for (DofId d = 0; d < a.num_dofs(); ++d) error_mask[a.v_index(d)] = 0.0;
+  for (DofId d = 0; d < a.num_dofs(); ++d)
+    if (!a.system().in_error_test(d)) {
+      error_mask[a.q_index(d)] = error_mask[a.v_index(d)] = 0.0;
+      masked = true;
+    }
   auto idq = detail::make_vector(error_mask, ctx);
-  if (options_.error_test == ErrorTestScope::displacements_only) {
+  if (masked) {
     set(IDASetId(m, idq.get()), "IDASetId");
     set(IDASetSuppressAlg(m, SUNTRUE), "IDASetSuppressAlg");
     if (set.failed()) return setters_failed();
@@ -233,7 +254,7 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
     f = IDACalcIC(m, IDA_YA_YDP_INIT, t_now + span);
     if (f >= 0) f = IDAGetConsistentIC(m, y.get(), yp.get());
     if (f < 0) return f;
-    if (options_.error_test == ErrorTestScope::displacements_only) {
+    if (masked) {
       if ((f = IDASetId(m, idq.get())) != IDA_SUCCESS) return f;
       if ((f = IDASetSuppressAlg(m, SUNTRUE)) != IDA_SUCCESS) return f;
     }

@@ -22,7 +22,7 @@ const std::vector<std::string>& ida_section_keys() {
                                                 "initial_step", "min_step", "max_steps",
                                                 "stall_steps", "stall_advance",
                                                 "event_location", "restart_at_events", "error_test",
-                                                "linear_solver"};
+                                                "linear_solver", "reduced_newton_system"};
   return keys;
 }
 
@@ -52,6 +52,7 @@ bool read_ida_section(const MapReader& parent, IdaOptions& ida, KeyLocations* wr
                                                                                     : ErrorTestScope::displacements_only;
   }
   read_linear_solver(o, ida.linear_solver);
+  o.boolean_into("reduced_newton_system", ida.reduced_newton_system);
   if (written) add_written_keys(o, ida_section_keys(), *written);
   return true;
 }

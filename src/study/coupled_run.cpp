@@ -304,6 +304,14 @@ void build_coupled_model(CoupledModel& m, const Line& section, const CoupledRunO
       return d == TrackDirection::lateral ? v.deck_lateral(x) : DeckPoint{};
     });
     m.rails.track = m.track.get();
+    if (!o.rail_error_test)
+      for (int rail : {0, 1})
+        for (TrackDirection d : {TrackDirection::lateral, TrackDirection::vertical})
+          for (int node = 0; node < m.track->num_nodes(); ++node) {
+            m.system.exclude_from_error_test(m.track->deflection_dof(rail, d, node));
+            const DofId r = m.track->rotation_dof(rail, d, node);
+            if (r >= 0) m.system.exclude_from_error_test(r);
+          }
   }
   if (o.post_derailment) m.rails.post_derailment = &o.post;
   m.train = build_train(m.system, o.vehicle, spec, m.rails);

@@ -385,14 +385,17 @@ FragilityStudy parse_fragility_study(const std::string& text, const std::string&
     }
     io_detail::read_structure_sections(m, run.viaduct);
     if (m.has("rails")) {
-      const MapReader r = m.open("rails", "the rails section", {"model", "transition_m", "window_margin_m", "window_block_m"});
+      const MapReader r = m.open("rails", "the rails section", {"model", "transition_m", "window_margin_m", "window_block_m", "error_test"});
       run.rails = r.choice_or("model", run.rails == RailModel::beam ? "beam" : "deck", {"deck", "beam"}) == "beam" ? RailModel::beam : RailModel::deck;
       r.number_into("transition_m", run.deck.transition_length, Bound::non_negative);
       r.number_into("window_margin_m", run.rail_window_margin, Bound::non_negative);
       r.number_into("window_block_m", run.rail_window_block, Bound::positive);
+      r.boolean_into("error_test", run.rail_error_test);
       if (run.rails != RailModel::beam && (r.has("window_margin_m") || r.has("window_block_m")))
         r.fail(r.has("window_margin_m") ? "window_margin_m" : "window_block_m",
                "a rail window needs model: beam (deck rails have no rail DOFs to window)", "rule");
+      if (run.rails != RailModel::beam && r.has("error_test"))
+        r.fail("error_test", "error_test needs model: beam (deck rails have no rail DOFs to test)", "rule");
     }
     if (m.has("post_derailment")) {
       const MapReader p = m.open("post_derailment", "the post_derailment section",

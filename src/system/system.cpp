@@ -12,6 +12,7 @@ DofId System::add_dof(std::string name, double initial_displacement, double init
   dof_names_.push_back(std::move(name));
   q0_.push_back(initial_displacement);
   v0_.push_back(initial_velocity);
+  error_tested_.push_back(1);
   return id;
 }
 
@@ -25,6 +26,8 @@ void System::set_initial(DofId d, double displacement, double velocity) {
   q0_.at(d) = displacement;
   v0_.at(d) = velocity;
 }
+
+void System::exclude_from_error_test(DofId d) { error_tested_.at(d) = 0; }
 
 Component& System::add_component(std::unique_ptr<Component> c) {
   if (!c) throw std::invalid_argument("null component");

@@ -90,8 +90,10 @@ TEST(CoupledRails, AMovingRailWindowGivesTheWholeRailsResult) {
     std::printf("car %zu: max lateral %.4f / %.4f mm, max rise %.4f / %.4f mm\n", k + 1,
                 1e3 * a.max_lateral_displacement, 1e3 * b.max_lateral_displacement, 1e3 * a.max_rise,
                 1e3 * b.max_rise);
-    // Measured (Debug): max lateral 12.021 / 12.036 mm and 13.731 / 13.738 mm, max rise
-    // 3.173 / 3.017 mm and 0.486 / 0.443 mm. Bounds: lateral 0.1 mm (0.15 % of the 70 mm
+    // Measured (Debug, the rail DOFs out of the error test, the default): max lateral
+    // 12.052 / 12.061 mm and 13.699 / 13.667 mm, max rise 3.108 / 2.926 mm and 0.480 / 0.451
+    // mm (1 224 and 1 293 steps; with the rails in the test, 6 516 and 8 952 steps gave
+    // 12.021 / 12.036, 13.731 / 13.738, 3.173 / 3.017 and 0.486 / 0.443 mm). Bounds: lateral 0.1 mm (0.15 % of the 70 mm
     // criterion; the study's IDA tolerance moves it by about that much), rise 0.25 mm (the
     // wheel's hop, the most sensitive output: under 1 % of the 30 mm flange height it is
     // judged against).

@@ -63,6 +63,10 @@ struct IdaOptions {
   // error test (numerics.md, prototype: about 15x fewer steps).
   ErrorTestScope error_test = ErrorTestScope::displacements_only;
   LinearSolverKind linear_solver = LinearSolverKind::klu;
+  // With KLU: factorise the Newton matrix with its kinematic rows (F_q = q' - v) eliminated,
+  // num_dofs + internal unknowns instead of 2 num_dofs + internal (src/integrators/
+  // reduced_klu.h); the same solution to round-off. false: SUNDIALS' KLU on the whole matrix.
+  bool reduced_newton_system = true;
   // After an accepted step on which a component changed its coupling (Assembler::
   // accept_step: a wheel onto the next rail element, a contact into or out of a regime),
   // start the next step's Newton iteration from a fresh Jacobian and factorisation. IDA by

@@ -77,7 +77,8 @@
 //     output_interval?: 1e-3
 //     ida?: {rtol, atol, max_order, max_step, initial_step, min_step, max_steps, stall_steps,
 //            stall_advance, event_location, restart_at_events,
-//            error_test: all | displacements_only, linear_solver: klu | dense}
+//            error_test: all | displacements_only, linear_solver: klu | dense,
+//            reduced_newton_system?: true}
 //     newmark?: {step, beta, gamma, hht_alpha, force_tolerance, displacement_tolerance,
 //                max_iterations, modified_newton, max_halvings, linear_solver: klu | dense}
 //     (defaults and value rules: IdaOptions / NewmarkOptions, whose IsValid() is run)

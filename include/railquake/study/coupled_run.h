@@ -72,6 +72,14 @@ struct CoupledRunOptions {
   // beams over the whole section. RailModel::beam only.
   double rail_window_margin = 0.0;  // m
   double rail_window_block = 10.0;  // m
+  // Rail beams: their DOFs in IDA's local error test (true), or out of it (false, the
+  // default: System::exclude_from_error_test), so that the steps follow the wheels and the
+  // structure, not the rail's own kHz vibration under them; the rail is then held by the
+  // Newton convergence test and through the wheels, which are in the test. Measured on the
+  // 8-car sub case over the whole rail beams (benchmarks/beam-window, results/beam_window:
+  // beam against beam_tested): 3.9x fewer steps, 1.8x less CPU, each car's maximum lateral
+  // displacement within 0.05 mm and its rise within 0.13 mm of the rails in the test.
+  bool rail_error_test = false;
   ViaductOptions viaduct;
   bool post_derailment = true;
   PostDerailmentParameters post;

@@ -120,6 +120,8 @@ FragilityCounts count_limits(const std::vector<UnitLimit>& units, const std::vec
 //   rails: {model?: deck|beam, transition_m?: 3.4, window_margin_m?: 0, window_block_m?: 10}
 //          (window_*: rail beams only in a window that moves with the train, margin_m beyond
 //          the end wheels, stepping by block_m; 0 = over the whole section; model: beam only)
+//          error_test?: false (the rail beams' DOFs in IDA's local error test, model: beam
+//          only; CoupledRunOptions::rail_error_test)
 //   post_derailment: {enabled?: true, guide?: external|internal|none, guide_height_mm?: 235,
 //                     surface?: flat|sleepers, surface_stiffness_kn_mm?: 150}
 //   run: {lead_s?: 3, tail_s?: 3, integrator?: ida|newmark, rtol?, atol?, newmark_step_s?,

@@ -29,6 +29,13 @@ class System {
   void set_initial(DofId d, double displacement, double velocity);
   double initial_displacement(DofId d) const { return q0_.at(d); }
   double initial_velocity(DofId d) const { return v0_.at(d); }
+  // Takes the DOF (its q and its v) out of the integrator's local error test (IDA: IDASetId +
+  // IDASetSuppressAlg; Newmark has none). Its accuracy is then held only by the Newton
+  // convergence test and through the DOFs that are in the test and feel it. For DOFs whose
+  // own time history no result reads, only their effect on others: rail beams under the
+  // wheels (CoupledRunOptions::rail_error_test). Every DOF is in the test by default.
+  void exclude_from_error_test(DofId d);
+  bool in_error_test(DofId d) const { return error_tested_.at(d) != 0; }
 
   // Takes ownership. Every DOF it names must exist (std::invalid_argument otherwise).
   Component& add_component(std::unique_ptr<Component> c);
@@ -46,6 +53,7 @@ class System {
   std::vector<std::string> dof_names_;
   std::unordered_map<std::string, DofId> dof_index_;
   std::vector<double> q0_, v0_;
+  std::vector<char> error_tested_;
   std::vector<std::unique_ptr<Component>> components_;
 };
 
