@@ -61,7 +61,10 @@ struct ReducedKlu::Impl {
       symbolic = klu_l_analyze(reduced->size(), klu_index(reduced->col_ptr()), klu_index(reduced->row_index()),
                                &common);
       ++counters.analyses;
-      if (!symbolic) return last_flag = -2;
+      if (!symbolic) {
+        have_pattern = false;  // analyse again at the next setup
+        return last_flag = -2;
+      }
     }
     const std::span<const double> full(SM_DATA_S(A), static_cast<std::size_t>(a.nnz()));
     reduced->reduce(full, cj, 1.0, values);
