@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -153,7 +154,7 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
   auto y = detail::make_vector(y_io, ctx), yp = detail::make_vector(yp_io, ctx);
   // Declared before the IDA memory, so that it outlives it.
   detail::ForcedSetupNewton newton(y.get(), ctx);
-  detail::ReducedKlu reduced(a, ctx);
+  std::optional<detail::ReducedKlu> reduced;  // made below when it is the linear solver
   std::unique_ptr<void, IdaMemDeleter> mem(IDACreate(ctx));
   IdaUserData user;
   user.assembler = &a;
@@ -187,8 +188,8 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
   if (options_.linear_solver == LinearSolverKind::klu) {
     A.reset(SUNSparseMatrix(a.size(), a.size(), a.nnz(), CSC_MAT, ctx));
     if (options_.reduced_newton_system) {
-      ls = reduced.get();
-      user.reduced = &reduced;
+      ls = reduced.emplace(a, ctx).get();
+      user.reduced = &*reduced;
     } else {
       LS.reset(detail::make_klu(y.get(), A.get(), ctx));
     }

@@ -7,11 +7,11 @@
 // dv = cj dq - b_q; put into the F_v and F_z rows:
 //   (J[:, q] + cj J[:, v]) dq + J[:, z] dz = b_{v,z} + J[:, v] b_q          (rows v, z)
 // a system of num_dofs + num_internal unknowns (the matrix is ReducedJacobian with s = cj,
-// the one Newmark factorises) instead of 2 num_dofs + num_internal. KLU (AMD ordering)
-// factorises it; a later setup on the same pattern refactorises with the same pivots
-// (klu_refactor) unless its reciprocal condition estimate falls below kMinRcond, when it
-// factorises afresh with pivoting. The solution is the same as the full system's up to
-// round-off (tests/reduced_klu_test.cpp).
+// the one Newmark factorises) instead of 2 num_dofs + num_internal. SUNDIALS' KLU (AMD
+// ordering, LinearSystem: the pair Newmark uses) factorises it; a later setup on the same
+// pattern refactorises with the same pivots unless KLU's condition estimate falls too low.
+// The solution is the same as the full system's up to round-off (tests/linear_solver_test.cpp,
+// LinearSolver.Reduced*).
 #pragma once
 
 #include <memory>
@@ -22,12 +22,6 @@
 #include "railquake/system/assembler.h"
 
 namespace railquake::detail {
-
-struct ReducedKluCounters {
-  long factorisations = 0;    // with pivoting (analysis after a pattern change included)
-  long refactorisations = 0;  // same pivots
-  long analyses = 0;          // symbolic, after a pattern change
-};
 
 class ReducedKlu {
  public:
@@ -42,7 +36,6 @@ class ReducedKlu {
   SUNLinearSolver get() const { return ls_; }
   // The cj of the matrix the next setup factorises (set by the Jacobian function).
   void set_cj(double cj);
-  const ReducedKluCounters& counters() const;
 
   struct Impl;
 
