@@ -31,13 +31,13 @@ int coupled(const FragilityArguments& a) {
   o.sub_case = a.sub_case;
   o.pga = a.pga_gal / 100.0;
   o.car = a.car;
-  return write_coupled_output(st, o, a.out_dir, "coupled", a.plot);
+  return write_coupled_output(st, o, a.out_dir, "coupled", a.plot, a.leaders);
 }
 
 }  // namespace
 
 int write_coupled_output(const FragilityStudy& st, const SeriesOutput& o, const std::filesystem::path& dir,
-                         const std::string& stem, bool plot) {
+                         const std::string& stem, bool plot, bool leaders) {
   const std::vector<StudyVariant> variants = st.effective_variants();
   const StudyVariant* v = nullptr;
   for (const auto& x : variants)
@@ -50,7 +50,8 @@ int write_coupled_output(const FragilityStudy& st, const SeriesOutput& o, const 
               << st.file << "\n";
     return kExitBadInput;
   }
-  const CoupledRunOptions& run = v->run;
+  CoupledRunOptions run = v->run;
+  run.ida.count_leaders = leaders;
   const auto plan = plan_sub_cases(st.line, run.vehicle.car_length, run.cars, run.heading);
   if (o.sub_case < 0 || o.sub_case >= static_cast<int>(plan.size())) {
     std::cerr << "railquake: error: sub case " << o.sub_case << " is not in 0.." << plan.size() - 1 << "\n";
@@ -148,6 +149,9 @@ void register_coupled_command(CommandRegistry& r) {
   c->add_option("--car", a.car, "Car whose time series is written (1 = front)")->capture_default_str();
   c->add_option("--out", a.out_dir, "Output directory (created)")->capture_default_str();
   c->add_flag("!--no-plot", a.plot, "Do not make the figure");
+  c->add_flag("--leaders", a.leaders,
+              "Count which entries of the state set IDA's steps and failed its Newton iterations (in the report "
+              "and the JSON summary)");
 }
 
 int run_fragility_command(const FragilityArguments& a) {

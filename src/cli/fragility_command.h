@@ -23,13 +23,15 @@ struct FragilityArguments {
   int sub_case = 0;
   double pga_gal = 0.0;
   int car = 1;  // whose time series (1-based, front car first)
+  bool leaders = false;  // --leaders: IdaOptions::count_leaders in the report and the JSON
 };
 
 // One coupled run of a study with its time series and verdicts: DIR/<stem>_series.csv,
 // DIR/<stem>.json and the figure DIR/<stem>.png/.svg. 0 ok, 1 solver or writing failure,
-// 2 a name or index not in the study.
+// 2 a name or index not in the study. leaders: the run counts what set its steps and failed
+// its Newton iterations (IdaOptions::count_leaders; the same run to the bit).
 int write_coupled_output(const FragilityStudy& st, const SeriesOutput& o, const std::filesystem::path& dir,
-                         const std::string& stem, bool plot);
+                         const std::string& stem, bool plot, bool leaders = false);
 // 0 ok, 1 failure (a solver failure, writing), 2 bad input.
 int run_fragility_command(const FragilityArguments& args);
 

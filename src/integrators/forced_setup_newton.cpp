@@ -1,5 +1,7 @@
 #include "forced_setup_newton.h"
 
+#include <cmath>
+
 #include <sunnonlinsol/sunnonlinsol_newton.h>
 
 namespace railquake::detail {
@@ -29,10 +31,44 @@ int free_op(SUNNonlinearSolver) { return SUN_NLS_SUCCESS; }
 int set_sys(SUNNonlinearSolver s, SUNNonlinSolSysFn f) { return SUNNonlinSolSetSysFn(inner(s), f); }
 int set_lsetup(SUNNonlinearSolver s, SUNNonlinSolLSetupFn f) { return SUNNonlinSolSetLSetupFn(inner(s), f); }
 int set_lsolve(SUNNonlinearSolver s, SUNNonlinSolLSolveFn f) { return SUNNonlinSolSetLSolveFn(inner(s), f); }
-int set_ctest(SUNNonlinearSolver s, SUNNonlinSolConvTestFn f, void* d) {
-  return SUNNonlinSolSetConvTestFn(inner(s), f, d);
+// The integrator's test, and, when counting, the leader of an iteration that fails: the
+// inner Newton solver stops on anything but SUN_NLS_CONTINUE from the test, and after a
+// CONTINUE at iteration m (0-based) when m + 1 reaches its limit.
+int leader_ctest(SUNNonlinearSolver nls, N_Vector y, N_Vector del, realtype tol, N_Vector ewt, void* data) {
+  State& st = *static_cast<State*>(data);
+  const int r = st.ctest(nls, y, del, tol, ewt, st.ctest_data);
+  if (!st.count_leaders) return r;
+  int m = 0;
+  if (SUNNonlinSolGetCurIter(nls, &m) != SUN_NLS_SUCCESS) return r;
+  const bool failed = r == SUN_NLS_CONV_RECVR || (r == SUN_NLS_CONTINUE && m + 1 >= st.max_iters);
+  if (!failed) return r;
+  const realtype* d = N_VGetArrayPointer(del);
+  const realtype* w = N_VGetArrayPointer(ewt);
+  const auto n = static_cast<std::size_t>(N_VGetLength(del));
+  if (!d || !w || n != st.failure_leaders.size()) return r;
+  std::size_t lead = 0;
+  double best = -1.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = std::abs(d[i] * w[i]);
+    if (x > best) {
+      best = x;
+      lead = i;
+    }
+  }
+  ++st.failure_leaders[lead];
+  return r;
 }
-int set_max_iters(SUNNonlinearSolver s, int m) { return SUNNonlinSolSetMaxIters(inner(s), m); }
+int set_ctest(SUNNonlinearSolver s, SUNNonlinSolConvTestFn f, void* d) {
+  State& st = state(s);
+  st.ctest = f;
+  st.ctest_data = d;
+  return SUNNonlinSolSetConvTestFn(st.inner, f ? leader_ctest : nullptr, f ? &st : nullptr);
+}
+int set_max_iters(SUNNonlinearSolver s, int m) {
+  const int r = SUNNonlinSolSetMaxIters(inner(s), m);
+  if (r == SUN_NLS_SUCCESS) state(s).max_iters = m;
+  return r;
+}
 int num_iters(SUNNonlinearSolver s, long* n) { return SUNNonlinSolGetNumIters(inner(s), n); }
 int cur_iter(SUNNonlinearSolver s, int* i) { return SUNNonlinSolGetCurIter(inner(s), i); }
 int num_conv_fails(SUNNonlinearSolver s, long* n) { return SUNNonlinSolGetNumConvFails(inner(s), n); }
@@ -73,5 +109,9 @@ ForcedSetupNewton::~ForcedSetupNewton() {
 
 void ForcedSetupNewton::request_setup() { state_.pending = true; }
 long ForcedSetupNewton::forced_setups() const { return state_.forced; }
+void ForcedSetupNewton::count_failure_leaders(std::size_t n) {
+  state_.count_leaders = true;
+  state_.failure_leaders.assign(n, 0);
+}
 
 }  // namespace railquake::detail

@@ -9,6 +9,10 @@
 // then the factorisation).
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_nonlinearsolver.h>
 #include <sundials/sundials_nvector.h>
@@ -28,11 +32,24 @@ class ForcedSetupNewton {
   void request_setup();
   // Solves that were made to start with a setup they would not have had otherwise.
   long forced_setups() const;
+  // From now on, count for each entry of y how many Newton convergence failures it led:
+  // the entry with the largest weighted correction |del_i| ewt_i in the iteration that
+  // failed (the integrator's convergence test said diverging, or the iteration limit was
+  // reached without convergence). n is the length of y. A failure the solver recovers from
+  // with a fresh Jacobian at the same step is counted too, as in SUNDIALS' count.
+  void count_failure_leaders(std::size_t n);
+  const std::vector<std::int64_t>& failure_leaders() const { return state_.failure_leaders; }
 
   struct State {
     SUNNonlinearSolver inner = nullptr;
     bool pending = false;
     long forced = 0;
+    // The integrator's convergence test, called through ours.
+    SUNNonlinSolConvTestFn ctest = nullptr;
+    void* ctest_data = nullptr;
+    int max_iters = 3;  // SUNDIALS' default until the integrator sets its own
+    bool count_leaders = false;
+    std::vector<std::int64_t> failure_leaders;
   };
 
  private:

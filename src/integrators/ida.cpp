@@ -1,5 +1,6 @@
 #include "railquake/integrators/ida.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -101,6 +102,32 @@ void add_counters(void* mem, RunSummary& s) {
   IDAGetNumErrTestFails(mem, &v); s.error_test_failures += v;
 }
 
+// The name of entry i of y: the DOF (q), the DOF and ' (v), <component>.z<k> (internal).
+std::string entry_name(const Assembler& a, std::size_t i) {
+  const auto nd = static_cast<std::size_t>(a.num_dofs());
+  if (i < nd) return a.system().dof_name(static_cast<DofId>(i));
+  if (i < 2 * nd) return a.system().dof_name(static_cast<DofId>(i - nd)) + "'";
+  const auto& comps = a.system().components();
+  for (std::size_t c = 0; c < comps.size(); ++c)
+    for (int k = 0; k < comps[c]->num_internal(); ++k)
+      if (static_cast<std::size_t>(a.z_index(static_cast<int>(c), k)) == i)
+        return (comps[c]->name().empty() ? std::string(comps[c]->type_name()) + "#" + std::to_string(c)
+                                         : comps[c]->name()) +
+               ".z" + std::to_string(k);
+  return "y[" + std::to_string(i) + "]";
+}
+
+// The entries with a count > 0, by count descending, then by name.
+std::vector<LeaderCount> leader_counts(const Assembler& a, const std::vector<std::int64_t>& counts) {
+  std::vector<LeaderCount> out;
+  for (std::size_t i = 0; i < counts.size(); ++i)
+    if (counts[i] > 0) out.push_back({entry_name(a, i), counts[i]});
+  std::sort(out.begin(), out.end(), [](const LeaderCount& x, const LeaderCount& y) {
+    return x.count != y.count ? x.count > y.count : x.entry < y.entry;
+  });
+  return out;
+}
+
 }  // namespace
 
 bool IdaOptions::IsValid(std::string* error) const {
@@ -133,11 +160,16 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
   sum.integrator = "ida";
   sum.t_start = sum.t_final = options_.t_start;
   const detail::AssemblerCounts counts0(a);
+  // IdaOptions::count_leaders: per entry of y, the steps it set and the Newton failures it led.
+  std::vector<std::int64_t> step_lead;
+  const std::vector<std::int64_t>* newton_lead = nullptr;
   auto finish = [&](TerminationReason r, int flag, std::string msg) {
     sum.reason = r;
     sum.solver_flag = flag;
     sum.message = std::move(msg);
     counts0.record(a, sum);
+    if (!step_lead.empty()) sum.step_leaders = leader_counts(a, step_lead);
+    if (newton_lead && !newton_lead->empty()) sum.newton_failure_leaders = leader_counts(a, *newton_lead);
     sum.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     sum.cpu_seconds = thread_cpu_seconds() - cpu0;
@@ -179,6 +211,10 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
   set(IDASetMaxNumSteps(m, options_.max_steps), "IDASetMaxNumSteps");
   set(IDASetStopTime(m, options_.t_end), "IDASetStopTime");
   if (!newton.get()) return finish(TerminationReason::solver_failure, 0, "could not create the Newton solver");
+  if (options_.count_leaders) {
+    newton.count_failure_leaders(n);
+    newton_lead = &newton.failure_leaders();
+  }
   set(IDASetNonlinearSolver(m, newton.get()), "IDASetNonlinearSolver");
   if (set.failed()) return setters_failed();
 
@@ -237,6 +273,7 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
       masked = true;
     }
   auto idq = detail::make_vector(error_mask, ctx);
+  detail::NVectorPtr local_error, error_weights;  // count_leaders only
   if (masked) {
     set(IDASetId(m, idq.get()), "IDASetId");
     set(IDASetSuppressAlg(m, SUNTRUE), "IDASetSuppressAlg");
@@ -295,6 +332,29 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
     }
     ++sum.steps;
     IDAGetLastStep(m, &sum.last_step);
+    if (options_.count_leaders) {
+      if (step_lead.empty()) {
+        step_lead.assign(n, 0);
+        local_error.reset(N_VClone(y.get()));
+        error_weights.reset(N_VClone(y.get()));
+      }
+      if (IDAGetEstLocalErrors(m, local_error.get()) == IDA_SUCCESS &&
+          IDAGetErrWeights(m, error_weights.get()) == IDA_SUCCESS) {
+        const double* e = N_VGetArrayPointer(local_error.get());
+        const double* w = N_VGetArrayPointer(error_weights.get());
+        std::size_t lead = 0;
+        double best = -1.0;
+        for (std::size_t i = 0; i < n; ++i) {
+          if (masked && error_mask[i] == 0.0) continue;
+          const double x = std::abs(e[i] * w[i]);
+          if (x > best) {
+            best = x;
+            lead = i;
+          }
+        }
+        if (best >= 0.0) ++step_lead[lead];
+      }
+    }
     bool stop = false;
     if (observer) {
       while (next_output() <= tret + eps_t && next_output() <= options_.t_end + eps_t) {

@@ -1,6 +1,8 @@
 #include "railquake/integrators/run_summary.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <map>
 #include <sstream>
 
 #include "railquake/base/field_text.h"
@@ -27,6 +29,49 @@ bool parse_linear_solver(const std::string& s, LinearSolverKind& out) {
   return false;
 }
 
+std::vector<LeaderCount> group_leaders(const std::vector<LeaderCount>& leaders) {
+  std::map<std::string, std::int64_t> sum;
+  for (const LeaderCount& l : leaders) {
+    std::string key;
+    for (std::size_t i = 0; i < l.entry.size(); ++i) {
+      const bool digit = l.entry[i] >= '0' && l.entry[i] <= '9';
+      if (!digit) key += l.entry[i];
+      else if (i == 0 || !(l.entry[i - 1] >= '0' && l.entry[i - 1] <= '9')) key += '#';
+    }
+    sum[key] += l.count;
+  }
+  std::vector<LeaderCount> out;
+  for (const auto& [k, c] : sum) out.push_back({k, c});
+  std::stable_sort(out.begin(), out.end(), [](const LeaderCount& a, const LeaderCount& b) { return a.count > b.count; });
+  return out;
+}
+
+namespace {
+
+// "car#.ws#.roll 65.2 %, car#.ws#.z 28.1 %, ..." for the first `shown` groups.
+std::string leader_line(const std::vector<LeaderCount>& leaders, std::size_t shown) {
+  const std::vector<LeaderCount> g = group_leaders(leaders);
+  std::int64_t total = 0;
+  for (const LeaderCount& l : g) total += l.count;
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(1);
+  for (std::size_t i = 0; i < g.size() && i < shown; ++i)
+    s << (i ? ", " : "") << g[i].entry << " " << 100.0 * static_cast<double>(g[i].count) / static_cast<double>(total) << " %";
+  if (g.size() > shown) s << ", ...";
+  s << " (of " << total << ")";
+  return s.str();
+}
+
+void put_leaders_json(std::ostringstream& s, const char* key, const std::vector<LeaderCount>& leaders) {
+  s << ",\"" << key << "\":[";
+  for (std::size_t i = 0; i < leaders.size(); ++i)
+    s << (i ? "," : "") << "{\"entry\":\"" << json_escape(leaders[i].entry) << "\",\"count\":" << leaders[i].count << "}";
+  s << "]";
+}
+
+}  // namespace
+
 std::string RunSummary::report() const {
   std::ostringstream s;
   s << integrator << ": " << to_string(reason);
@@ -44,6 +89,9 @@ std::string RunSummary::report() const {
     << "\n  pattern rebuilds " << pattern_rebuilds << " (coupling changes " << coupling_changes << ")"
     << "\n  step halvings   " << step_halvings
     << "\n  wall time       " << wall_seconds << " s (CPU " << cpu_seconds << " s)\n";
+  if (!step_leaders.empty()) s << "  step set by     " << leader_line(step_leaders, 5) << "\n";
+  if (!newton_failure_leaders.empty())
+    s << "  Newton failed on " << leader_line(newton_failure_leaders, 5) << "\n";
   return s.str();
 }
 
@@ -63,7 +111,10 @@ std::string RunSummary::to_json() const {
     << ",\"restarts\":" << restarts << ",\"pattern_rebuilds\":" << pattern_rebuilds
     << ",\"coupling_changes\":" << coupling_changes
     << ",\"step_halvings\":" << step_halvings << ",\"last_step\":" << last_step
-    << ",\"wall_seconds\":" << wall_seconds << ",\"cpu_seconds\":" << cpu_seconds << "}";
+    << ",\"wall_seconds\":" << wall_seconds << ",\"cpu_seconds\":" << cpu_seconds;
+  if (!step_leaders.empty()) put_leaders_json(s, "step_leaders", step_leaders);
+  if (!newton_failure_leaders.empty()) put_leaders_json(s, "newton_failure_leaders", newton_failure_leaders);
+  s << "}";
   return s.str();
 }
 

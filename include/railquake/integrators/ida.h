@@ -75,6 +75,11 @@ struct IdaOptions {
   bool fresh_jacobian_after_coupling_change = true;
   // Compute consistent y' at t_start with IDACalcIC (y given, y' solved).
   bool calc_initial_derivative = true;
+  // A diagnostic, off by default (a pass over y on every accepted step and every failed
+  // Newton iteration): the summary names the entries of y that set the step size and those
+  // that failed the Newton iterations (RunSummary::step_leaders, newton_failure_leaders).
+  // The run itself is the same to the bit.
+  bool count_leaders = false;
 
   // Ceres style: false with a message naming the option, its value and the rule.
   bool IsValid(std::string* error) const;

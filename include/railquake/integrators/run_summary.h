@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "railquake/base/field_text.h"
 
@@ -16,6 +17,15 @@ enum class TerminationReason {
   invalid_options,      // options did not validate; message says which and why
 };
 const char* to_string(TerminationReason r);
+
+// An entry of the integrator's state y and how often it led (RunSummary's leaders).
+struct LeaderCount {
+  std::string entry;
+  std::int64_t count = 0;
+};
+// The leaders summed over the entries whose names differ only in their digits
+// (car3.ws2.roll and car1.ws4.roll are car#.ws#.roll), by count descending, then by name.
+std::vector<LeaderCount> group_leaders(const std::vector<LeaderCount>& leaders);
 
 struct RunSummary {
   std::string integrator;  // "ida", "newmark", "kinsol"
@@ -47,6 +57,16 @@ struct RunSummary {
   double last_step = 0.0;
   double wall_seconds = 0.0;
   double cpu_seconds = 0.0;  // CPU time of the calling thread over the run
+  // What limited the run (IDA with IdaOptions::count_leaders; empty otherwise, and a study's
+  // store does not keep them). Entries of y are named by their DOF (its displacement q),
+  // the DOF's name and ' (its velocity v), or <component>.z<k> (an internal variable).
+  //  * step_leaders: on how many accepted steps the entry had the largest weighted estimate
+  //    of the local error, |e_i| w_i (IDAGetEstLocalErrors, IDAGetErrWeights), of the
+  //    entries in the local error test: what set the step size.
+  //  * newton_failure_leaders: in how many Newton convergence failures the entry had the
+  //    largest weighted correction |del_i| w_i of the iteration that failed.
+  // Entries with a count > 0 only, by count descending, then by name.
+  std::vector<LeaderCount> step_leaders, newton_failure_leaders;
 
   bool ok() const {
     return reason == TerminationReason::completed ||
