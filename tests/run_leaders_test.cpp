@@ -133,7 +133,7 @@ TEST(RunLeaders, NewtonFailuresAreLedByTheBouncingBallNotTheSmoothOscillator) {
   EXPECT_EQ(count_of(r.newton_failure_leaders, "ball") + count_of(r.newton_failure_leaders, "ball'"),
             r.nonlinear_failures)
       << r.report();
-  EXPECT_NE(r.report().find("Newton failed on ball"), std::string::npos) << r.report();
+  EXPECT_NE(r.report().find("failures led by ball"), std::string::npos) << r.report();
   // The JSON summary carries both lists.
   const std::string j = r.to_json();
   EXPECT_NE(j.find("\"step_leaders\":[{\"entry\":"), std::string::npos) << j;
@@ -142,11 +142,11 @@ TEST(RunLeaders, NewtonFailuresAreLedByTheBouncingBallNotTheSmoothOscillator) {
 
 TEST(RunLeaders, GroupingSumsNamesThatDifferInTheirDigits) {
   const std::vector<LeaderCount> g = group_leaders(
-      {{"car3.ws2.roll", 5}, {"car1.ws4.roll", 7}, {"car12.ws1.z'", 4}, {"rail.L.y.r193'", 4}, {"slow", 1}});
+      {{"rail.L.y.r193'", 4}, {"car3.ws2.roll", 5}, {"slow", 1}, {"car1.ws4.roll", 7}, {"car12.ws1.z'", 4}});
   ASSERT_EQ(g.size(), 4u);
   EXPECT_EQ(g[0].entry, "car#.ws#.roll");
   EXPECT_EQ(g[0].count, 12);
-  // Ties by name: "car#.ws#.z'" before "rail.L.y.r#'".
+  // Ties by name, whatever the input order: "car#.ws#.z'" before "rail.L.y.r#'".
   EXPECT_EQ(g[1].entry, "car#.ws#.z'");
   EXPECT_EQ(g[2].entry, "rail.L.y.r#'");
   EXPECT_EQ(g[3].entry, "slow");

@@ -1,5 +1,6 @@
 // Internal: SUNDIALS' Newton nonlinear solver behind a thin wrapper that can demand a
-// fresh Jacobian at the next solve. IDA itself decides when to call the linear solver's
+// fresh Jacobian at the next solve, and count which entries of y lead its convergence
+// failures (IdaOptions::count_leaders). IDA itself decides when to call the linear solver's
 // setup (first step, cj ratio outside (1 - dcj)/(1 + dcj) .. its inverse, a convergence
 // failure); it has no public call that says "the system changed, refactor". A wheel that
 // changes its coupling (a rail element, a flange regime) on an accepted step leaves IDA
@@ -36,7 +37,9 @@ class ForcedSetupNewton {
   // the entry with the largest weighted correction |del_i| ewt_i in the iteration that
   // failed (the integrator's convergence test said diverging, or the iteration limit was
   // reached without convergence). n is the length of y. A failure the solver recovers from
-  // with a fresh Jacobian at the same step is counted too, as in SUNDIALS' count.
+  // with a fresh Jacobian at the same step is counted too, as in SUNDIALS' count; a solve
+  // ended by a failed residual, setup or linear solve is in SUNDIALS' count but has no
+  // leader (there is no failing iteration).
   void count_failure_leaders(std::size_t n);
   const std::vector<std::int64_t>& failure_leaders() const { return state_.failure_leaders; }
 

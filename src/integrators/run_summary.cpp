@@ -91,7 +91,7 @@ std::string RunSummary::report() const {
     << "\n  wall time       " << wall_seconds << " s (CPU " << cpu_seconds << " s)\n";
   if (!step_leaders.empty()) s << "  step set by     " << leader_line(step_leaders, 5) << "\n";
   if (!newton_failure_leaders.empty())
-    s << "  Newton failed on " << leader_line(newton_failure_leaders, 5) << "\n";
+    s << "  failures led by " << leader_line(newton_failure_leaders, 5) << "\n";
   return s.str();
 }
 

@@ -64,7 +64,9 @@ struct RunSummary {
   //    of the local error, |e_i| w_i (IDAGetEstLocalErrors, IDAGetErrWeights), of the
   //    entries in the local error test: what set the step size.
   //  * newton_failure_leaders: in how many Newton convergence failures the entry had the
-  //    largest weighted correction |del_i| w_i of the iteration that failed.
+  //    largest weighted correction |del_i| w_i of the iteration that failed (their sum is
+  //    nonlinear_failures less the solves that a rejected residual or a failed linear
+  //    setup or solve ended).
   // Entries with a count > 0 only, by count descending, then by name.
   std::vector<LeaderCount> step_leaders, newton_failure_leaders;
 
