@@ -6,34 +6,16 @@
 #include <cstdio>
 #include <numbers>
 
-#include "railquake/elements/external_force.h"
-#include "railquake/elements/point_mass.h"
-#include "railquake/elements/spring_damper.h"
 #include "railquake/integrators/ida.h"
 #include "test_support.h"
+#include "two_oscillators.h"
 
 namespace railquake {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// A 1 Hz oscillator released from 10 mm (closed form below) and, uncoupled from it, a 400 Hz
-// one driven at 300 Hz: resolving the fast one to rtol takes steps of a fraction of its
-// 3.3 ms period, the slow one alone far fewer.
-struct TwoOscillators {
-  System s;
-  DofId slow = -1, fast = -1;
-  explicit TwoOscillators(bool with_fast) {
-    slow = s.add_dof("slow", 0.01);
-    s.add<PointMass>(slow, 1.0, 0.0);
-    s.add<SpringDamper>(EndPoint::at(slow), EndPoint::fixed(), std::pow(2.0 * kPi, 2), 2.0 * 0.02 * 2.0 * kPi);
-    if (!with_fast) return;
-    fast = s.add_dof("fast");
-    s.add<PointMass>(fast, 1.0, 0.0);
-    s.add<SpringDamper>(EndPoint::at(fast), EndPoint::fixed(), std::pow(2.0 * kPi * 400.0, 2), 2.0 * 0.02 * 2.0 * kPi * 400.0);
-    s.add<ExternalForce>(fast, make_harmonic(1e3, 300.0));
-  }
-};
+using testing::TwoOscillators;  // tests/two_oscillators.h
 
 struct ScopeRun {
   RunSummary summary;

@@ -17,6 +17,7 @@
 #include "railquake/elements/spring_damper.h"
 #include "railquake/integrators/ida.h"
 #include "test_support.h"
+#include "two_oscillators.h"
 
 namespace railquake {
 namespace {
@@ -50,21 +51,13 @@ RunSummary run_ida(System& s, double t_end, double rtol, double atol, bool count
   return r;
 }
 
-// Two uncoupled oscillators, 1 Hz ("slow", released from 10 mm) and 400 Hz driven at 300 Hz
+// The two oscillators of tests/two_oscillators.h, 1 Hz ("slow") and 400 Hz driven at 300 Hz
 // ("fast"): resolved to rtol, the fast one's local error is the larger on every step (the
 // ErrorTestScope test measures the steps it forces: 184 855 against 1 260).
 RunSummary oscillators(bool fast_in_test, bool count, std::vector<double>* y_end = nullptr) {
-  System s;
-  const DofId slow = s.add_dof("slow", 0.01);
-  s.add<PointMass>(slow, 1.0, 0.0);
-  s.add<SpringDamper>(EndPoint::at(slow), EndPoint::fixed(), std::pow(2.0 * kPi, 2), 2.0 * 0.02 * 2.0 * kPi);
-  const DofId fast = s.add_dof("fast");
-  s.add<PointMass>(fast, 1.0, 0.0);
-  s.add<SpringDamper>(EndPoint::at(fast), EndPoint::fixed(), std::pow(2.0 * kPi * 400.0, 2),
-                      2.0 * 0.02 * 2.0 * kPi * 400.0);
-  s.add<ExternalForce>(fast, make_harmonic(1e3, 300.0));
-  if (!fast_in_test) s.exclude_from_error_test(fast);
-  return run_ida(s, 0.5, 1e-6, 1e-9, count, y_end);
+  testing::TwoOscillators m(true);
+  if (!fast_in_test) m.s.exclude_from_error_test(m.fast);
+  return run_ida(m.s, 0.5, 1e-6, 1e-9, count, y_end);
 }
 
 TEST(RunLeaders, TheFastOscillatorSetsTheStepsInTheTestAndNeverOutOfIt) {

@@ -1,8 +1,8 @@
 #include "forced_setup_newton.h"
 
-#include <cmath>
-
 #include <sunnonlinsol/sunnonlinsol_newton.h>
+
+#include "sundials_support.h"
 
 namespace railquake::detail {
 namespace {
@@ -34,28 +34,17 @@ int set_lsolve(SUNNonlinearSolver s, SUNNonlinSolLSolveFn f) { return SUNNonlinS
 // The integrator's test, and, when counting, the leader of an iteration that fails: the
 // inner Newton solver stops on anything but SUN_NLS_CONTINUE from the test, and after a
 // CONTINUE at iteration m (0-based) when m + 1 reaches its limit.
-int leader_ctest(SUNNonlinearSolver nls, N_Vector y, N_Vector del, realtype tol, N_Vector ewt, void* data) {
-  State& st = *static_cast<State*>(data);
+int leader_ctest(SUNNonlinearSolver nls, N_Vector y, N_Vector del, realtype tol, N_Vector ewt, void* self) {
+  State& st = *static_cast<State*>(self);
   const int r = st.ctest(nls, y, del, tol, ewt, st.ctest_data);
   if (!st.count_leaders) return r;
   int m = 0;
   if (SUNNonlinSolGetCurIter(nls, &m) != SUN_NLS_SUCCESS) return r;
   const bool failed = r == SUN_NLS_CONV_RECVR || (r == SUN_NLS_CONTINUE && m + 1 >= st.max_iters);
   if (!failed) return r;
-  const realtype* d = N_VGetArrayPointer(del);
-  const realtype* w = N_VGetArrayPointer(ewt);
-  const auto n = static_cast<std::size_t>(N_VGetLength(del));
-  if (!d || !w || n != st.failure_leaders.size()) return r;
-  std::size_t lead = 0;
-  double best = -1.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double x = std::abs(d[i] * w[i]);
-    if (x > best) {
-      best = x;
-      lead = i;
-    }
-  }
-  ++st.failure_leaders[lead];
+  const std::ptrdiff_t lead = largest_weighted_entry(data(del), data(ewt));
+  if (lead >= 0 && static_cast<std::size_t>(lead) < st.failure_leaders.size())
+    ++st.failure_leaders[static_cast<std::size_t>(lead)];
   return r;
 }
 int set_ctest(SUNNonlinearSolver s, SUNNonlinSolConvTestFn f, void* d) {

@@ -274,6 +274,11 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
     }
   auto idq = detail::make_vector(error_mask, ctx);
   detail::NVectorPtr local_error, error_weights;  // count_leaders only
+  if (options_.count_leaders) {
+    step_lead.assign(n, 0);
+    local_error.reset(N_VClone(y.get()));
+    error_weights.reset(N_VClone(y.get()));
+  }
   if (masked) {
     set(IDASetId(m, idq.get()), "IDASetId");
     set(IDASetSuppressAlg(m, SUNTRUE), "IDASetSuppressAlg");
@@ -332,28 +337,14 @@ RunSummary IdaIntegrator::run(Assembler& a, std::span<double> y_io, std::span<do
     }
     ++sum.steps;
     IDAGetLastStep(m, &sum.last_step);
-    if (options_.count_leaders) {
-      if (step_lead.empty()) {
-        step_lead.assign(n, 0);
-        local_error.reset(N_VClone(y.get()));
-        error_weights.reset(N_VClone(y.get()));
-      }
-      if (IDAGetEstLocalErrors(m, local_error.get()) == IDA_SUCCESS &&
-          IDAGetErrWeights(m, error_weights.get()) == IDA_SUCCESS) {
-        const double* e = N_VGetArrayPointer(local_error.get());
-        const double* w = N_VGetArrayPointer(error_weights.get());
-        std::size_t lead = 0;
-        double best = -1.0;
-        for (std::size_t i = 0; i < n; ++i) {
-          if (masked && error_mask[i] == 0.0) continue;
-          const double x = std::abs(e[i] * w[i]);
-          if (x > best) {
-            best = x;
-            lead = i;
-          }
-        }
-        if (best >= 0.0) ++step_lead[lead];
-      }
+    if (options_.count_leaders && local_error && error_weights &&
+        IDAGetEstLocalErrors(m, local_error.get()) == IDA_SUCCESS &&
+        IDAGetErrWeights(m, error_weights.get()) == IDA_SUCCESS) {
+      // Among the entries in the local error test (error_mask when it is masked).
+      const std::ptrdiff_t lead = detail::largest_weighted_entry(
+          detail::data(local_error.get()), detail::data(error_weights.get()),
+          masked ? std::span<const double>(error_mask) : std::span<const double>());
+      if (lead >= 0) ++step_lead[static_cast<std::size_t>(lead)];
     }
     bool stop = false;
     if (observer) {

@@ -1,6 +1,7 @@
 #include "sundials_support.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -16,6 +17,22 @@ SunContext::SunContext() {
   if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create failed");
 }
 SunContext::~SunContext() { SUNContext_Free(&ctx_); }
+
+std::ptrdiff_t largest_weighted_entry(std::span<const double> a, std::span<const double> w,
+                                      std::span<const double> mask) {
+  if (a.size() != w.size() || (!mask.empty() && mask.size() != a.size())) return -1;
+  std::ptrdiff_t lead = -1;
+  double best = -1.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!mask.empty() && mask[i] == 0.0) continue;
+    const double x = std::abs(a[i] * w[i]);
+    if (x > best) {
+      best = x;
+      lead = static_cast<std::ptrdiff_t>(i);
+    }
+  }
+  return lead;
+}
 
 NVectorPtr make_vector(std::span<const double> values, SUNContext ctx) {
   NVectorPtr v(N_VNew_Serial(static_cast<sunindextype>(values.size()), ctx));

@@ -4,6 +4,7 @@
 // Jacobian onto the unknowns [q, z] of a step or a static solve.
 #pragma once
 
+#include <cstddef>
 #include <exception>
 #include <memory>
 #include <span>
@@ -49,6 +50,12 @@ SUNLinearSolver make_klu(N_Vector x, SUNMatrix A, SUNContext ctx);
 inline std::span<double> data(N_Vector v) {
   return {N_VGetArrayPointer(v), static_cast<std::size_t>(N_VGetLength(v))};
 }
+// The index of the entry with the largest |a_i w_i|, the largest term of a weighted norm (a
+// Newton correction or a local-error estimate in IDA's error weights), over the entries
+// whose mask is non-zero (all of them with an empty mask); -1 when there is none or the
+// sizes differ. IdaOptions::count_leaders.
+std::ptrdiff_t largest_weighted_entry(std::span<const double> a, std::span<const double> w,
+                                      std::span<const double> mask = {});
 
 struct MatrixDeleter { void operator()(_generic_SUNMatrix* m) const { if (m) SUNMatDestroy(m); } };
 using MatrixPtr = std::unique_ptr<_generic_SUNMatrix, MatrixDeleter>;
