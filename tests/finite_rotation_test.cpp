@@ -41,11 +41,16 @@ TEST(FiniteRotation, BryantRotationIsRxRyRz) {
   EXPECT_LT((bryant_rotation(M_PI / 2, 0, 0) * Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitZ()).norm(), 1e-15);
 }
 
-// The connector's projection (project_point_kinematics) is e . point_kinematics made by the
-// same operations: equal to the bit, on bodies with every axis, with some axes missing, with
+// The connector's projection (project_point_kinematics) is e . point_kinematics: the same
+// rotation matrices of the body's cache, projected as e . (M r), where point_kinematics
+// builds the vectors (u_cg + M r - r) and then the test projects them, so equal up to the
+// order of the sums. On bodies with every axis, with some axes missing, with
 // small rotations, for a ground point, with and without the Hessian, at many states (and
-// with the body's rotation cache hit: the same state twice).
-TEST(FiniteRotation, TheConnectorsProjectionIsThePointKinematicsToTheBit) {
+// with the body's rotation cache hit: the same state twice). Bound: products of unit matrix
+// entries with |e| = 1 and |r| < 9 m summed in two orders differ by a few ulp of |r|
+// ~ 1e-15 m; 1e-14 is a few times that, where the compared entries are of order |r|
+// (a wrong matrix or a swapped axis is off by that order, not by round-off).
+TEST(FiniteRotation, TheConnectorsProjectionIsThePointKinematics) {
   System s;
   const BodyDofs full = add_body_dofs(s, "full", "x y z roll pitch yaw");
   const BodyDofs some = add_body_dofs(s, "some", "y z roll yaw");
@@ -55,6 +60,7 @@ TEST(FiniteRotation, TheConnectorsProjectionIsThePointKinematicsToTheBit) {
                               BodyPoint::on(small, Eigen::Vector3d(2.0, 0.5, -1.1)),
                               BodyPoint::fixed()};
   const Eigen::Vector3d e = Eigen::Vector3d(0.3, -0.8, 0.52).normalized();
+  constexpr double kBound = 1e-14;
   int compared = 0;
   for (int k = 0; k < 40; ++k) {
     const double x = 0.37 * k;
@@ -66,15 +72,16 @@ TEST(FiniteRotation, TheConnectorsProjectionIsThePointKinematicsToTheBit) {
           const PointKinematics want = point_kinematics(p, q, hessian);
           PointProjection got;
           project_point_kinematics(p, q, e, hessian, got);
-          ASSERT_EQ(got.d, e.dot(want.displacement)) << k;
+          ASSERT_NEAR(got.d, e.dot(want.displacement), kBound) << k;
           for (int a = 0; a < 6; ++a)
-            if (p.body.has(a)) ASSERT_EQ(got.g[static_cast<std::size_t>(a)], e.dot(want.jacobian.col(a))) << k << " " << a;
+            if (p.body.has(a))
+              ASSERT_NEAR(got.g[static_cast<std::size_t>(a)], e.dot(want.jacobian.col(a)), kBound) << k << " " << a;
           if (hessian)
             for (int a = 3; a < 6; ++a)
               for (int b = 3; b < 6; ++b)
                 if (p.body.has(a) && p.body.has(b)) {
                   const auto h = static_cast<std::size_t>(3 * (a - 3) + (b - 3));
-                  ASSERT_EQ(got.h[h], e.dot(want.hessian[h])) << k << " " << a << b;
+                  ASSERT_NEAR(got.h[h], e.dot(want.hessian[h]), kBound) << k << " " << a << b;
                 }
           ++compared;
         }

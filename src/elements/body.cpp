@@ -117,30 +117,58 @@ Elementary rot_z(double a) {
 
 }  // namespace
 
+// One body's orientation at the angles last asked for: the rotation R = Rx Ry Rz, its three
+// first derivatives dR/da (a = roll, pitch, yaw) and, made only when a Jacobian asks, its
+// six distinct second derivatives d2R/da db. Made once per body and state, then every
+// attachment point of the body costs one 3x3 product per matrix instead of the nested
+// elementary products.
 struct RotationCache {
-  bool valid = false;
+  bool valid = false, second_valid = false;
   double roll = 0.0, pitch = 0.0, yaw = 0.0;
   Elementary X, Y, Z;
+  Eigen::Matrix3d R, dR[3];
+  Eigen::Matrix3d ddR[3][3];  // symmetric in (a, b): both halves filled
 };
 
 namespace {
 
 std::shared_ptr<RotationCache> make_rotation_cache() { return std::make_shared<RotationCache>(); }
 
-// The elementary rotations at (roll, pitch, yaw): the body's cache, refreshed when it holds
-// other angles, or `own` when the body has no cache. Read in place (no copy: a point's
-// kinematics runs at every connector end in every residual).
-const RotationCache& elementary_rotations(const BodyDofs& body, double roll, double pitch, double yaw,
-                                          RotationCache& own) {
+// The body's rotation matrices at (roll, pitch, yaw): the body's cache, refreshed when it
+// holds other angles, or `own` when the body has no cache; the second derivatives as well
+// with `second`. Read in place (no copy: a point's kinematics runs at every connector end in
+// every residual).
+const RotationCache& rotation_matrices(const BodyDofs& body, double roll, double pitch, double yaw, bool second,
+                                       RotationCache& own) {
   RotationCache* c = body.rotation_cache ? body.rotation_cache.get() : &own;
-  if (c->valid && c->roll == roll && c->pitch == pitch && c->yaw == yaw) return *c;
-  c->X = rot_x(roll);
-  c->Y = rot_y(pitch);
-  c->Z = rot_z(yaw);
-  c->valid = true;
-  c->roll = roll;
-  c->pitch = pitch;
-  c->yaw = yaw;
+  if (!(c->valid && c->roll == roll && c->pitch == pitch && c->yaw == yaw)) {
+    c->X = rot_x(roll);
+    c->Y = rot_y(pitch);
+    c->Z = rot_z(yaw);
+    const Eigen::Matrix3d YZ = c->Y.R * c->Z.R;
+    c->R.noalias() = c->X.R * YZ;
+    c->dR[0].noalias() = c->X.dR * YZ;
+    c->dR[1].noalias() = c->X.R * (c->Y.dR * c->Z.R);
+    c->dR[2].noalias() = c->X.R * (c->Y.R * c->Z.dR);
+    c->valid = true;
+    c->second_valid = false;
+    c->roll = roll;
+    c->pitch = pitch;
+    c->yaw = yaw;
+  }
+  if (second && !c->second_valid) {
+    const Elementary &X = c->X, &Y = c->Y, &Z = c->Z;
+    c->ddR[0][0].noalias() = X.ddR * (Y.R * Z.R);
+    c->ddR[0][1].noalias() = X.dR * (Y.dR * Z.R);
+    c->ddR[0][2].noalias() = X.dR * (Y.R * Z.dR);
+    c->ddR[1][1].noalias() = X.R * (Y.ddR * Z.R);
+    c->ddR[1][2].noalias() = X.R * (Y.dR * Z.dR);
+    c->ddR[2][2].noalias() = X.R * (Y.R * Z.ddR);
+    c->ddR[1][0] = c->ddR[0][1];
+    c->ddR[2][0] = c->ddR[0][2];
+    c->ddR[2][1] = c->ddR[1][2];
+    c->second_valid = true;
+  }
   return *c;
 }
 
@@ -148,37 +176,6 @@ std::array<double, kBodyAxes> present_values(const BodyDofs& b, const std::array
   std::array<double, kBodyAxes> out{};
   for (std::size_t a = 0; a < kBodyAxes; ++a) out[a] = b.dof[a] >= 0 ? v[a] : 0.0;
   return out;
-}
-
-// The rotated arm of a point on a body with finite rotations: R r - r at the body's angles
-// and its derivatives in (roll, pitch, yaw), innermost first (R = Rx Ry Rz); the second
-// derivatives only with_hessian. point_kinematics and project_point_kinematics both read
-// these, so they agree to the bit.
-struct ArmDerivatives {
-  Eigen::Vector3d arm;           // R r - r
-  Eigen::Vector3d d[3];          // dR/da r, a = roll, pitch, yaw
-  Eigen::Vector3d dd[3][3];      // d2R/da db r
-};
-void arm_derivatives(const BodyDofs& body, const std::array<double, kBodyAxes>& q, const Eigen::Vector3d& r,
-                     bool with_hessian, ArmDerivatives& out) {
-  RotationCache own;
-  const RotationCache& c = elementary_rotations(body, q[3], q[4], q[5], own);
-  const Elementary &X = c.X, &Y = c.Y, &Z = c.Z;
-  const Eigen::Vector3d z0 = Z.R * r, z1 = Z.dR * r;
-  const Eigen::Vector3d yz = Y.R * z0, y1z = Y.dR * z0, yz1 = Y.R * z1;
-  out.arm = X.R * yz - r;
-  out.d[0] = X.dR * yz;
-  out.d[1] = X.R * y1z;
-  out.d[2] = X.R * yz1;
-  if (!with_hessian) return;
-  const Eigen::Vector3d z2 = Z.ddR * r;
-  const Eigen::Vector3d y2z = Y.ddR * z0, y1z1 = Y.dR * z1, yz2 = Y.R * z2;
-  out.dd[0][0] = X.ddR * yz;
-  out.dd[0][1] = out.dd[1][0] = X.dR * y1z;
-  out.dd[0][2] = out.dd[2][0] = X.dR * yz1;
-  out.dd[1][1] = X.R * y2z;
-  out.dd[1][2] = out.dd[2][1] = X.R * y1z1;
-  out.dd[2][2] = X.R * yz2;
 }
 
 }  // namespace
@@ -218,16 +215,17 @@ PointKinematics point_kinematics(const BodyPoint& p, const std::array<double, kB
       if (p.body.has(3 + a)) k.jacobian.col(3 + a) = Eigen::Vector3d::Unit(a).cross(r);
     return k;
   }
-  ArmDerivatives arm;
-  arm_derivatives(p.body, q, r, with_hessian, arm);
-  k.displacement += arm.arm;
+  RotationCache own;
+  const RotationCache& c = rotation_matrices(p.body, q[3], q[4], q[5], with_hessian, own);
+  k.displacement += c.R * r - r;
   const bool has[3] = {p.body.has(body_roll), p.body.has(body_pitch), p.body.has(body_yaw)};
   for (int a = 0; a < 3; ++a)
-    if (has[a]) k.jacobian.col(3 + a) = arm.d[a];
+    if (has[a]) k.jacobian.col(3 + a) = c.dR[a] * r;
   if (!with_hessian) return k;
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b)
-      k.hessian[static_cast<std::size_t>(3 * a + b)] = (has[a] && has[b]) ? arm.dd[a][b] : Eigen::Vector3d::Zero();
+      k.hessian[static_cast<std::size_t>(3 * a + b)] =
+          (has[a] && has[b]) ? Eigen::Vector3d(c.ddR[a][b] * r) : Eigen::Vector3d::Zero();
   return k;
 }
 
@@ -241,25 +239,28 @@ void project_point_kinematics(const BodyPoint& p, const std::array<double, kBody
       for (std::size_t h = 0; h < 9; ++h) out.h[h] = e.dot(k.hessian[h]);
     return;
   }
-  // The finite path of point_kinematics, projected.
+  // The finite path of point_kinematics, projected: e . (M r) for each of the body's
+  // matrices, and e . u_cg for the translations.
   const std::array<double, kBodyAxes> q = present_values(p.body, axis_values);
   const Eigen::Vector3d& r = p.offset;
-  Eigen::Vector3d u = Eigen::Vector3d::Zero();
+  double d = 0.0;
   for (int i = 0; i < 3; ++i) {
     const bool has = p.body.has(i);
-    if (has) u[i] = q[static_cast<std::size_t>(i)];
-    out.g[static_cast<std::size_t>(i)] = has ? e.dot(Eigen::Vector3d::Unit(i)) : 0.0;
+    if (has) d += e[i] * q[static_cast<std::size_t>(i)];
+    out.g[static_cast<std::size_t>(i)] = has ? e[i] : 0.0;
   }
-  ArmDerivatives arm;
-  arm_derivatives(p.body, q, r, with_hessian, arm);
-  u += arm.arm;
-  out.d = e.dot(u);
+  RotationCache own;
+  const RotationCache& c = rotation_matrices(p.body, q[3], q[4], q[5], with_hessian, own);
+  out.d = d + (e.dot(c.R * r) - e.dot(r));
   const bool has[3] = {p.body.has(body_roll), p.body.has(body_pitch), p.body.has(body_yaw)};
-  for (int a = 0; a < 3; ++a) out.g[static_cast<std::size_t>(3 + a)] = has[a] ? e.dot(arm.d[a]) : 0.0;
+  for (int a = 0; a < 3; ++a) out.g[static_cast<std::size_t>(3 + a)] = has[a] ? e.dot(c.dR[a] * r) : 0.0;
   if (!with_hessian) return;
   for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b)
-      out.h[static_cast<std::size_t>(3 * a + b)] = (has[a] && has[b]) ? e.dot(arm.dd[a][b]) : 0.0;
+    for (int b = a; b < 3; ++b) {
+      const double h = (has[a] && has[b]) ? e.dot(c.ddR[a][b] * r) : 0.0;
+      out.h[static_cast<std::size_t>(3 * a + b)] = h;
+      out.h[static_cast<std::size_t>(3 * b + a)] = h;
+    }
 }
 
 Eigen::Vector3d point_displacement(const BodyPoint& p, const std::array<double, kBodyAxes>& axis_values,

@@ -1,6 +1,7 @@
 #include "railquake/system/assembler.h"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 namespace railquake {
@@ -49,8 +50,11 @@ void Assembler::build_slot(int c) {
   s.structure = comp.evaluates() ? comp.jacobian_structure() : std::vector<std::pair<int, int>>{};
   s.y_loc.resize(comp.num_cols());
   s.yp_loc.resize(comp.num_cols());
+  s.reads_dof_rates = comp.reads_dof_rates();
+  // Written once here; gather leaves them when the component reads no rate of its DOFs.
+  if (!s.reads_dof_rates) s.yp_loc.head(2 * nd).setConstant(std::numeric_limits<double>::quiet_NaN());
   s.evaluates = comp.evaluates();
-  s.r_loc.resize(s.evaluates ? comp.num_rows() : 0);
+  s.r_loc.setZero(s.evaluates ? comp.num_rows() : 0);
   s.j_loc.resize(s.evaluates ? comp.num_rows() : 0, s.evaluates ? comp.num_cols() : 0);
   s.version = comp.coupling_version();
 }
@@ -170,11 +174,9 @@ bool Assembler::place_slot(Slot& s) {
 LocalState Assembler::gather(Slot& s, double t, std::span<const double> y,
                              std::span<const double> yp) {
   const Index n = static_cast<Index>(s.gather.size());
-  for (Index i = 0; i < n; ++i) {
-    s.y_loc[i] = y[s.gather[i]];
-    s.yp_loc[i] = yp[s.gather[i]];
-  }
   const std::size_t nd = s.component->num_dofs(), nz = s.component->num_internal();
+  for (Index i = 0; i < n; ++i) s.y_loc[i] = y[s.gather[i]];
+  for (Index i = s.reads_dof_rates ? 0 : static_cast<Index>(2 * nd); i < n; ++i) s.yp_loc[i] = yp[s.gather[i]];
   LocalState st;
   st.t = t;
   std::span<const double> ya(s.y_loc.data(), n), ypa(s.yp_loc.data(), n);
@@ -229,11 +231,25 @@ EvalStatus Assembler::residual(double t, std::span<const double> y, std::span<co
   for (Slot& s : slots_) {
     if (!s.evaluates) continue;
     const LocalState st = gather(s, t, y, yp);
-    const EvalStatus own = s.component->residual(st, s.r_loc);
+    // r_loc is all zero between calls (build_slot, and each entry is zeroed as it is added;
+    // a throwing or fatal component's entries are zeroed before leaving).
+    EvalStatus own;
+    try {
+      own = s.component->residual_on_zeroed(st, s.r_loc);
+    } catch (...) {
+      s.r_loc.setZero();
+      throw;
+    }
     if (own != EvalStatus::ok && last_rejecting_ < 0) last_rejecting_ = static_cast<int>(&s - slots_.data());
     status = worst(status, own);
-    if (status == EvalStatus::fatal) return status;
-    for (std::size_t r = 0; r < s.rows.size(); ++r) F[s.rows[r]] += s.r_loc[r];
+    if (status == EvalStatus::fatal) {
+      s.r_loc.setZero();
+      return status;
+    }
+    for (std::size_t r = 0; r < s.rows.size(); ++r) {
+      F[s.rows[r]] += s.r_loc[static_cast<Index>(r)];
+      s.r_loc[static_cast<Index>(r)] = 0.0;
+    }
   }
   if (status == EvalStatus::recoverable) ++rejected_residuals_;
   return status;

@@ -22,6 +22,17 @@ EvalStatus Component::residual(const LocalState& s, LocalVector r) const {
   return DoResidual(s, r);
 }
 
+EvalStatus Component::residual_on_zeroed(const LocalState& s, LocalVector r) const {
+  require(static_cast<int>(s.q.size()) == num_dofs() && static_cast<int>(s.v.size()) == num_dofs() &&
+              static_cast<int>(s.z.size()) == num_internal_,
+          *this, "local state has the wrong size");
+  require(r.size() == num_rows(), *this, "local residual has the wrong size");
+#ifndef NDEBUG
+  for (Eigen::Index i = 0; i < r.size(); ++i) require(r[i] == 0.0, *this, "residual_on_zeroed: r is not zero");
+#endif
+  return DoResidual(s, r);
+}
+
 EvalStatus Component::jacobian(const LocalState& s, double cj, LocalMatrix J) const {
   require(static_cast<int>(s.q.size()) == num_dofs() && static_cast<int>(s.z.size()) == num_internal_,
           *this, "local state has the wrong size");

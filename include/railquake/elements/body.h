@@ -48,9 +48,10 @@ std::string_view body_axis_name(int axis);
 // How a body's attachment points follow its rotations.
 enum class RotationKinematics { finite, small };
 
-// The body's elementary rotations at the angles last asked for (vehicle/body.cpp), shared by
-// every attachment point of one body so that the trigonometry is done once per body and
-// state, not once per connector end. Not for sharing between threads: each thread builds
+// The body's rotation matrix and its first and second derivatives in the angles, at the
+// angles last asked for (elements/body.cpp), shared by every attachment point of one body so
+// that the trigonometry and the products of the elementary rotations are done once per body
+// and state, not once per connector end. Not for sharing between threads: each thread builds
 // its own system.
 struct RotationCache;
 
@@ -130,10 +131,11 @@ PointKinematics point_kinematics(const BodyPoint& p, const std::array<double, kB
                                  bool with_hessian = true);
 
 // What a connector along the unit vector e reads of point_kinematics: d = e . u,
-// g[a] = e . du/dq_a and h[3 (a-3) + (b-3)] = e . d2u/dq_a dq_b (with_hessian only), made by
-// the same operations (so the same bits) without filling the 3 x 6 Jacobian and the nine
-// Hessian vectors: a connector's two ends are evaluated at every connector in every
-// residual (benchmarks/README.md, "Speed toward the limit"). Entries of absent axes are 0.
+// g[a] = e . du/dq_a and h[3 (a-3) + (b-3)] = e . d2u/dq_a dq_b (with_hessian only), without
+// filling the 3 x 6 Jacobian and the nine Hessian vectors: a connector's two ends are
+// evaluated at every connector in every residual (benchmarks/README.md, "Speed toward the
+// limit"). For finite rotations each is e . (M r) with one of the body's cached matrices R,
+// dR/da, d2R/da db (made once per body and state). Entries of absent axes are 0.
 struct PointProjection {
   double d = 0.0;
   std::array<double, kBodyAxes> g;

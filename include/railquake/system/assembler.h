@@ -107,6 +107,7 @@ class Assembler {
     int root_offset = 0;
     bool step_contract_checked = false;  // the default accept_step ran once (component.h)
     bool evaluates = true;               // Component::evaluates()
+    bool reads_dof_rates = true;         // Component::reads_dof_rates(); false: yp_loc's q', v' part stays NaN
   };
 
   void build_slot(int c);

@@ -64,6 +64,11 @@ class Component {
 
   // Checks sizes, then calls DoResidual. `r` is zeroed before the call.
   EvalStatus residual(const LocalState& s, LocalVector r) const;
+  // The same for a caller that keeps `r` all zero between calls (the assembler zeroes each
+  // entry as it adds it into F): no zeroing here, which for the few entries of a spring is a
+  // call of memset per component per residual. Debug builds check that r is zero
+  // (std::logic_error otherwise).
+  EvalStatus residual_on_zeroed(const LocalState& s, LocalVector r) const;
   // Checks sizes, then calls DoJacobian. `J` is zeroed before the call.
   EvalStatus jacobian(const LocalState& s, double cj, LocalMatrix J) const;
 
@@ -74,6 +79,14 @@ class Component {
   // their initial values.
   virtual bool internal_is_differential(int /*k*/) const { return true; }
   virtual double internal_initial_value(int /*k*/) const { return 0.0; }
+
+  // False for a component that never reads the rates q', v' of its DOFs (LocalState::qp,
+  // vp) in any of its calls, only its internals' z': assembly then gathers only z' for it
+  // (a gather is a copy per column per residual, and most components are springs, dampers
+  // and contacts that read no rate of their DOFs) and hands it q', v' as quiet NaNs, so
+  // a component that says false and reads them after all computes NaN, which every run
+  // and test sees (tests/assembler_test.cpp). Default: true.
+  virtual bool reads_dof_rates() const { return true; }
 
   // Event (root) functions, signed so that a crossing changes sign (numerics.md: a root
   // function that is zero on both sides of a crossing makes IDA fail).
