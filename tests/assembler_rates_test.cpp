@@ -10,7 +10,8 @@
 // - The claim of every real component that says false, checked on a coupled system (a
 //   2-car train on deck rails over blocks and girders, post-derailment contacts, the
 //   default car with its air-spring stops, anti-roll bars and Maxwell yaw dampers): its
-//   residual and Jacobian with q', v' NaN are bit for bit those with any finite q', v'.
+//   residual, Jacobian and roots with q', v' NaN are bit for bit those with any finite
+//   q', v'.
 #include <gtest/gtest.h>
 
 #include <cmath>

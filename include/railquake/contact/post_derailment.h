@@ -253,7 +253,7 @@ class PostDerailmentContact final : public Component {
                         PostDerailmentParameters params, std::shared_ptr<const RailInput> rails,
                         const DeckRails* deck = nullptr);
   std::string_view type_name() const override { return "post_derailment_contact"; }
-  bool reads_dof_rates() const override { return false; }  // reads q, v (and z, z'), never q', v'
+  bool reads_dof_rates() const override { return false; }  // never reads q', v' (component.h)
   int side() const { return side_; }
   const WheelPath& path() const { return path_; }
   const PostDerailmentParameters& parameters() const { return p_; }

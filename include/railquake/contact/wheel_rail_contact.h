@@ -170,7 +170,7 @@ class WheelRailContact final : public Component {
   WheelRailContact(WheelsetDofs wheelset, int side, WheelPath path, WheelRailParameters params,
                    std::shared_ptr<const RailInput> rails, const DeckRails* deck);
   std::string_view type_name() const override { return "wheel_rail_contact"; }
-  bool reads_dof_rates() const override { return false; }  // reads q, v (and z, z'), never q', v'
+  bool reads_dof_rates() const override { return false; }  // never reads q', v' (component.h)
   int side() const { return side_; }
   const WheelPath& path() const { return path_; }
   const WheelRailParameters& parameters() const { return p_; }

@@ -48,7 +48,7 @@ class BlockSupport final : public Component {
   BlockSupport(DofId lateral, DofId yaw, const BlockSupportParameters& p,
                std::shared_ptr<const TimeFunction> ground);
   std::string_view type_name() const override { return "block_support"; }
-  bool reads_dof_rates() const override { return false; }  // reads q, v (and z, z'), never q', v'
+  bool reads_dof_rates() const override { return false; }  // never reads q', v' (component.h)
   std::vector<std::pair<int, int>> jacobian_structure() const override;
   bool keeps_step_history() const override { return true; }
   void accept_step(const LocalState& s) override;

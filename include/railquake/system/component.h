@@ -85,7 +85,7 @@ class Component {
   // (a gather is a copy per column per residual, and most components are springs, dampers
   // and contacts that read no rate of their DOFs) and hands it q', v' as quiet NaNs, so
   // a component that says false and reads them after all computes NaN, which every run
-  // and test sees (tests/assembler_test.cpp). Default: true.
+  // and test sees (tests/assembler_rates_test.cpp). Default: true.
   virtual bool reads_dof_rates() const { return true; }
 
   // Event (root) functions, signed so that a crossing changes sign (numerics.md: a root
@@ -152,6 +152,8 @@ class Component {
   virtual EvalStatus DoJacobian(const LocalState& s, double cj, LocalMatrix J) const = 0;
 
  private:
+  // The size checks residual and residual_on_zeroed share (std::logic_error).
+  void check_residual_arguments(const LocalState& s, LocalVector r) const;
   bool restart_requested_ = false;
   bool default_accept_step_ran_ = false;
   std::vector<DofId> dofs_;

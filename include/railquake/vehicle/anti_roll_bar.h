@@ -27,7 +27,7 @@ class AntiRollBar final : public Component {
   // not both zero. std::invalid_argument otherwise.
   AntiRollBar(const BodyDofs& body, const BodyDofs& truck, double roll_stiffness, double roll_damping = 0.0);
   std::string_view type_name() const override { return "anti_roll_bar"; }
-  bool reads_dof_rates() const override { return false; }  // reads q, v (and z, z'), never q', v'
+  bool reads_dof_rates() const override { return false; }  // never reads q', v' (component.h)
   double roll_stiffness() const { return k_; }
   double roll_damping() const { return c_; }
   // The moment M on the body (the truck gets -M) at a local state.

@@ -43,7 +43,7 @@ class Connector final : public Component {
   Connector(BodyPoint a, BodyPoint b, const Eigen::Vector3d& direction,
             std::shared_ptr<const ConnectorLaw> law);
   std::string_view type_name() const override { return "connector"; }
-  bool reads_dof_rates() const override { return false; }  // reads q, v (and z, z'), never q', v'
+  bool reads_dof_rates() const override { return false; }  // never reads q', v' (component.h)
 
   const ConnectorLaw& law() const { return *law_; }
   const BodyPoint& point_a() const { return a_; }
