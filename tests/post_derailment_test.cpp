@@ -18,7 +18,7 @@
 #include "railquake/structure/viaduct.h"
 #include "railquake/system/jacobian_check.h"
 #include "railquake/track/deck_rails.h"
-#include "structure_support.h"
+#include "deck_fixture.h"
 #include "test_support.h"
 
 namespace railquake {
@@ -163,16 +163,7 @@ TEST(PostDerailment, JacobianInEveryCase) {
 }
 
 // A two-row line on the deck: RF0 [0, 24], AG1 [24, 32], RF1 [32, 56].
-struct DeckFixture {
-  System system;
-  Line line = testing::uniform_line(2, true);
-  std::unique_ptr<Viaduct> viaduct;
-  std::unique_ptr<DeckRails> deck;
-  DeckFixture() {
-    viaduct = std::make_unique<Viaduct>(system, line, ViaductOptions{}, nullptr);
-    deck = std::make_unique<DeckRails>(*viaduct);
-  }
-};
+using testing::DeckFixture;
 
 TEST(PostDerailment, JacobianOnTheDeck) {
   DeckFixture f;

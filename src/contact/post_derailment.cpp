@@ -215,10 +215,12 @@ void PostDerailmentContact::accept_step(const LocalState& s) {
   // the DOFs s was gathered for), then the piece.
   push_sides_ = active_ ? state(s).push_sides : std::array<int, 4>{};
   update_piece(s.t);
+  memo_.clear();
 }
 void PostDerailmentContact::reset_to_time(double t) {
   push_sides_ = {};
   update_piece(t);
+  memo_.clear();
 }
 
 RailPointMotion PostDerailmentContact::rail(double t) const {
@@ -521,6 +523,7 @@ EvalStatus PostDerailmentContact::DoJacobian(const LocalState& s, double, LocalM
 }
 
 PostDerailmentState PostDerailmentContact::state(const LocalState& s) const {
+  if (const PostDerailmentState* known = memo_.find(s)) return *known;
   const int n = num_dofs();
   std::array<double, kMaxLocal> q{}, v{};
   std::array<double, 4> Q{};
@@ -530,6 +533,7 @@ PostDerailmentState PostDerailmentContact::state(const LocalState& s) const {
   }
   PostDerailmentState out;
   evaluate(s.t, q.data(), v.data(), Q, &out);
+  memo_.store(s, out);
   return out;
 }
 

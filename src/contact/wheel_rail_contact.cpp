@@ -178,10 +178,12 @@ void WheelRailContact::accept_step(const LocalState& s) {
   }
   update_elements(s.t);
   update_deck(s.t);
+  memo_.clear();
 }
 void WheelRailContact::reset_to_time(double t) {
   update_elements(t);
   update_deck(t);
+  memo_.clear();
 }
 
 void WheelRailContact::anticipated_dofs(std::vector<DofId>& out) const {
@@ -469,8 +471,9 @@ EvalStatus WheelRailContact::DoJacobian(const LocalState& s, double, LocalMatrix
 }
 
 WheelRailState WheelRailContact::state(const LocalState& s) const {
+  if (const WheelRailState* known = memo_.find(s)) return *known;
   const int n = num_dofs();
-  std::array<double, 12> q{}, v{};
+  std::array<double, kMaxLocal> q{}, v{};
   std::array<double, 4> Q{};
   for (int i = 0; i < n; ++i) {
     q[i] = s.q[i];
@@ -478,6 +481,7 @@ WheelRailState WheelRailContact::state(const LocalState& s) const {
   }
   WheelRailState out;
   evaluate(s.t, q.data(), v.data(), Q, &out);
+  memo_.store(s, out);
   return out;
 }
 

@@ -13,21 +13,22 @@ void require(bool ok, const Component& c, const char* what) {
 }
 }  // namespace
 
-void Component::check_residual_arguments(const LocalState& s, LocalVector r) const {
+void Component::fail_residual_arguments(const LocalState& s, Eigen::Index rows) const {
   require(static_cast<int>(s.q.size()) == num_dofs() && static_cast<int>(s.v.size()) == num_dofs() &&
               static_cast<int>(s.z.size()) == num_internal_,
           *this, "local state has the wrong size");
-  require(r.size() == num_rows(), *this, "local residual has the wrong size");
+  require(rows == num_rows(), *this, "local residual has the wrong size");
+  throw std::logic_error("fail_residual_arguments called with arguments of the right size");
 }
 
 EvalStatus Component::residual(const LocalState& s, LocalVector r) const {
-  check_residual_arguments(s, r);
+  check_residual_arguments(s, r.size());
   r.setZero();
   return DoResidual(s, r);
 }
 
 EvalStatus Component::residual_on_zeroed(const LocalState& s, LocalVector r) const {
-  check_residual_arguments(s, r);
+  check_residual_arguments(s, r.size());
 #ifndef NDEBUG
   for (Eigen::Index i = 0; i < r.size(); ++i) require(r[i] == 0.0, *this, "residual_on_zeroed: r is not zero");
 #endif

@@ -125,6 +125,7 @@
 
 #include "railquake/contact/wheel_rail_contact.h"
 #include "railquake/system/component.h"
+#include "railquake/system/state_memo.h"
 #include "railquake/track/deck_rails.h"
 #include "railquake/track/rail_input.h"
 
@@ -261,9 +262,15 @@ class PostDerailmentContact final : public Component {
   const DeckRails* deck() const { return deck_; }
   int deck_piece() const { return follower_.active() ? follower_.piece().id : -1; }
 
-  void set_active(bool on) { active_ = on; }
+  void set_active(bool on) {
+    active_ = on;
+    memo_.clear();
+  }
   bool active() const { return active_; }
 
+  // The contact's state at s. Asked for the same s again (the monitor, the run's observer and
+  // accept_step all ask for each accepted step's), the last answer is handed back
+  // (system/state_memo.h): the same numbers, one evaluation.
   PostDerailmentState state(const LocalState& s) const;
 
   bool keeps_step_history() const override { return true; }
@@ -295,6 +302,7 @@ class PostDerailmentContact final : public Component {
   DeckFollower follower_;
   bool active_ = true;
   std::array<int, 4> push_sides_{};  // PostDerailmentState::push_sides of the last accepted step
+  mutable LocalStateMemo<PostDerailmentState, kMaxLocal> memo_;  // the last state(); cleared by every non-const method
 };
 
 }  // namespace railquake

@@ -81,6 +81,7 @@
 
 #include "railquake/contact/contact_geometry.h"
 #include "railquake/system/component.h"
+#include "railquake/system/state_memo.h"
 #include "railquake/track/rail_input.h"
 #include "railquake/track/deck_rails.h"
 #include "railquake/track/rail_track.h"
@@ -178,6 +179,10 @@ class WheelRailContact final : public Component {
   int num_roots() const override { return 3; }
   void roots(const LocalState& s, std::span<double> g) const override;
 
+  // The contact's state at s. Asked for the same s again (the derailment monitor and
+  // accept_step both ask for each accepted step's, and the root functions where events are
+  // located), the last answer is handed back (system/state_memo.h): the same numbers, one
+  // evaluation.
   WheelRailState state(const LocalState& s) const;
   const RailTrack* track() const { return track_; }
   int track_rail() const { return track_rail_; }  // 0 left, 1 right (line); -1 without track
@@ -203,7 +208,10 @@ class WheelRailContact final : public Component {
     double inward_eta = -0.0925;
     std::function<void(double t)> on_derail;
   };
-  void set_derail_switch(DerailSwitch sw) { switch_ = std::move(sw); }
+  void set_derail_switch(DerailSwitch sw) {
+    switch_ = std::move(sw);
+    memo_.clear();
+  }
   bool derailed() const { return derailed_; }
   double derailed_at() const { return derailed_at_; }
 
@@ -258,6 +266,8 @@ class WheelRailContact final : public Component {
   DerailSwitch switch_;
   bool derailed_ = false;
   double derailed_at_ = -1.0;
+  static constexpr int kMaxLocal = 12;  // 4 wheelset DOFs + 8 of two rail elements or of a deck piece (kMaxTerms)
+  mutable LocalStateMemo<WheelRailState, kMaxLocal> memo_;  // the last state(); cleared by every non-const method
 };
 
 }  // namespace railquake

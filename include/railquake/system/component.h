@@ -152,8 +152,15 @@ class Component {
   virtual EvalStatus DoJacobian(const LocalState& s, double cj, LocalMatrix J) const = 0;
 
  private:
-  // The size checks residual and residual_on_zeroed share (std::logic_error).
-  void check_residual_arguments(const LocalState& s, LocalVector r) const;
+  // The size checks residual and residual_on_zeroed share (std::logic_error), inline: they
+  // run for every component on every residual.
+  void check_residual_arguments(const LocalState& s, Eigen::Index rows) const {
+    const auto n = static_cast<std::size_t>(num_dofs());
+    if (s.q.size() != n || s.v.size() != n || s.z.size() != static_cast<std::size_t>(num_internal_) ||
+        rows != num_rows()) [[unlikely]]
+      fail_residual_arguments(s, rows);
+  }
+  [[noreturn]] void fail_residual_arguments(const LocalState& s, Eigen::Index rows) const;
   bool restart_requested_ = false;
   bool default_accept_step_ran_ = false;
   std::vector<DofId> dofs_;
