@@ -100,8 +100,10 @@ using testing::DeckFixture;
 // pushes keep their sides (push_sides changes at accept_step) and the deck piece changes.
 // `asked` answers state() before and after each accept_step at the same state; `twin` gets
 // the same accept_steps and answers only after them. Both must agree to the bit, and the
-// sequence must include steps where the query before accept_step differs from the one after
-// (else a memo kept across accept_step could not be caught).
+// sequence must include a step where the query before accept_step differs from the one after
+// (else a memo kept across accept_step could not be caught): the first touch of the rail,
+// where the push's side is first kept. A step onto a piece with another number of DOFs is
+// not asked again (the old state no longer fits).
 TEST(StateMemo, APostDerailmentContactAnswersAsATwinNeverAsked) {
   DeckFixture f;
   PostDerailmentParameters p{};
@@ -129,15 +131,16 @@ TEST(StateMemo, APostDerailmentContactAnswersAsATwinNeverAsked) {
     const PostDerailmentState before = asked.state(s);
     asked.accept_step(s);
     twin.accept_step(s);
+    if (asked.deck_piece() != last_piece) ++pieces;
+    last_piece = asked.deck_piece();
+    if (asked.num_dofs() != n) continue;  // another piece size: the old s no longer fits
     const PostDerailmentState after = asked.state(s);
     EXPECT_TRUE(same_bits(after, twin.state(s))) << "step " << i;
     EXPECT_TRUE(same_bits(asked.state(s), after)) << "step " << i;  // a hit gives the same
     if (!same_bits(before, after)) ++changed_by_accept;
-    if (asked.deck_piece() != last_piece) ++pieces;
-    last_piece = asked.deck_piece();
   }
   EXPECT_GE(pieces, 1);             // the wheel crossed onto another deck piece
-  EXPECT_GE(changed_by_accept, 2);  // the test has teeth: some accept_step changed the answer
+  EXPECT_GE(changed_by_accept, 1);  // the test has teeth: an accept_step changed the answer (first touch)
   // set_active and reset_to_time clear it too.
   std::vector<double> x(static_cast<std::size_t>(2 * asked.num_dofs()), 0.0);
   x[0] = 0.0975 - 0.030;
