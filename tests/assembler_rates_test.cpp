@@ -127,6 +127,41 @@ TEST(AssemblerRates, ResidualOnZeroedRefusesALocalResidualThatIsNotZero) {
 }
 #endif
 
+// residual, residual_on_zeroed and jacobian share one size check of the local state (q, v, z)
+// and check their own output's size: a wrong size is a std::logic_error naming the component
+// and what was wrong, before the component is called.
+TEST(AssemblerRates, AWrongSizeIsRefusedWithTheComponentsName) {
+  ProbeSystem p(false);
+  const Eigen::VectorXd y = Eigen::VectorXd::Ones(5), yp = Eigen::VectorXd::Zero(5);
+  const LocalState good = testing::local_state(*p.probe, 0.0, y, yp);
+  auto message = [](const auto& call) {
+    try {
+      call();
+    } catch (const std::logic_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  const std::string state_wrong = "rate_probe '': local state has the wrong size";
+  for (int which = 0; which < 3; ++which) {  // q, v, z one entry short
+    LocalState bad = good;
+    if (which == 0) bad.q = bad.q.first(1);
+    if (which == 1) bad.v = bad.v.first(1);
+    if (which == 2) bad.z = bad.z.first(0);
+    Eigen::VectorXd r = Eigen::VectorXd::Zero(3);
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(3, 5);
+    EXPECT_EQ(message([&] { p.probe->residual(bad, r); }), state_wrong) << which;
+    EXPECT_EQ(message([&] { p.probe->residual_on_zeroed(bad, r); }), state_wrong) << which;
+    EXPECT_EQ(message([&] { p.probe->jacobian(bad, 1.0, J); }), state_wrong) << which;
+  }
+  Eigen::VectorXd r_short = Eigen::VectorXd::Zero(2);
+  EXPECT_EQ(message([&] { p.probe->residual(good, r_short); }), "rate_probe '': local residual has the wrong size");
+  EXPECT_EQ(message([&] { p.probe->residual_on_zeroed(good, r_short); }),
+            "rate_probe '': local residual has the wrong size");
+  Eigen::MatrixXd J_narrow = Eigen::MatrixXd::Zero(3, 4);
+  EXPECT_EQ(message([&] { p.probe->jacobian(good, 1.0, J_narrow); }), "rate_probe '': local Jacobian has the wrong size");
+}
+
 TEST(AssemblerRates, AComponentThatSaysItReadsNoRatesButDoesMakesTheResidualNaN) {
   ProbeSystem p(true);
   Assembler a(p.system);

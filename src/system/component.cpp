@@ -6,20 +6,15 @@
 namespace railquake {
 
 namespace {
+std::logic_error component_error(const Component& c, const char* what) {
+  return std::logic_error(std::string(c.type_name()) + " '" + c.name() + "': " + what);
+}
 void require(bool ok, const Component& c, const char* what) {
-  if (!ok) {
-    throw std::logic_error(std::string(c.type_name()) + " '" + c.name() + "': " + what);
-  }
+  if (!ok) throw component_error(c, what);
 }
 }  // namespace
 
-void Component::fail_residual_arguments(const LocalState& s, Eigen::Index rows) const {
-  require(static_cast<int>(s.q.size()) == num_dofs() && static_cast<int>(s.v.size()) == num_dofs() &&
-              static_cast<int>(s.z.size()) == num_internal_,
-          *this, "local state has the wrong size");
-  require(rows == num_rows(), *this, "local residual has the wrong size");
-  throw std::logic_error("fail_residual_arguments called with arguments of the right size");
-}
+void Component::fail_arguments(const char* what) const { throw component_error(*this, what); }
 
 EvalStatus Component::residual(const LocalState& s, LocalVector r) const {
   check_residual_arguments(s, r.size());
@@ -36,8 +31,7 @@ EvalStatus Component::residual_on_zeroed(const LocalState& s, LocalVector r) con
 }
 
 EvalStatus Component::jacobian(const LocalState& s, double cj, LocalMatrix J) const {
-  require(static_cast<int>(s.q.size()) == num_dofs() && static_cast<int>(s.z.size()) == num_internal_,
-          *this, "local state has the wrong size");
+  check_state_sizes(s);
   require(J.rows() == num_rows() && J.cols() == num_cols(), *this,
           "local Jacobian has the wrong size");
   J.setZero();

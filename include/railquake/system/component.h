@@ -152,15 +152,19 @@ class Component {
   virtual EvalStatus DoJacobian(const LocalState& s, double cj, LocalMatrix J) const = 0;
 
  private:
-  // The size checks residual and residual_on_zeroed share (std::logic_error), inline: they
-  // run for every component on every residual.
-  void check_residual_arguments(const LocalState& s, Eigen::Index rows) const {
+  // The size checks of residual, residual_on_zeroed and jacobian (std::logic_error naming the
+  // component), inline: they run for every component on every residual and Jacobian.
+  void check_state_sizes(const LocalState& s) const {
     const auto n = static_cast<std::size_t>(num_dofs());
-    if (s.q.size() != n || s.v.size() != n || s.z.size() != static_cast<std::size_t>(num_internal_) ||
-        rows != num_rows()) [[unlikely]]
-      fail_residual_arguments(s, rows);
+    if (s.q.size() != n || s.v.size() != n || s.z.size() != static_cast<std::size_t>(num_internal_)) [[unlikely]]
+      fail_arguments("local state has the wrong size");
   }
-  [[noreturn]] void fail_residual_arguments(const LocalState& s, Eigen::Index rows) const;
+  void check_residual_arguments(const LocalState& s, Eigen::Index rows) const {
+    check_state_sizes(s);
+    if (rows != num_rows()) [[unlikely]]
+      fail_arguments("local residual has the wrong size");
+  }
+  [[noreturn]] void fail_arguments(const char* what) const;
   bool restart_requested_ = false;
   bool default_accept_step_ran_ = false;
   std::vector<DofId> dofs_;
